@@ -1,0 +1,89 @@
+"""Ground and sky painted behind the rendered bodies, per pixel, from the camera rays.
+
+TinyRenderer spends about 9 ms of a 320 x 240 frame rasterising one textured ground quad
+(measured: 13.3 ms with it, 4.7 ms without). A flat ground is exact to paint analytically
+instead: each background pixel's ray meets the plane z = 0 at a known point, whose colour comes
+from the tiled ground texture, hazed with distance; rays above the horizon get a sky gradient.
+Bodies (scenery, drones) are rendered by PyBullet on top, so occlusion stays right. The ground
+keeps its collision plane in PyBullet for physics and ray tests.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import cv2
+import numpy as np
+
+from sim.scenery import SceneryConfig
+
+
+@functools.cache
+def _ground_levels(seed: int = 11, size: int = 256) -> tuple[np.ndarray, np.ndarray]:
+    """Tileable dry-grass texture (float RGB), sharp and pre-blurred for distant ground."""
+    rng = np.random.default_rng(seed)
+    field = np.zeros((size, size))
+    for scale, weight in ((8, 0.5), (32, 0.3), (128, 0.2)):
+        noise = rng.uniform(-1.0, 1.0, (scale, scale))
+        big = cv2.resize(np.tile(noise, (3, 3)), (3 * size, 3 * size), interpolation=cv2.INTER_CUBIC)
+        field += weight * big[size:2 * size, size:2 * size]
+    dry = np.array([176.0, 156.0, 104.0])
+    green = np.array([122.0, 132.0, 74.0])
+    mix = np.clip(0.5 + field, 0.0, 1.0)[..., None]
+    sharp = dry * mix + green * (1.0 - mix) + rng.normal(0.0, 6.0, (size, size, 3))
+    blurred = cv2.GaussianBlur(np.tile(sharp, (3, 3, 1)), (0, 0), 4.0)[size:2 * size, size:2 * size]
+    return np.clip(sharp, 0, 255).astype(np.float32), blurred.astype(np.float32)
+
+
+class Backdrop:
+    """Paints ground (z = 0) and sky into the background pixels of a frame."""
+
+    def __init__(self, config: SceneryConfig, ground_id: int) -> None:
+        self.config = config
+        self.ground_id = ground_id
+        self._sharp, self._blurred = _ground_levels()
+        self._n = self._sharp.shape[0]
+        self._sharp_flat = self._sharp.reshape(-1, 3)
+        self._blurred_flat = self._blurred.reshape(-1, 3)
+        self._horizon = np.asarray(config.sky_horizon, dtype=np.float32)
+        self._zenith = np.asarray(config.sky_zenith, dtype=np.float32)
+
+    def paint(self, rgb: np.ndarray, seg: np.ndarray, cam_pos: np.ndarray, r_wc: np.ndarray,
+              xn: np.ndarray, yn: np.ndarray) -> None:
+        """Fill pixels with ``seg < 0`` in place; ground pixels get ``seg = ground_id``.
+
+        Whole-frame float32 arithmetic and one flat texture gather: boolean-mask indexing of
+        every intermediate was 3x slower (measured).
+        """
+        bg = seg < 0
+        if not bg.any():
+            return
+        r = r_wc.astype(np.float32)
+        dz = r[2, 0] * xn + r[2, 1] * yn + r[2, 2]
+        height = float(cam_pos[2])
+        rows = np.flatnonzero((dz < -1e-6).any(axis=1)) if height > 0 else np.zeros(0, np.int64)
+        painted = np.empty(rgb.shape, dtype=np.float32)
+        norm = np.sqrt(xn * xn + yn * yn + 1.0)
+        up = np.sqrt(np.clip(dz / norm, 0.0, 1.0))[..., None]
+        painted[:] = self._horizon + (self._zenith - self._horizon) * up
+        ground = np.zeros(seg.shape, dtype=bool)
+        if len(rows):
+            sl = slice(int(rows[0]), int(rows[-1]) + 1)
+            x, y, z = xn[sl], yn[sl], dz[sl]
+            hit = z < -1e-6
+            t = np.where(hit, -height / np.where(hit, z, -1.0), 0.0)
+            gx = cam_pos[0] + t * (r[0, 0] * x + r[0, 1] * y + r[0, 2])
+            gy = cam_pos[1] + t * (r[1, 0] * x + r[1, 1] * y + r[1, 2])
+            scale = self._n / self.config.ground_tile
+            iu = (gx * scale).astype(np.int64) % self._n
+            iv = (gy * scale).astype(np.int64) % self._n
+            dist = t * norm[sl]
+            flat = iv * self._n + iu
+            col = np.where((dist > self.config.ground_blur_distance)[..., None],
+                           self._blurred_flat[flat], self._sharp_flat[flat])
+            haze = (1.0 - np.exp(-dist / self.config.haze_distance))[..., None]
+            ground_col = col + (self._horizon - col) * haze
+            painted[sl] = np.where(hit[..., None], ground_col, painted[sl])
+            ground[sl] = hit
+        np.copyto(rgb, painted.astype(np.uint8), where=bg[..., None])
+        seg[bg & ground] = self.ground_id

@@ -1,0 +1,133 @@
+"""The chaser's FPV camera: mount, world->pixel projection, and PyBullet rendering.
+
+Default: 320 x 240, 60 deg horizontal FOV (fx = 277 px). At the desired distance of 8 m the
+target (0.57 m rotor tip to rotor tip seen from behind) spans about 20 px, above DESIGN.md's
+16 px floor, while the frame still renders in about 10 ms on one core. The camera is fixed to
+the body (it pitches and rolls with it), 0.1 m ahead of the centre; the near plane at 0.3 m
+keeps the chaser's own rotors out of the image.
+
+One projection serves both the renderer (an OpenGL matrix built from the intrinsics) and the
+projected perception, so the two agree to the pixel.
+"""
+
+from __future__ import annotations
+
+import math
+import pkgutil
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import pybullet as p
+
+from perception.camera_model import CameraIntrinsics
+from sim.backdrop import Backdrop
+
+# optical (x right, y down, z forward) axes expressed in the body frame (x fwd, y left, z up)
+_R_BODY_FROM_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    width: int = 320
+    height: int = 240
+    hfov_deg: float = 60.0
+    mount_offset: tuple[float, float, float] = (0.10, 0.0, 0.0)
+    uptilt_deg: float = 0.0
+    near: float = 0.3
+    far: float = 1500.0
+    renderer: Literal["tiny", "egl"] = "tiny"
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.hfov_deg < 180.0:
+            raise ValueError(f"camera.hfov_deg={self.hfov_deg} is invalid: allowed 0 < hfov_deg < 180")
+        if self.width <= 0 or self.height <= 0:
+            raise ValueError(f"camera size {self.width}x{self.height} is invalid: allowed positive integers")
+        if not 0.0 < self.near < self.far:
+            raise ValueError(f"camera near={self.near}, far={self.far} are invalid: need 0 < near < far")
+
+    @property
+    def intrinsics(self) -> CameraIntrinsics:
+        return CameraIntrinsics.from_fov(self.width, self.height, self.hfov_deg)
+
+
+@dataclass
+class Frame:
+    rgb: np.ndarray  # (H, W, 3) uint8
+    segmentation: np.ndarray  # (H, W) int32 body id, -1 for sky
+
+
+class FpvCamera:
+    """Camera rigidly mounted on a body; poses come from the body's position and rotation."""
+
+    def __init__(self, config: CameraConfig) -> None:
+        self.config = config
+        self.intrinsics = config.intrinsics
+        tilt = math.radians(config.uptilt_deg)
+        c, s = math.cos(tilt), math.sin(tilt)
+        r_tilt = np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])  # pitch up about body y
+        self.r_body_cam = r_tilt @ _R_BODY_FROM_OPTICAL
+        self.t_body_cam = np.asarray(config.mount_offset, dtype=np.float64)
+        self._projection = self._gl_projection()
+        k = self.intrinsics
+        u = (np.arange(config.width) + 0.5 - k.cx) / k.fx
+        v = (np.arange(config.height) + 0.5 - k.cy) / k.fy
+        xn, yn = np.meshgrid(u, v)
+        self._xn, self._yn = xn.astype(np.float32), yn.astype(np.float32)
+        self._egl_loaded_for: set[int] = set()
+
+    def pose(self, body_pos: np.ndarray, body_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Camera centre (world) and rotation world<-optical."""
+        return body_pos + body_rot @ self.t_body_cam, body_rot @ self.r_body_cam
+
+    def to_camera(self, points_world: np.ndarray, cam_pos: np.ndarray, r_wc: np.ndarray) -> np.ndarray:
+        return (points_world - cam_pos) @ r_wc
+
+    def project(self, points_world: np.ndarray, cam_pos: np.ndarray, r_wc: np.ndarray) -> np.ndarray:
+        """World points (N, 3) -> (N, 3) of pixel u, v and depth z (metres along the optical axis)."""
+        pc = self.to_camera(points_world, cam_pos, r_wc)
+        uv = self.intrinsics.project(pc)
+        return np.column_stack((uv, pc[:, 2]))
+
+    def _gl_projection(self) -> list[float]:
+        k, cfg = self.intrinsics, self.config
+        w, h, n, f = cfg.width, cfg.height, cfg.near, cfg.far
+        m = np.array([
+            [2 * k.fx / w, 0.0, 1.0 - 2 * k.cx / w, 0.0],
+            [0.0, 2 * k.fy / h, 2 * k.cy / h - 1.0, 0.0],
+            [0.0, 0.0, -(f + n) / (f - n), -2 * f * n / (f - n)],
+            [0.0, 0.0, -1.0, 0.0],
+        ])
+        return m.T.reshape(-1).tolist()  # column-major for OpenGL
+
+    @staticmethod
+    def _gl_view(cam_pos: np.ndarray, r_wc: np.ndarray) -> list[float]:
+        r_gl = r_wc * np.array([1.0, -1.0, -1.0])  # optical -> OpenGL camera axes (y up, z back)
+        view = np.eye(4)
+        view[:3, :3] = r_gl.T
+        view[:3, 3] = -r_gl.T @ cam_pos
+        return view.T.reshape(-1).tolist()
+
+    def _renderer(self, client: int) -> int:
+        if self.config.renderer == "tiny":
+            return p.ER_TINY_RENDERER
+        if client not in self._egl_loaded_for:
+            loader = pkgutil.get_loader("eglRenderer")
+            if loader is None or p.loadPlugin(loader.get_filename(), "_eglRendererPlugin",
+                                              physicsClientId=client) < 0:
+                raise RuntimeError("camera.renderer='egl' but the PyBullet EGL plugin did not load; "
+                                   "use renderer='tiny'")
+            self._egl_loaded_for.add(client)
+        return p.ER_BULLET_HARDWARE_OPENGL
+
+    def render(self, client: int, cam_pos: np.ndarray, r_wc: np.ndarray, backdrop: Backdrop) -> Frame:
+        """Render the bodies seen from ``cam_pos`` (orientation ``r_wc``) over ground and sky."""
+        cfg = self.config
+        _, _, rgba, _, seg = p.getCameraImage(
+            cfg.width, cfg.height, self._gl_view(cam_pos, r_wc), self._projection,
+            shadow=0, renderer=self._renderer(client), physicsClientId=client,
+        )
+        rgb = np.array(np.reshape(rgba, (cfg.height, cfg.width, 4))[:, :, :3], dtype=np.uint8)
+        segm = np.array(np.reshape(seg, (cfg.height, cfg.width)), dtype=np.int32)
+        backdrop.paint(rgb, segm, cam_pos, r_wc, self._xn, self._yn)
+        return Frame(rgb, segm)

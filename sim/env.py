@@ -1,0 +1,192 @@
+"""``ActiveTrackingEnv``: a chaser quadrotor keeps a maneuvering target quadrotor in its FPV view.
+
+Gymnasium API. Action: a velocity command (vx, vy, vz, yaw_rate) in the chaser's level frame,
+clipped to the scenario ``Limits``. Observation: the paper's stack of the last 5 tuples
+``[xmin, ymin, xmax, ymax, d, vx, vy, vz, yaw]`` (``controllers.observation``). ``info`` holds the
+``Measurement`` a controller would see and the ground truth.
+
+Episode end: ``terminated`` after ``lost_steps`` consecutive steps without a valid detection
+("lost") or on any contact of the chaser ("crash"); ``truncated`` at ``max_steps``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+
+from controllers.base import Measurement, VelocityCommand
+from controllers.observation import ObservationBuilder
+from perception.box import Detection
+from sim.backdrop import Backdrop
+from sim.camera import FpvCamera, Frame
+from sim.config import EnvConfig
+from sim.maneuvers import Maneuver, distribution
+from sim.quadrotor import Quadrotor, QuadrotorModel, hull_points, ray_points
+from sim.reward import RewardTerms, reward_terms
+from sim.sensing import ProjectedPerception, TargetProjector, TargetView
+from sim.wind import Wind
+from sim.world import World
+
+TARGET_COLOR = (0.10, 0.10, 0.12, 1.0)
+CHASER_COLOR = (0.75, 0.2, 0.15, 1.0)
+
+
+class ActiveTrackingEnv(gym.Env):
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(self, config: EnvConfig | None = None, render_mode: str | None = None) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode={render_mode!r} is invalid: allowed None or 'rgb_array'")
+        self.config = config = config or EnvConfig()
+        self.render_mode = render_mode
+        sc = config.scenario
+        self.limits = sc.limits
+        self.camera = FpvCamera(config.camera)
+        self.intrinsics = self.camera.intrinsics
+        self.model = QuadrotorModel.load(config.airframe)
+        self._hull = hull_points(self.model.airframe)
+        self._obs = ObservationBuilder(config.observation, self.intrinsics, self.limits)
+        self._perception = ProjectedPerception(config.sensing, self.intrinsics.width, self.intrinsics.height)
+        self.distribution = distribution(sc.distribution)
+        lim = self.limits.as_array().astype(np.float32)
+        self.action_space = gym.spaces.Box(-lim, lim, dtype=np.float32)
+        shape = self._obs.shape
+        self.observation_space = gym.spaces.Box(
+            np.broadcast_to(self._obs.low, shape).copy(), np.broadcast_to(self._obs.high, shape).copy(),
+            dtype=np.float32,
+        )
+        self.world = World(sc.physics_hz)
+        self.maneuver: Maneuver | None = None
+        self._frame: Frame | None = None
+
+    # ------------------------------------------------------------------ episode
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        options = options or {}
+        sc = self.config.scenario
+        episode_seed = int(self.np_random.integers(0, 2**63 - 1))
+        rng_scene, rng_maneuver, rng_wind, rng_sense = (
+            np.random.default_rng(s) for s in np.random.SeedSequence(episode_seed).spawn(4)
+        )
+        bodies = self.world.reset(self.config.scenery, rng_scene)
+        self._backdrop = Backdrop(self.config.scenery, bodies.ground)
+        cid = self.world.client
+        self.chaser = Quadrotor(cid, self.model, (0.0, 0.0, sc.altitude), 0.0, sc.physics_hz, CHASER_COLOR)
+        self.target = Quadrotor(cid, self.model, (sc.target_ahead, 0.0, sc.altitude), 0.0,
+                                sc.physics_hz, TARGET_COLOR)
+        self._projector = TargetProjector(self.camera, self._hull, ray_points(self.model.airframe),
+                                          self.target.body)
+        self.maneuver = options.get("maneuver") or self.distribution.sample(rng_maneuver)
+        self.wind = Wind(self.config.wind, rng_wind)
+        self._perception.reset(rng_sense)
+        self._range_rng = rng_sense
+        self.t = 0.0
+        self.steps = 0
+        self._lost = 0
+        self._consecutive = 0
+        self._frame = None
+        self._obs.reset()
+        meas, truth = self._sense()
+        obs = self._obs.push(meas)
+        return obs, {"measurement": meas, "truth": truth, "maneuver": self.maneuver}
+
+    def step(self, action):
+        a = np.asarray(action, dtype=np.float64).reshape(-1)
+        if a.shape != (4,) or not np.all(np.isfinite(a)):
+            raise ValueError(f"action {action!r} is invalid: need 4 finite values (vx, vy, vz, yaw_rate)")
+        cmd = self.limits.clip(VelocityCommand.from_array(a))
+        sc = self.config.scenario
+        self.chaser.set_command(cmd)
+        wind = self.wind.velocity
+        self.chaser.wind = self.target.wind = wind
+        world, chaser, target, maneuver = self.world, self.chaser, self.target, self.maneuver
+        substeps, dt_phys = sc.substeps, 1.0 / sc.physics_hz
+        for i in range(substeps):
+            if i % chaser._vel_every == 0:
+                vx, vy, vz = maneuver.velocity(self.t + i * dt_phys)
+                yaw = target.yaw()
+                c, s = math.cos(yaw), math.sin(yaw)
+                target.set_command(VelocityCommand(c * vx + s * vy, -s * vx + c * vy, vz, 0.0))
+            chaser.substep()
+            target.substep()
+            world.step()
+        self.t += sc.dt
+        self.steps += 1
+        self.wind.advance(sc.dt)
+        self._frame = None
+
+        meas, truth = self._sense()
+        detected = meas.box is not None
+        self._consecutive = self._consecutive + 1 if detected else 0
+        self._lost = 0 if detected else self._lost + 1
+        terms = reward_terms(self.config.reward, meas.box, self.intrinsics, truth["distance"],
+                             sc.desired_distance, self._consecutive, sc.max_steps)
+        reason = self._termination()
+        terminated = reason is not None
+        truncated = not terminated and self.steps >= sc.max_steps
+        if truncated:
+            reason = "max_steps"
+        obs = self._obs.push(meas)
+        info = {"measurement": meas, "truth": truth, "reward_terms": terms, "command": cmd,
+                "termination": reason}
+        return obs, float(terms.total), terminated, truncated, info
+
+    def _termination(self) -> str | None:
+        if self.world.contacts(self.chaser.body):
+            return "crash"
+        if self._lost >= self.config.scenario.lost_steps:
+            return "lost"
+        return None
+
+    # ------------------------------------------------------------------ sensing
+    def _sense(self) -> tuple[Measurement, dict[str, Any]]:
+        c_pos, c_rot, c_vel, _ = self.chaser.state()
+        t_pos, t_rot, t_vel, _ = self.target.state()
+        cam_pos, r_wc = self.camera.pose(c_pos, c_rot)
+        view = self._projector.view(self.world, cam_pos, r_wc, t_pos, t_rot)
+        det = self._perception.detect(view)
+        yaw = math.atan2(c_rot[1, 0], c_rot[0, 0])
+        c, s = math.cos(yaw), math.sin(yaw)
+        v_level = (c * c_vel[0] + s * c_vel[1], -s * c_vel[0] + c * c_vel[1], float(c_vel[2]))
+        meas = self._measurement(det, view, v_level, yaw)
+        truth = {
+            "chaser_position": c_pos, "target_position": t_pos, "target_velocity": t_vel,
+            "distance": float(np.linalg.norm(t_pos - c_pos)), "view": view,
+            "box": view.box, "in_view": view.in_view, "camera_position": cam_pos, "camera_rotation": r_wc,
+        }
+        self._cam = (cam_pos, r_wc)
+        return meas, truth
+
+    def _measurement(self, det: Detection | None, view: TargetView,
+                     v_level: tuple[float, float, float], yaw: float) -> Measurement:
+        noise = self._range_rng.standard_normal()
+        rng_m = None
+        if det is not None:
+            rng_m = max(view.distance * (1.0 + self.config.scenario.range_noise * noise), 0.0)
+        return Measurement(
+            t=self.t, box=det.box if det else None, confidence=det.confidence if det else 0.0,
+            source=det.source if det else "none", range=rng_m, velocity=v_level, yaw=yaw,
+            intrinsics=self.intrinsics,
+        )
+
+    # ------------------------------------------------------------------ frames
+    def frame(self) -> Frame:
+        """The FPV frame of the current step (rendered once per step, on demand)."""
+        if self._frame is None:
+            cam_pos, r_wc = self._cam
+            self._frame = self.camera.render(self.world.client, cam_pos, r_wc, self._backdrop)
+        return self._frame
+
+    def render(self):
+        if self.render_mode == "rgb_array":
+            return self.frame().rgb
+        return None
+
+    def close(self) -> None:
+        self.world.close()
+
+
+__all__ = ["ActiveTrackingEnv", "RewardTerms"]

@@ -1,0 +1,171 @@
+"""Procedural savannah: acacia-like trees and bushes drawn from the episode seed.
+
+All scenery is merged into one static triangle mesh (visual) with a matching concave
+collision mesh, textured from a small colour atlas. One static body keeps PyBullet's step cost
+flat (separate bodies cost about 0.5 us each per physics step, measured) and one mesh keeps
+the renderer's draw calls few. The atlas is generated (no files to ship) into a cache folder;
+the ground and sky are painted by ``sim.backdrop``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+ATLAS_CELLS = 4  # the atlas is a 4 x 4 grid of colour swatches
+_SWATCHES = (
+    # bark (row 0), canopies (rows 1-2), bushes and dry grass (row 3); RGB 0-255
+    (92, 70, 50), (110, 84, 60), (75, 58, 44), (120, 100, 80),
+    (70, 98, 42), (84, 112, 50), (62, 88, 40), (96, 118, 58),
+    (78, 104, 46), (58, 80, 36), (102, 124, 60), (88, 106, 52),
+    (120, 128, 64), (138, 132, 70), (104, 110, 56), (150, 140, 84),
+)
+
+
+@dataclass(frozen=True)
+class SceneryConfig:
+    """Scenery density and extent. Defaults keep a rendered frame under the 16 ms budget."""
+
+    trees: int = 120
+    bushes: int = 200
+    radius: float = 320.0
+    center: tuple[float, float] = (60.0, 0.0)
+    tree_height: tuple[float, float] = (4.0, 11.0)
+    ground_tile: float = 24.0
+    ground_blur_distance: float = 150.0
+    haze_distance: float = 1500.0
+    sky_horizon: tuple[int, int, int] = (200, 214, 228)
+    sky_zenith: tuple[int, int, int] = (96, 142, 206)
+
+    def __post_init__(self) -> None:
+        if self.trees < 0 or self.bushes < 0:
+            raise ValueError(f"scenery counts trees={self.trees}, bushes={self.bushes}: allowed >= 0")
+        if not self.radius > 0:
+            raise ValueError(f"scenery.radius={self.radius} is invalid: allowed > 0")
+        lo, hi = self.tree_height
+        if not 0 < lo <= hi:
+            raise ValueError(f"scenery.tree_height={self.tree_height} is invalid: need 0 < low <= high")
+
+
+@dataclass
+class Mesh:
+    vertices: np.ndarray  # (N, 3)
+    indices: np.ndarray  # (M,) int, triangles
+    uvs: np.ndarray  # (N, 2)
+    normals: np.ndarray  # (N, 3)
+
+    @property
+    def empty(self) -> bool:
+        return len(self.indices) == 0
+
+
+def _swatch_uv(index: int, rng: np.random.Generator) -> tuple[float, float]:
+    row, col = divmod(index, ATLAS_CELLS)
+    jitter = rng.uniform(0.3, 0.7, size=2)
+    return ((col + jitter[0]) / ATLAS_CELLS, (row + jitter[1]) / ATLAS_CELLS)
+
+
+class _MeshBuilder:
+    def __init__(self) -> None:
+        self.v: list[np.ndarray] = []
+        self.i: list[np.ndarray] = []
+        self.uv: list[np.ndarray] = []
+        self.n: list[np.ndarray] = []
+        self.count = 0
+
+    def prism(self, x: float, y: float, z0: float, z1: float, r0: float, r1: float,
+              sides: int, uv: tuple[float, float], squash: float = 1.0) -> None:
+        """A closed (possibly tapered) prism from z0 (radius r0) to z1 (radius r1)."""
+        ang = np.linspace(0.0, 2 * math.pi, sides, endpoint=False)
+        ring = np.stack((np.cos(ang), np.sin(ang) * squash), axis=1)
+        bottom = np.column_stack((x + r0 * ring[:, 0], y + r0 * ring[:, 1], np.full(sides, z0)))
+        top = np.column_stack((x + r1 * ring[:, 0], y + r1 * ring[:, 1], np.full(sides, z1)))
+        centers = np.array([[x, y, z0], [x, y, z1]])
+        verts = np.vstack((bottom, top, centers))
+        normals = np.vstack((
+            np.column_stack((ring, np.zeros(sides))), np.column_stack((ring, np.zeros(sides))),
+            [[0, 0, -1], [0, 0, 1]],
+        ))
+        b = self.count
+        k = np.arange(sides)
+        k1 = (k + 1) % sides
+        sides_tris = np.concatenate((
+            np.stack((b + k, b + k1, b + sides + k1), axis=1),
+            np.stack((b + k, b + sides + k1, b + sides + k), axis=1),
+        ))
+        cb, ct = b + 2 * sides, b + 2 * sides + 1
+        caps = np.concatenate((
+            np.stack((np.full(sides, cb), b + k1, b + k), axis=1),
+            np.stack((np.full(sides, ct), b + sides + k, b + sides + k1), axis=1),
+        ))
+        self.v.append(verts)
+        self.n.append(normals)
+        self.i.append(np.concatenate((sides_tris, caps)).reshape(-1))
+        self.uv.append(np.tile(uv, (len(verts), 1)))
+        self.count += len(verts)
+
+    def build(self) -> Mesh:
+        if not self.v:
+            z3, z2 = np.zeros((0, 3)), np.zeros((0, 2))
+            return Mesh(z3, np.zeros(0, dtype=np.int64), z2, z3)
+        return Mesh(np.vstack(self.v), np.concatenate(self.i).astype(np.int64),
+                    np.vstack(self.uv), np.vstack(self.n))
+
+
+def savannah_mesh(config: SceneryConfig, rng: np.random.Generator) -> Mesh:
+    """Trees (trunk + flat umbrella canopy) and bushes (low domes), uniformly over a disc."""
+    builder = _MeshBuilder()
+    cx, cy = config.center
+
+    def spot() -> tuple[float, float]:
+        r = config.radius * math.sqrt(rng.uniform())
+        a = rng.uniform(0.0, 2 * math.pi)
+        return cx + r * math.cos(a), cy + r * math.sin(a)
+
+    for _ in range(config.trees):
+        x, y = spot()
+        h = rng.uniform(*config.tree_height)
+        trunk_r = 0.12 + 0.03 * h
+        canopy_r = h * rng.uniform(0.45, 0.75)
+        builder.prism(x, y, 0.0, h, trunk_r, 0.7 * trunk_r, 6, _swatch_uv(int(rng.integers(0, 4)), rng))
+        thick = rng.uniform(0.8, 1.6)
+        builder.prism(x, y, h - 0.3, h - 0.3 + thick, canopy_r * 0.8, canopy_r, 9,
+                      _swatch_uv(int(rng.integers(4, 12)), rng), squash=rng.uniform(0.7, 1.0))
+    for _ in range(config.bushes):
+        x, y = spot()
+        r = rng.uniform(0.6, 2.0)
+        builder.prism(x, y, 0.0, r * rng.uniform(0.6, 1.1), r, 0.5 * r, 7,
+                      _swatch_uv(int(rng.integers(8, 16)), rng))
+    return builder.build()
+
+
+def _write_png_cached(name: str, image_rgb: np.ndarray) -> str:
+    folder = Path(os.environ.get("CHASEBENCH_CACHE", Path(tempfile.gettempdir()) / "chasebench-cache"))
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / name
+    if not path.exists():
+        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".png")
+        os.close(fd)
+        if not cv2.imwrite(tmp, cv2.cvtColor(image_rgb, cv2.COLOR_RGB2BGR)):
+            Path(tmp).unlink(missing_ok=True)
+            raise OSError(f"could not write texture {tmp}")
+        os.replace(tmp, path)
+    return str(path)
+
+
+def atlas_texture() -> str:
+    """Path of the 64 x 64 colour atlas (4 x 4 swatches with a little noise)."""
+    rng = np.random.default_rng(7)
+    cell = 16
+    img = np.zeros((ATLAS_CELLS * cell, ATLAS_CELLS * cell, 3), dtype=np.float64)
+    for idx, rgb in enumerate(_SWATCHES):
+        row, col = divmod(idx, ATLAS_CELLS)
+        img[row * cell:(row + 1) * cell, col * cell:(col + 1) * cell] = rgb
+    img += rng.normal(0.0, 6.0, img.shape)
+    return _write_png_cached("atlas_v1.png", np.clip(img, 0, 255).astype(np.uint8))

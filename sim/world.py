@@ -1,0 +1,93 @@
+"""The PyBullet world of one environment: its own DIRECT client, ground, scenery, gravity.
+
+Each World owns a separate physics client, so several environments in one process never share
+bodies, textures or state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as p
+
+from sim.scenery import Mesh, SceneryConfig, atlas_texture, savannah_mesh
+
+GROUND_Z = 0.0
+
+
+class SimulationError(RuntimeError):
+    """PyBullet refused an operation (lost client, failed body creation)."""
+
+
+@dataclass(frozen=True)
+class SceneBodies:
+    ground: int
+    scenery: int | None
+
+
+class World:
+    """A DIRECT client with the static scene; dynamic bodies are added by their owners."""
+
+    def __init__(self, physics_hz: float = 240.0) -> None:
+        self.client = p.connect(p.DIRECT)
+        if self.client < 0:
+            raise SimulationError("could not open a PyBullet DIRECT client")
+        self.physics_hz = physics_hz
+        self._closed = False
+
+    def reset(self, scenery: SceneryConfig, rng: np.random.Generator) -> SceneBodies:
+        """Clear everything and lay down ground and a fresh seeded scenery."""
+        cid = self.client
+        p.resetSimulation(physicsClientId=cid)
+        p.setGravity(0.0, 0.0, -9.81, physicsClientId=cid)
+        p.setTimeStep(1.0 / self.physics_hz, physicsClientId=cid)
+        ground = self._ground(scenery)
+        mesh = savannah_mesh(scenery, rng)
+        body = None if mesh.empty else self._static_mesh(mesh)
+        self.bodies = SceneBodies(ground, body)
+        return self.bodies
+
+    def _ground(self, scenery: SceneryConfig) -> int:
+        """The ground's collision plane; its pixels are painted by ``sim.backdrop``."""
+        collision = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=self.client)
+        body = p.createMultiBody(0, collision, -1, (0, 0, GROUND_Z), physicsClientId=self.client)
+        # without a visual shape PyBullet draws the collision plane; fully transparent hides it
+        p.changeVisualShape(body, -1, rgbaColor=(1, 1, 1, 0), physicsClientId=self.client)
+        return body
+
+    def _static_mesh(self, mesh: Mesh) -> int:
+        cid = self.client
+        verts = mesh.vertices.tolist()
+        idx = mesh.indices.tolist()
+        visual = p.createVisualShape(p.GEOM_MESH, vertices=verts, indices=idx, uvs=mesh.uvs.tolist(),
+                                     normals=mesh.normals.tolist(), physicsClientId=cid)
+        collision = p.createCollisionShape(p.GEOM_MESH, vertices=verts, indices=idx,
+                                           flags=p.GEOM_FORCE_CONCAVE_TRIMESH, physicsClientId=cid)
+        if visual < 0 or collision < 0:
+            raise SimulationError(f"PyBullet refused the scenery mesh ({len(verts)} vertices)")
+        body = p.createMultiBody(0, collision, visual, (0, 0, 0), useMaximalCoordinates=True,
+                                 physicsClientId=cid)
+        tex = p.loadTexture(atlas_texture(), physicsClientId=cid)
+        p.changeVisualShape(body, -1, textureUniqueId=tex, rgbaColor=(1, 1, 1, 1), physicsClientId=cid)
+        return body
+
+    def step(self) -> None:
+        p.stepSimulation(physicsClientId=self.client)
+
+    def contacts(self, body: int) -> list[tuple]:
+        return p.getContactPoints(bodyA=body, physicsClientId=self.client)
+
+    def first_hits(self, starts: np.ndarray, ends: np.ndarray) -> list[int]:
+        """Body id of the first hit along each segment (-1 for none)."""
+        hits = p.rayTestBatch(starts.tolist(), ends.tolist(), physicsClientId=self.client)
+        return [h[0] for h in hits]
+
+    def is_connected(self) -> bool:
+        return not self._closed and p.isConnected(physicsClientId=self.client)
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            if p.isConnected(physicsClientId=self.client):
+                p.disconnect(physicsClientId=self.client)
