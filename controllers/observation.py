@@ -1,5 +1,8 @@
 """The paper's observation: a stack of the last tuples [xmin, ymin, xmax, ymax, d, vx, vy, vz, yaw].
 
+The stack is flattened oldest-first into one vector of ``history * 9`` values (SB3's MLP
+policies expect 1-D observations).
+
 One source of truth for the environment and for learned controllers, which must build the
 same vector from the same measurements. Box coordinates are zeros without a valid detection,
 as in the paper; so is ``d`` when there is no range. With ``normalize`` (the default) box
@@ -54,8 +57,16 @@ class ObservationBuilder:
         self._empty = True
 
     @property
-    def shape(self) -> tuple[int, int]:
-        return self._stack.shape
+    def shape(self) -> tuple[int]:
+        return (self._stack.size,)
+
+    @property
+    def low_flat(self) -> np.ndarray:
+        return np.tile(self.low, self.config.history)
+
+    @property
+    def high_flat(self) -> np.ndarray:
+        return np.tile(self.high, self.config.history)
 
     def features(self, m: Measurement) -> np.ndarray:
         row = np.zeros(len(FEATURES))
@@ -79,4 +90,4 @@ class ObservationBuilder:
         else:
             self._stack[:-1] = self._stack[1:]
             self._stack[-1] = row
-        return self._stack.copy()
+        return self._stack.reshape(-1).copy()

@@ -1,8 +1,11 @@
 """The chaser's FPV camera: mount, world->pixel projection, and PyBullet rendering.
 
-Default: 320 x 240, 60 deg horizontal FOV (fx = 277 px). At the desired distance of 8 m the
-target (0.57 m rotor tip to rotor tip seen from behind) spans about 20 px, above DESIGN.md's
-16 px floor, while the frame still renders in about 10 ms on one core. The camera is fixed to
+Default: 400 x 300, 80 deg horizontal FOV (fx = 238 px, 64 deg vertical FOV). At the desired
+distance of 8 m the target (0.57 m rotor tip to rotor tip seen from behind) spans 17 px, above
+DESIGN.md's 16 px floor. The vertical FOV is what limits the YZ-plane maneuvers: at 320 x 240 and
+60 deg (47 deg vertical) a nominal YZ target (5 m/s vertical peak against the chaser's 3 m/s)
+climbs out of the frame within 5 s whatever the controller does (measured with the PID), so the
+wider lens, closer to the paper's AirSim camera (90 deg), is the default. The camera is fixed to
 the body (it pitches and rolls with it), 0.1 m ahead of the centre; the near plane at 0.3 m
 keeps the chaser's own rotors out of the image.
 
@@ -29,9 +32,9 @@ _R_BODY_FROM_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 
 
 @dataclass(frozen=True)
 class CameraConfig:
-    width: int = 320
-    height: int = 240
-    hfov_deg: float = 60.0
+    width: int = 400
+    height: int = 300
+    hfov_deg: float = 80.0
     mount_offset: tuple[float, float, float] = (0.10, 0.0, 0.0)
     uptilt_deg: float = 0.0
     near: float = 0.3

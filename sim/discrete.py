@@ -29,12 +29,10 @@ ACTION_TABLE: tuple[tuple[str, tuple[int, int, int, int]], ...] = (
 )
 
 
-def action_commands(limits_array: np.ndarray, linear_fraction: float = 1.0,
-                    yaw_fraction: float = 0.5) -> np.ndarray:
-    """(13, 4) velocity commands for the table, scaled to the limits."""
+def action_units(linear_fraction: float = 1.0, yaw_fraction: float = 0.5) -> np.ndarray:
+    """(13, 4) commands of the table in units of the limits (the env's action scale)."""
     units = np.array([a for _, a in ACTION_TABLE], dtype=np.float64)
-    scale = np.array([linear_fraction] * 3 + [yaw_fraction]) * limits_array
-    return units * scale
+    return units * np.array([linear_fraction] * 3 + [yaw_fraction])
 
 
 class DiscreteActions(gym.ActionWrapper):
@@ -42,11 +40,11 @@ class DiscreteActions(gym.ActionWrapper):
         super().__init__(env)
         if not (0 < linear_fraction <= 1 and 0 < yaw_fraction <= 1):
             raise ValueError(f"fractions ({linear_fraction}, {yaw_fraction}) are invalid: allowed (0, 1]")
-        self.commands = action_commands(env.unwrapped.limits.as_array(), linear_fraction, yaw_fraction)
+        self.commands = action_units(linear_fraction, yaw_fraction).astype(np.float32)
         self.action_space = gym.spaces.Discrete(len(ACTION_TABLE))
 
     def action(self, action) -> np.ndarray:
         idx = int(action)
         if not 0 <= idx < len(ACTION_TABLE):
             raise ValueError(f"action {action!r} is invalid: allowed 0..{len(ACTION_TABLE) - 1}")
-        return self.commands[idx].astype(np.float32)
+        return self.commands[idx]

@@ -1,7 +1,8 @@
 """``ActiveTrackingEnv``: a chaser quadrotor keeps a maneuvering target quadrotor in its FPV view.
 
 Gymnasium API. Action: a velocity command (vx, vy, vz, yaw_rate) in the chaser's level frame,
-clipped to the scenario ``Limits``. Observation: the paper's stack of the last 5 tuples
+in units of the scenario ``Limits`` (a Box of 4 in [-1, 1], as gymnasium and SB3 recommend),
+clipped to it: ``action = command / limits``; ``command_to_action`` converts. Observation: the paper's stack of the last 5 tuples
 ``[xmin, ymin, xmax, ymax, d, vx, vy, vz, yaw]`` (``controllers.observation``). ``info`` holds the
 ``Measurement`` a controller would see and the ground truth.
 
@@ -51,13 +52,9 @@ class ActiveTrackingEnv(gym.Env):
         self._obs = ObservationBuilder(config.observation, self.intrinsics, self.limits)
         self._perception = ProjectedPerception(config.sensing, self.intrinsics.width, self.intrinsics.height)
         self.distribution = distribution(sc.distribution)
-        lim = self.limits.as_array().astype(np.float32)
-        self.action_space = gym.spaces.Box(-lim, lim, dtype=np.float32)
-        shape = self._obs.shape
-        self.observation_space = gym.spaces.Box(
-            np.broadcast_to(self._obs.low, shape).copy(), np.broadcast_to(self._obs.high, shape).copy(),
-            dtype=np.float32,
-        )
+        self._limit_array = self.limits.as_array()
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
+        self.observation_space = gym.spaces.Box(self._obs.low_flat, self._obs.high_flat, dtype=np.float32)
         self.world = World(sc.physics_hz)
         self.maneuver: Maneuver | None = None
         self._frame: Frame | None = None
@@ -97,7 +94,7 @@ class ActiveTrackingEnv(gym.Env):
         a = np.asarray(action, dtype=np.float64).reshape(-1)
         if a.shape != (4,) or not np.all(np.isfinite(a)):
             raise ValueError(f"action {action!r} is invalid: need 4 finite values (vx, vy, vz, yaw_rate)")
-        cmd = self.limits.clip(VelocityCommand.from_array(a))
+        cmd = VelocityCommand.from_array(np.clip(a, -1.0, 1.0) * self._limit_array)
         sc = self.config.scenario
         self.chaser.set_command(cmd)
         wind = self.wind.velocity
@@ -133,6 +130,10 @@ class ActiveTrackingEnv(gym.Env):
         info = {"measurement": meas, "truth": truth, "reward_terms": terms, "command": cmd,
                 "termination": reason}
         return obs, float(terms.total), terminated, truncated, info
+
+    def command_to_action(self, cmd: VelocityCommand) -> np.ndarray:
+        """The action that applies ``cmd`` (saturated at the limits)."""
+        return np.clip(cmd.as_array() / self._limit_array, -1.0, 1.0).astype(np.float32)
 
     def _termination(self) -> str | None:
         if self.world.contacts(self.chaser.body):

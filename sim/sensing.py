@@ -20,6 +20,8 @@ from perception.box import BoundingBox, Detection
 from sim.camera import FpvCamera
 from sim.world import World
 
+RAY_START_OFFSET = 0.5  # m from the camera; the chaser's collision box reaches 0.4 m
+
 
 @dataclass(frozen=True)
 class TargetView:
@@ -67,7 +69,11 @@ class TargetProjector:
         visible = 0.0
         if clipped is not None:
             ends = target_pos + self._ray_points @ target_rot.T
-            hits = world.first_hits(np.tile(cam_pos, (len(ends), 1)), ends)
+            # start past the chaser's own collision box, which encloses the camera
+            dirs = ends - cam_pos
+            lengths = np.linalg.norm(dirs, axis=1, keepdims=True)
+            starts = cam_pos + dirs * np.minimum(RAY_START_OFFSET / lengths, 0.5)
+            hits = world.first_hits(starts, ends)
             visible = sum(h in (-1, self.target_body) for h in hits) / len(hits)
         cu, cv = full.center
         center_inside = 0.0 <= cu <= k.width and 0.0 <= cv <= k.height

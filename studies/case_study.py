@@ -1,0 +1,72 @@
+"""Case studies 1 and 2 of the paper: paired episodes per controller on a sine-maneuver distribution.
+
+    python studies/case_study.py --dist high_amp
+    python studies/case_study.py --dist nominal --controllers pid,my_pkg.ctl:MyController --episodes 50
+
+Writes episodes.csv, summary.json, config.yaml and box plots (PNG and PDF) of episode length and
+average distance into --out, prints a median [IQR] table and where the files went.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from controllers.registry import BUILTINS, resolve
+from sim.config import PERCEPTION_MODES
+from sim.maneuvers import DISTRIBUTIONS
+from studies.cli import OneLineParser, add_override_args, collect_overrides, run_cli
+from studies.results import summary_table
+from studies.run import run_study
+from studies.spec import StudySpec
+
+TABLE_METRICS = ("length", "avg_distance", "mean_range_error", "in_view_fraction", "act_median_ms")
+
+
+def parser() -> OneLineParser:
+    p = OneLineParser(prog="case_study.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("--dist", default="nominal", choices=list(DISTRIBUTIONS),
+                   help="maneuver distribution: nominal A~N(5,1), low_amp A~N(1,1), high_amp A~N(10,1); "
+                        "f~N(0.1,0.05) in all (default: nominal)")
+    p.add_argument("--controllers", default=",".join(BUILTINS),
+                   help="comma-separated controller names or module:Class paths (default: all built-ins, "
+                        f"{','.join(BUILTINS)})")
+    p.add_argument("--episodes", type=int, default=25, help="episodes per controller (default: 25, as the paper)")
+    p.add_argument("--max-steps", type=int, default=1000, help="step limit of an episode (default: 1000 = 100 s)")
+    p.add_argument("--perception", default="projected", choices=list(PERCEPTION_MODES),
+                   help="perception front-end (default: projected)")
+    p.add_argument("--workers", type=int, default=0, help="worker processes (default: 0 = one per core)")
+    p.add_argument("--seed", type=int, default=0, help="episode i uses seed SEED+i for every controller (default: 0)")
+    p.add_argument("--out", type=Path, default=None,
+                   help="output folder (default: runs/case_study/<dist>)")
+    p.add_argument("--save-trajectories", action="store_true", help="also keep per-step logs (npz per episode)")
+    p.add_argument("--no-plots", action="store_true", help="skip the box plots")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_override_args(p)
+    return p
+
+
+def main() -> int:
+    args = parser().parse_args()
+    controllers = tuple(c.strip() for c in args.controllers.split(",") if c.strip())
+    for name in controllers:
+        resolve(name)
+    overrides = collect_overrides(args.config, args.overrides)
+    env_overrides = overrides.pop("env", {})
+    spec = StudySpec(
+        controllers=controllers, distribution=args.dist, episodes=args.episodes, max_steps=args.max_steps,
+        perception=args.perception, seed=args.seed, workers=args.workers, env=env_overrides,
+        controller_config=overrides, save_trajectories=args.save_trajectories,
+    )
+    out = args.out or Path("runs") / "case_study" / args.dist
+    results = run_study(spec, out, progress=not args.quiet, plots=not args.no_plots)
+    print(f"\n{args.dist}: {args.episodes} episodes x {len(controllers)} controllers, "
+          f"{args.max_steps} max steps, {args.perception} perception (median [q1, q3])\n")
+    print(summary_table(results.summary, TABLE_METRICS))
+    print("\nwrote:")
+    for key, path in results.paths.items():
+        print(f"  {key:<14} {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    run_cli("case_study.py", main)

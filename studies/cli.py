@@ -1,0 +1,67 @@
+"""Shared pieces of the study command lines: one-line errors with exit status 2, --set overrides."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+from typing import Any, NoReturn
+
+from controllers.config import ConfigError, load_yaml, parse_overrides
+from controllers.registry import UnknownControllerError
+from sim.maneuvers import UnknownDistributionError
+
+USER_ERRORS = (ConfigError, UnknownControllerError, UnknownDistributionError, FileNotFoundError)
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse whose errors are one line on stderr (no usage dump) and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def fail(prog: str, message: str) -> NoReturn:
+    sys.stderr.write(f"{prog}: error: {message}\n")
+    raise SystemExit(2)
+
+
+def run_cli(prog: str, main: Callable[[], int]) -> NoReturn:
+    """Run ``main``; bad input becomes one line on stderr and exit status 2."""
+    try:
+        code = main()
+    except USER_ERRORS as exc:
+        fail(prog, str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
+    except KeyboardInterrupt:
+        sys.stderr.write(f"{prog}: interrupted\n")
+        raise SystemExit(130) from None
+    raise SystemExit(code)
+
+
+def add_override_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a config value, e.g. pid.k_psi=1.2 or env.wind.enabled=false "
+                             "(repeatable; the first part names a controller or 'env')")
+    parser.add_argument("--config", metavar="YAML",
+                        help="YAML file with 'env:' and per-controller sections (applied before --set)")
+
+
+def collect_overrides(config_file: str | None, items: Sequence[str]) -> dict[str, Any]:
+    """Merge a YAML file's sections and --set items into {section: nested overrides}."""
+    merged: dict[str, Any] = load_yaml(config_file) if config_file else {}
+    for key, value in parse_overrides(items).items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = _deep_merge(merged[key], value)
+        else:
+            merged[key] = value
+    for key, value in merged.items():
+        if not isinstance(value, dict):
+            raise ConfigError(f"override section {key!r} must be a mapping, e.g. {key}.some_key=value")
+    return merged
+
+
+def _deep_merge(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
+    out = dict(a)
+    for k, v in b.items():
+        out[k] = _deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out

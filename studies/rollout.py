@@ -1,0 +1,134 @@
+"""One episode of one controller in the environment, with faults caught and recorded."""
+
+from __future__ import annotations
+
+import math
+import time
+import traceback
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from controllers.base import ControllerContext, VelocityCommand
+from controllers.registry import make
+from sim.config import EnvConfig
+from sim.env import ActiveTrackingEnv
+from studies.metrics import StepLog, episode_metrics
+
+
+@dataclass(frozen=True)
+class EpisodeTask:
+    controller: str
+    controller_config: dict[str, Any]
+    env_config: EnvConfig
+    episode: int
+    seed: int
+    save_trajectory: bool = False
+
+
+@dataclass
+class EpisodeResult:
+    controller: str
+    episode: int
+    seed: int
+    maneuver: dict[str, Any]
+    metrics: dict[str, float]
+    termination: str
+    failed: bool = False
+    error: str = ""
+    stats: dict[str, float] = field(default_factory=dict)
+    trajectory: dict[str, np.ndarray] | None = None
+
+
+class _Trajectory:
+    """Per-step arrays for plots and replays (only when asked: it costs memory)."""
+
+    def __init__(self) -> None:
+        self.rows: dict[str, list] = {k: [] for k in (
+            "t", "chaser_position", "target_position", "distance", "box", "true_box",
+            "source", "command", "reward_terms", "in_view")}
+
+    def add(self, info: dict[str, Any], t: float) -> None:
+        m, truth = info["measurement"], info["truth"]
+        nan4 = (math.nan,) * 4
+        r = self.rows
+        r["t"].append(t)
+        r["chaser_position"].append(truth["chaser_position"])
+        r["target_position"].append(truth["target_position"])
+        r["distance"].append(truth["distance"])
+        r["box"].append(m.box.as_tuple() if m.box else nan4)
+        r["true_box"].append(truth["box"].as_tuple() if truth["box"] else nan4)
+        r["source"].append(m.source)
+        cmd = info.get("command")
+        r["command"].append(cmd.as_array() if cmd is not None else np.full(4, math.nan))
+        terms = info.get("reward_terms")
+        r["reward_terms"].append((terms.alignment, terms.distance, terms.continuity) if terms else (0.0,) * 3)
+        r["in_view"].append(truth["in_view"])
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {k: np.asarray(v) for k, v in self.rows.items()}
+
+
+_ENV_CACHE: dict[EnvConfig, ActiveTrackingEnv] = {}
+
+
+def _env_for(config: EnvConfig) -> ActiveTrackingEnv:
+    """One env per config per process: building the PyBullet client and camera is not free."""
+    env = _ENV_CACHE.get(config)
+    if env is None or not env.world.is_connected():
+        env = _ENV_CACHE[config] = ActiveTrackingEnv(config)
+    return env
+
+
+def run_episode(task: EpisodeTask) -> EpisodeResult:
+    env = _env_for(task.env_config)
+    sc = task.env_config.scenario
+    obs, info = env.reset(seed=task.seed)
+    maneuver = {k: v for k, v in vars(env.maneuver).items() if isinstance(v, int | float | str)}
+    log = StepLog.empty()
+    traj = _Trajectory() if task.save_trajectory else None
+    if traj:
+        traj.add(info, env.t)
+    limits = env.limits.as_array()
+    k = env.intrinsics
+    termination, error, stats = "max_steps", "", {}
+    controller = None
+    try:
+        controller = make(task.controller, task.controller_config or None)
+        controller.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits, task.seed))
+        m = info["measurement"]
+        while True:
+            t0 = time.perf_counter()
+            cmd = controller.act(m)
+            log.act_ms.append((time.perf_counter() - t0) * 1e3)
+            if not isinstance(cmd, VelocityCommand) or not cmd.is_finite():
+                raise FloatingPointError(f"act() returned {cmd!r}; need a finite VelocityCommand")
+            obs, reward, terminated, truncated, info = env.step(env.command_to_action(cmd))
+            m, truth = info["measurement"], info["truth"]
+            log.distance.append(truth["distance"])
+            log.in_view.append(truth["in_view"])
+            log.detected.append(m.box is not None)
+            box = truth["box"]
+            if truth["in_view"] and box is not None:
+                u, v = truth["view"].full_box.center
+                log.centering_px.append(math.hypot(u - k.cx, v - k.cy))
+            else:
+                log.centering_px.append(math.nan)
+            applied = info["command"].as_array() / limits
+            log.effort.append(float(applied @ applied))
+            if traj:
+                traj.add(info, env.t)
+            if terminated or truncated:
+                termination = info["termination"]
+                break
+        stats = controller.stats()
+    except Exception as exc:  # a faulty controller fails its episode, not the study
+        termination = "failed"
+        error = f"{type(exc).__name__}: {exc}".replace("\n", " ")[:300]
+        if not isinstance(exc, FloatingPointError | ValueError):
+            error += " @ " + traceback.extract_tb(exc.__traceback__)[-1].name
+    metrics = episode_metrics(log, sc.desired_distance)
+    return EpisodeResult(task.controller, task.episode, task.seed, maneuver, metrics, termination,
+                         failed=termination == "failed", error=error, stats=stats,
+                         trajectory=traj.arrays() if traj else None)

@@ -1,0 +1,66 @@
+"""What a study runs: controllers, scenario, episodes, seeds, and how to build each episode's env."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass, field
+from typing import Any
+
+from controllers.config import ConfigError, merge
+from sim.config import EnvConfig
+from sim.maneuvers import distribution
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """A study: every controller flies episodes ``0..episodes-1``; episode i uses seed ``seed + i``.
+
+    ``env`` holds nested overrides of ``EnvConfig`` (e.g. ``{"wind": {"enabled": False}}``);
+    ``controller_config`` maps a controller name to overrides of its config.
+    ``workers = 0`` means one per CPU core.
+    """
+
+    controllers: tuple[str, ...] = ("pid",)
+    distribution: str = "nominal"
+    episodes: int = 25
+    max_steps: int = 1000
+    perception: str = "projected"
+    seed: int = 0
+    workers: int = 0
+    env: dict[str, Any] = field(default_factory=dict)
+    controller_config: dict[str, dict[str, Any]] = field(default_factory=dict)
+    save_trajectories: bool = False
+
+    def __post_init__(self) -> None:
+        if not self.controllers:
+            raise ConfigError("controllers is empty: name at least one, e.g. pid")
+        if len(set(self.controllers)) != len(self.controllers):
+            raise ConfigError(f"controllers {list(self.controllers)} repeat a name")
+        if self.episodes < 1:
+            raise ConfigError(f"episodes={self.episodes} is invalid: allowed >= 1")
+        if self.max_steps < 1:
+            raise ConfigError(f"max_steps={self.max_steps} is invalid: allowed >= 1")
+        if self.workers < 0:
+            raise ConfigError(f"workers={self.workers} is invalid: allowed >= 0 (0 = one per core)")
+        if self.seed < 0:
+            raise ConfigError(f"seed={self.seed} is invalid: allowed >= 0")
+        distribution(self.distribution)
+        unknown = sorted(set(self.controller_config) - set(self.controllers))
+        if unknown:
+            raise ConfigError(f"configuration given for {unknown[0]!r}, which is not among the "
+                              f"study's controllers {', '.join(self.controllers)}")
+        self.env_config()
+
+    @property
+    def worker_count(self) -> int:
+        return self.workers or os.cpu_count() or 1
+
+    def env_config(self) -> EnvConfig:
+        """The environment configuration every episode of the study runs with."""
+        base = merge(EnvConfig(), self.env, "env") if self.env else EnvConfig()
+        scenario = dataclasses.replace(base.scenario, distribution=self.distribution, max_steps=self.max_steps)
+        try:
+            return dataclasses.replace(base, scenario=scenario, perception=self.perception)
+        except ValueError as exc:
+            raise ConfigError(str(exc)) from exc
