@@ -9,7 +9,8 @@ Range comes from the measurement, or, without one, from the box width and the ta
 Lost target: the last command is held for ``hold_steps`` (short dropouts), then the chaser stops
 moving horizontally, turns toward the side where the target was last seen at
 ``search_yaw_fraction`` of the yaw-rate limit, and climbs or descends toward where it was last
-seen at ``search_climb_fraction`` of the vertical limit. Integrators are kept (not wound up further) and derivatives restarted.
+seen at ``search_climb_fraction`` of the vertical limit. Integrators are kept (not wound up
+further) and derivatives restarted.
 
 Default gains: tuned for A = 5 m/s, f = 0.1 Hz by ``studies/tune_pid.py`` (see its docstring
 and the README for the command and the objective).

@@ -2,8 +2,9 @@
 
 Gymnasium API. Action: a velocity command (vx, vy, vz, yaw_rate) in the chaser's level frame,
 in units of the scenario ``Limits`` (a Box of 4 in [-1, 1], as gymnasium and SB3 recommend),
-clipped to it: ``action = command / limits``; ``command_to_action`` converts. Observation: the paper's stack of the last 5 tuples
-``[xmin, ymin, xmax, ymax, d, vx, vy, vz, yaw]`` (``controllers.observation``). ``info`` holds the
+clipped to it: ``action = command / limits``; ``command_to_action`` converts. Observation: the
+paper's stack of the last 5 tuples ``[xmin, ymin, xmax, ymax, d, vx, vy, vz, yaw]``, flattened
+(``controllers.observation``). ``info`` holds the
 ``Measurement`` a controller would see and the ground truth.
 
 Episode end: ``terminated`` after ``lost_steps`` consecutive steps without a valid detection

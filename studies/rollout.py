@@ -84,7 +84,7 @@ def _env_for(config: EnvConfig) -> ActiveTrackingEnv:
 def run_episode(task: EpisodeTask) -> EpisodeResult:
     env = _env_for(task.env_config)
     sc = task.env_config.scenario
-    obs, info = env.reset(seed=task.seed)
+    _, info = env.reset(seed=task.seed)
     maneuver = {k: v for k, v in vars(env.maneuver).items() if isinstance(v, int | float | str)}
     log = StepLog.empty()
     traj = _Trajectory() if task.save_trajectory else None
@@ -104,7 +104,7 @@ def run_episode(task: EpisodeTask) -> EpisodeResult:
             log.act_ms.append((time.perf_counter() - t0) * 1e3)
             if not isinstance(cmd, VelocityCommand) or not cmd.is_finite():
                 raise FloatingPointError(f"act() returned {cmd!r}; need a finite VelocityCommand")
-            obs, reward, terminated, truncated, info = env.step(env.command_to_action(cmd))
+            _, _, terminated, truncated, info = env.step(env.command_to_action(cmd))
             m, truth = info["measurement"], info["truth"]
             log.distance.append(truth["distance"])
             log.in_view.append(truth["in_view"])
