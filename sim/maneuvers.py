@@ -106,6 +106,8 @@ DISTRIBUTIONS: dict[str, SineDistribution] = {
     "nominal": SineDistribution(5.0, 1.0),
     "low_amp": SineDistribution(1.0, 1.0),
     "high_amp": SineDistribution(10.0, 1.0),
+    # the design point the baseline's gains are tuned at (A = 5, f = 0.1 exactly; plane 50/50)
+    "design": SineDistribution(5.0, 0.0, 0.1, 0.0),
 }
 
 

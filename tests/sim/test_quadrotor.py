@@ -1,0 +1,68 @@
+"""Autopilot step responses against the figures documented in sim/quadrotor.py."""
+
+import math
+
+import numpy as np
+import pybullet as p
+import pytest
+
+from controllers.base import VelocityCommand
+from sim.quadrotor import Quadrotor, QuadrotorModel
+
+
+def _step_response(cmd: VelocityCommand, axis: int, body_rate: bool = False, seconds: float = 4.0):
+    cid = p.connect(p.DIRECT)
+    try:
+        p.setGravity(0, 0, -9.81, physicsClientId=cid)
+        p.setTimeStep(1 / 240, physicsClientId=cid)
+        quad = Quadrotor(cid, QuadrotorModel.load(), (0, 0, 50))
+        for _ in range(240):  # settle one second in hover
+            quad.substep()
+            p.stepSimulation(physicsClientId=cid)
+        start_z = quad.state()[0][2]
+        quad.set_command(cmd)
+        out = []
+        for _ in range(int(seconds * 240)):
+            quad.substep()
+            p.stepSimulation(physicsClientId=cid)
+            pos, rot, vel, ang = quad.state()
+            out.append((rot.T @ ang)[2] if body_rate else vel[axis])
+        return np.array(out), pos[2] - start_z
+    finally:
+        p.disconnect(cid)
+
+
+def _t90_overshoot(y: np.ndarray, target: float) -> tuple[float, float]:
+    t90 = (np.argmax(y >= 0.9 * target) + 1) / 240
+    return t90, (y.max() / target - 1) * 100
+
+
+def test_hover_holds_altitude():
+    _, dz = _step_response(VelocityCommand(), 2, seconds=2.0)
+    assert abs(dz) < 0.02
+
+
+def test_forward_velocity_step_matches_documented_response():
+    y, dz = _step_response(VelocityCommand(vx=2.0), 0)
+    t90, overshoot = _t90_overshoot(y, 2.0)
+    # documented: 0.73 s to 90 %, 6 % overshoot; tolerance covers re-tuning noise of +-0.1 s / 3 %
+    assert t90 == pytest.approx(0.73, abs=0.1)
+    assert overshoot == pytest.approx(6.0, abs=3.0)
+    assert y[-1] == pytest.approx(2.0, abs=0.1)
+    assert abs(dz) < 0.1  # the thrust projection keeps altitude while pitching
+
+
+def test_climb_step_reaches_setpoint():
+    y, _ = _step_response(VelocityCommand(vz=2.0), 2)
+    t90, overshoot = _t90_overshoot(y, 2.0)
+    assert t90 == pytest.approx(0.6, abs=0.1)
+    assert overshoot < 8.0
+
+
+def test_yaw_rate_step_matches_documented_response():
+    target = math.radians(60.0)
+    y, _ = _step_response(VelocityCommand(yaw_rate=target), 0, body_rate=True, seconds=2.0)
+    t90, overshoot = _t90_overshoot(y, target)
+    assert t90 == pytest.approx(0.11, abs=0.03)
+    assert overshoot < 20.0
+    assert y[-1] == pytest.approx(target, rel=0.02)
