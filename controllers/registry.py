@@ -15,7 +15,7 @@ BUILTINS: dict[str, str] = {
 ENTRY_POINT_GROUP = "chasebench.controllers"
 
 
-class UnknownControllerError(ValueError):
+class UnknownControllerError(ConfigError):
     """A controller name that is neither built in, registered, nor an importable ``module:Class``."""
 
 

@@ -21,10 +21,10 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-import pybullet as p
 
 from perception.camera_model import CameraIntrinsics
 from sim.backdrop import Backdrop
+from sim.bullet import pybullet as p
 
 # optical (x right, y down, z forward) axes expressed in the body frame (x fwd, y left, z up)
 _R_BODY_FROM_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])

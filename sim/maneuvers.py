@@ -18,6 +18,8 @@ from typing import Literal, Protocol
 
 import numpy as np
 
+from controllers.config import ConfigError
+
 
 class Maneuver(Protocol):
     def velocity(self, t: float) -> tuple[float, float, float]:
@@ -111,7 +113,7 @@ DISTRIBUTIONS: dict[str, SineDistribution] = {
 }
 
 
-class UnknownDistributionError(ValueError):
+class UnknownDistributionError(ConfigError):
     """A maneuver distribution name that is not in ``DISTRIBUTIONS``."""
 
 

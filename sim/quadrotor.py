@@ -21,10 +21,10 @@ from dataclasses import dataclass, field
 from importlib import resources
 
 import numpy as np
-import pybullet as p
 
 from controllers.base import VelocityCommand
 from controllers.config import from_dict, load_yaml
+from sim.bullet import pybullet as p
 
 GRAVITY = 9.81
 

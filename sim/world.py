@@ -9,8 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
 
+from sim.bullet import pybullet as p
 from sim.scenery import Mesh, SceneryConfig, atlas_texture, savannah_mesh
 
 GROUND_Z = 0.0

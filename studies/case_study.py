@@ -25,8 +25,8 @@ TABLE_METRICS = ("length", "avg_distance", "mean_range_error", "in_view_fraction
 def parser() -> OneLineParser:
     p = OneLineParser(prog="case_study.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--dist", default="nominal", choices=list(DISTRIBUTIONS),
-                   help="maneuver distribution: nominal A~N(5,1), low_amp A~N(1,1), high_amp A~N(10,1); "
-                        "f~N(0.1,0.05) in all (default: nominal)")
+                   help="maneuver distribution: nominal A~N(5,1), low_amp A~N(1,1), high_amp A~N(10,1), "
+                        "f~N(0.1,0.05) in these; design A=5, f=0.1 exactly (default: nominal)")
     p.add_argument("--controllers", default=",".join(BUILTINS),
                    help="comma-separated controller names or module:Class paths (default: all built-ins, "
                         f"{','.join(BUILTINS)})")

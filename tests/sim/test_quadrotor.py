@@ -3,10 +3,10 @@
 import math
 
 import numpy as np
-import pybullet as p
 import pytest
 
 from controllers.base import VelocityCommand
+from sim.bullet import pybullet as p
 from sim.quadrotor import Quadrotor, QuadrotorModel
 
 
