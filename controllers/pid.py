@@ -27,18 +27,22 @@ from controllers.pid_terms import PidTerm
 
 @dataclass(frozen=True)
 class PidConfig:
-    k_psi: float = 1.6
+    """Gains: P and D from ``python studies/tune_pid.py --episodes 8 --max-steps 600 --evals 200
+    --seed 1000`` (cost -0.525: 56 % of the design episodes' steps tracked), rounded to three
+    significant figures; the small I gains and the rest are hand-set, not tuned."""
+
+    k_psi: float = 1.29
     ki_psi: float = 0.1
-    kd_psi: float = 0.05
-    k_y: float = 0.6
+    kd_psi: float = 0.0458
+    k_y: float = 2.38
     ki_y: float = 0.05
     kd_y: float = 0.1
-    k_z: float = 1.0
+    k_z: float = 2.47
     ki_z: float = 0.05
-    kd_z: float = 0.1
-    k_x: float = 0.8
+    kd_z: float = 0.0623
+    k_x: float = 0.820
     ki_x: float = 0.05
-    kd_x: float = 0.2
+    kd_x: float = 0.0912
     derivative_tau: float = 0.2
     hold_steps: int = 3
     search_yaw_fraction: float = 0.5

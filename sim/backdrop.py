@@ -45,6 +45,8 @@ class Backdrop:
         self._n = self._sharp.shape[0]
         self._sharp_flat = self._sharp.reshape(-1, 3)
         self._blurred_flat = self._blurred.reshape(-1, 3)
+        self._grid_key: tuple[int, ...] | None = None
+        self._grid: tuple[np.ndarray, np.ndarray] = (np.zeros(0), np.zeros(0))
         self._horizon = np.asarray(config.sky_horizon, dtype=np.float32)
         self._zenith = np.asarray(config.sky_zenith, dtype=np.float32)
 
@@ -52,38 +54,49 @@ class Backdrop:
               xn: np.ndarray, yn: np.ndarray) -> None:
         """Fill pixels with ``seg < 0`` in place; ground pixels get ``seg = ground_id``.
 
-        Whole-frame float32 arithmetic and one flat texture gather: boolean-mask indexing of
-        every intermediate was 3x slower (measured).
+        Colours are computed at half resolution and upsampled (the backdrop is smooth: haze and a
+        blurred far field), which is 4x less arithmetic; the ground/sky split of the
+        segmentation is exact at full resolution.
         """
         bg = seg < 0
         if not bg.any():
             return
-        r = r_wc.astype(np.float32)
-        dz = r[2, 0] * xn + r[2, 1] * yn + r[2, 2]
-        height = float(cam_pos[2])
-        rows = np.flatnonzero((dz < -1e-6).any(axis=1)) if height > 0 else np.zeros(0, np.int64)
-        painted = np.empty(rgb.shape, dtype=np.float32)
-        norm = np.sqrt(xn * xn + yn * yn + 1.0)
+        h, w = seg.shape
+        xs, ys = self._half_grid(xn, yn)
+        small = self._colours(cam_pos, r_wc.astype(np.float32), xs, ys)
+        full = cv2.resize(small, (w, h), interpolation=cv2.INTER_LINEAR)
+        np.copyto(rgb, full, where=bg[..., None])
+        if cam_pos[2] > 0:
+            dz = r_wc[2, 0] * xn + r_wc[2, 1] * yn + r_wc[2, 2]
+            seg[bg & (dz < 0)] = self.ground_id
+
+    def _half_grid(self, xn: np.ndarray, yn: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        key = xn.shape
+        if self._grid_key != key:
+            h, w = key
+            size = (max(w // 2, 1), max(h // 2, 1))
+            self._grid = (cv2.resize(xn, size, interpolation=cv2.INTER_AREA),
+                          cv2.resize(yn, size, interpolation=cv2.INTER_AREA))
+            self._grid_key = key
+        return self._grid
+
+    def _colours(self, cam_pos: np.ndarray, r: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        dz = r[2, 0] * x + r[2, 1] * y + r[2, 2]
+        norm = np.sqrt(x * x + y * y + 1.0)
         up = np.sqrt(np.clip(dz / norm, 0.0, 1.0))[..., None]
-        painted[:] = self._horizon + (self._zenith - self._horizon) * up
-        ground = np.zeros(seg.shape, dtype=bool)
-        if len(rows):
-            sl = slice(int(rows[0]), int(rows[-1]) + 1)
-            x, y, z = xn[sl], yn[sl], dz[sl]
-            hit = z < -1e-6
-            t = np.where(hit, -height / np.where(hit, z, -1.0), 0.0)
-            gx = cam_pos[0] + t * (r[0, 0] * x + r[0, 1] * y + r[0, 2])
-            gy = cam_pos[1] + t * (r[1, 0] * x + r[1, 1] * y + r[1, 2])
-            scale = self._n / self.config.ground_tile
-            iu = (gx * scale).astype(np.int64) % self._n
-            iv = (gy * scale).astype(np.int64) % self._n
-            dist = t * norm[sl]
-            flat = iv * self._n + iu
-            col = np.where((dist > self.config.ground_blur_distance)[..., None],
-                           self._blurred_flat[flat], self._sharp_flat[flat])
-            haze = (1.0 - np.exp(-dist / self.config.haze_distance))[..., None]
-            ground_col = col + (self._horizon - col) * haze
-            painted[sl] = np.where(hit[..., None], ground_col, painted[sl])
-            ground[sl] = hit
-        np.copyto(rgb, painted.astype(np.uint8), where=bg[..., None])
-        seg[bg & ground] = self.ground_id
+        out = self._horizon + (self._zenith - self._horizon) * up
+        height = float(cam_pos[2])
+        hit = dz < -1e-6
+        if height <= 0 or not hit.any():
+            return out.astype(np.uint8)
+        t = np.where(hit, -height / np.where(hit, dz, -1.0), 0.0)
+        gx = cam_pos[0] + t * (r[0, 0] * x + r[0, 1] * y + r[0, 2])
+        gy = cam_pos[1] + t * (r[1, 0] * x + r[1, 1] * y + r[1, 2])
+        scale = self._n / self.config.ground_tile
+        flat = ((gy * scale).astype(np.int64) % self._n) * self._n + (gx * scale).astype(np.int64) % self._n
+        dist = t * norm
+        col = np.where((dist > self.config.ground_blur_distance)[..., None],
+                       self._blurred_flat[flat], self._sharp_flat[flat])
+        haze = (1.0 - np.exp(-dist / self.config.haze_distance))[..., None]
+        ground = col + (self._horizon - col) * haze
+        return np.where(hit[..., None], ground, out).astype(np.uint8)

@@ -73,6 +73,7 @@ class ActiveTrackingEnv(gym.Env):
         self._backdrop = Backdrop(self.config.scenery, bodies.ground)
         cid = self.world.client
         self.chaser = Quadrotor(cid, self.model, (0.0, 0.0, sc.altitude), 0.0, sc.physics_hz, CHASER_COLOR)
+        self.chaser.hide_from_cameras()
         self.target = Quadrotor(cid, self.model, (sc.target_ahead, 0.0, sc.altitude), 0.0,
                                 sc.physics_hz, TARGET_COLOR)
         self._projector = TargetProjector(self.camera, self._hull, ray_points(self.model.airframe),

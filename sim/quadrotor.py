@@ -206,6 +206,11 @@ class Quadrotor:
         self._t_min = af.thrust_coeff * af.motor_speed_min**2
         self._t_max = af.thrust_coeff * af.motor_speed_max**2
 
+    def hide_from_cameras(self) -> None:
+        """Stop drawing the body. The chaser hides from its own camera: its near-plane-clipped
+        triangles cost TinyRenderer 3 ms a frame (measured) and would never be seen."""
+        p.changeVisualShape(self.body, -1, rgbaColor=(1.0, 1.0, 1.0, 0.0), physicsClientId=self.client)
+
     def set_command(self, cmd: VelocityCommand) -> None:
         """Velocity set-point (level frame) held until the next call."""
         self._cmd = cmd

@@ -146,16 +146,16 @@ class ProjectedPerception:
         if view.box is not None and u_detect < p:
             b = view.box
             sigma = m.jitter_px + m.jitter_frac * b.size
-            x0, y0 = b.xmin + sigma * noise[0], b.ymin + sigma * noise[1]
-            x1, y1 = b.xmax + sigma * noise[2], b.ymax + sigma * noise[3]
+            x0, y0 = float(b.xmin + sigma * noise[0]), float(b.ymin + sigma * noise[1])
+            x1, y1 = float(b.xmax + sigma * noise[2]), float(b.ymax + sigma * noise[3])
             box = BoundingBox(min(x0, x1), min(y0, y1), max(x0, x1), max(y0, y1)).clipped(self.width, self.height)
             if box is not None:
-                conf = m.confidence_threshold + (1.0 - m.confidence_threshold) * (0.5 + 0.5 * p * u_conf)
+                conf = float(m.confidence_threshold + (1.0 - m.confidence_threshold) * (0.5 + 0.5 * p * u_conf))
                 det = Detection(box, min(conf, 1.0), self.source)
         if u_fp < m.false_positive_rate and (det is None or u_swap < 0.5):
             lo, hi = m.false_positive_size_px
-            s = lo + (hi - lo) * fp_draw[0]
-            x = fp_draw[1] * max(self.width - s, 1.0)
-            y = fp_draw[2] * max(self.height - s, 1.0)
+            s = float(lo + (hi - lo) * fp_draw[0])
+            x = float(fp_draw[1]) * max(self.width - s, 1.0)
+            y = float(fp_draw[2]) * max(self.height - s, 1.0)
             det = Detection(BoundingBox(x, y, x + s, y + 0.4 * s), m.confidence_threshold, self.source)
         return det

@@ -31,9 +31,9 @@ def test_centred_target_at_desired_range_gives_zero_command():
 
 
 def test_each_error_drives_the_axis_that_corrects_it():
-    right = _pid(ki_psi=0, kd_psi=0, ki_y=0, kd_y=0).act(_m(260.0))
+    right = _pid(ki_psi=0, kd_psi=0, ki_y=0, kd_y=0).act(_m(220.0))
     assert right.yaw_rate < 0 and right.vy < 0  # target right of centre: turn right, move right
-    e_u = 60.0 / K.fx
+    e_u = 20.0 / K.fx
     assert right.yaw_rate == pytest.approx(-PidConfig().k_psi * e_u)
     assert right.vy == pytest.approx(-PidConfig().k_y * e_u * 8.0)
     below = _pid().act(_m(200.0, v=200.0))
