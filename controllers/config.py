@@ -133,7 +133,13 @@ def parse_overrides(items: Sequence[str]) -> dict[str, Any]:
         except yaml.YAMLError as exc:
             raise ConfigError(f"override {item!r}: value is not valid YAML ({exc})") from exc
         node = out
-        parts = key.strip().split(".")
+        key = key.strip()
+        colon = key.find(":")
+        if colon >= 0 and "." in key[colon:]:  # a module:Class section may itself contain dots
+            dot = key.index(".", colon)
+            parts = [key[:dot], *key[dot + 1:].split(".")]
+        else:
+            parts = key.split(".")
         for part in parts[:-1]:
             node = node.setdefault(part, {})
             if not isinstance(node, dict):

@@ -19,14 +19,14 @@ def box_plot(results: Sequence[EpisodeResult], controllers: Sequence[str], metri
              title: str, path_stem: Path, reference: float | None = None) -> list[Path]:
     """Write ``<stem>.png`` and ``<stem>.pdf``; ``reference`` draws a dashed line (e.g. d*)."""
     data = [[r.metrics[metric] for r in results if r.controller == c and not r.failed] for c in controllers]
-    fig, ax = plt.subplots(figsize=(1.6 + 1.2 * len(controllers), 3.6))
+    fig, ax = plt.subplots(figsize=(max(4.0, 1.6 + 1.2 * len(controllers)), 3.6))
     ax.boxplot(data, tick_labels=list(controllers), widths=0.5, showfliers=True,
                medianprops={"color": "tab:red", "linewidth": 1.6},
                flierprops={"marker": "o", "markersize": 4, "markerfacecolor": "none"})
     if reference is not None:
         ax.axhline(reference, color="0.4", linestyle="--", linewidth=1.0)
     ax.set_ylabel(LABELS.get(metric, metric))
-    ax.set_title(title, fontsize=10)
+    ax.set_title(title, fontsize=9)
     ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()
     paths = []

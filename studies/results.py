@@ -90,6 +90,6 @@ def summary_table(summary: dict[str, Any], metrics: Sequence[str]) -> str:
         cells = []
         for m in metrics:
             s = entry["metrics"].get(m)
-            cells.append("n/a" if s is None else f"{s['median']:.3g} [{s['q1']:.3g}, {s['q3']:.3g}]")
+            cells.append("n/a" if s is None else f"{s['median']:.4g} [{s['q1']:.4g}, {s['q3']:.4g}]")
         lines.append(f"| {name} | " + " | ".join(cells) + f" | {entry['failed']}/{entry['episodes']} |")
     return "\n".join(lines)

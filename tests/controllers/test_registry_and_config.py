@@ -42,6 +42,7 @@ def test_unknown_config_key_and_wrong_type_are_named():
 def test_overrides_parse_nested_yaml_scalars():
     assert parse_overrides(["pid.k_psi=1.2", "env.wind.enabled=false", "env.camera.width=640"]) == {
         "pid": {"k_psi": 1.2}, "env": {"wind": {"enabled": False}, "camera": {"width": 640}}}
+    assert parse_overrides(["my.pkg:Ctl.gain=2"]) == {"my.pkg:Ctl": {"gain": 2}}
     with pytest.raises(ConfigError, match="expected KEY=VALUE"):
         parse_overrides(["pid.k_psi"])
 
