@@ -54,6 +54,21 @@ class CameraConfig:
         return CameraIntrinsics.from_fov(self.width, self.height, self.hfov_deg)
 
 
+@dataclass(frozen=True)
+class Lighting:
+    """TinyRenderer's light; the default is PyBullet's own (for dataset variety, see sim.datasets)."""
+
+    direction: tuple[float, float, float] = (0.4, 0.3, 1.0)
+    color: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    ambient: float = 0.6
+    diffuse: float = 0.35
+    specular: float = 0.05
+
+    def kwargs(self) -> dict:
+        return {"lightDirection": self.direction, "lightColor": self.color, "lightAmbientCoeff": self.ambient,
+                "lightDiffuseCoeff": self.diffuse, "lightSpecularCoeff": self.specular}
+
+
 @dataclass
 class Frame:
     rgb: np.ndarray  # (H, W, 3) uint8
@@ -123,12 +138,14 @@ class FpvCamera:
             self._egl_loaded_for.add(client)
         return p.ER_BULLET_HARDWARE_OPENGL
 
-    def render(self, client: int, cam_pos: np.ndarray, r_wc: np.ndarray, backdrop: Backdrop) -> Frame:
+    def render(self, client: int, cam_pos: np.ndarray, r_wc: np.ndarray, backdrop: Backdrop,
+               lighting: Lighting | None = None) -> Frame:
         """Render the bodies seen from ``cam_pos`` (orientation ``r_wc``) over ground and sky."""
         cfg = self.config
+        extra = lighting.kwargs() if lighting is not None else {}
         _, _, rgba, _, seg = p.getCameraImage(
             cfg.width, cfg.height, self._gl_view(cam_pos, r_wc), self._projection,
-            shadow=0, renderer=self._renderer(client), physicsClientId=client,
+            shadow=0, renderer=self._renderer(client), physicsClientId=client, **extra,
         )
         rgb = np.array(np.reshape(rgba, (cfg.height, cfg.width, 4))[:, :, :3], dtype=np.uint8)
         segm = np.array(np.reshape(seg, (cfg.height, cfg.width)), dtype=np.int32)

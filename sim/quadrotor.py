@@ -129,7 +129,7 @@ MOTOR_HALF_HEIGHT = 0.025
 _MOTOR_SIGNS = ((1, -1), (-1, 1), (1, 1), (-1, -1))
 
 
-def _create_body(client: int, af: AirframeParams, position: tuple[float, float, float],
+def create_body(client: int, af: AirframeParams, position: tuple[float, float, float],
                  yaw: float, color: tuple[float, float, float, float]) -> int:
     a = af.arm
     arm_len = af.diagonal / 2.0
@@ -186,7 +186,7 @@ class Quadrotor:
         self.client = client
         self.model = model
         af, ap = model.airframe, model.autopilot
-        self.body = _create_body(client, af, position, yaw, color)
+        self.body = create_body(client, af, position, yaw, color)
         self._dt = 1.0 / physics_hz
         self._vel_every = max(1, round(physics_hz / ap.velocity_rate_hz))
         self._dt_vel = self._vel_every * self._dt

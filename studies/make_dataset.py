@@ -1,0 +1,49 @@
+"""Generate the detector's rendered datasets (see ``sim/datasets.py``).
+
+    python studies/make_dataset.py train --out data/detector/train --frames 8000 --seed 1
+    python studies/make_dataset.py train --out data/detector/val --frames 800 --scenes 8 --seed 2
+    python studies/make_dataset.py eval --out data/detector/eval --seed 900000
+
+The evaluation set (4 maneuvers x 2 backgrounds x 2 sequences of 300 frames) is seeded apart
+from training. Each folder gets images/, masks/, labels.csv and manifest.json.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from tqdm import tqdm
+
+from sim.datasets import EvalSetConfig, TrainSetConfig, generate_evaluation_set, generate_training_set
+from studies.cli import OneLineParser, fail, run_cli
+
+
+def main() -> int:
+    p = OneLineParser(prog="make_dataset.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("set", choices=["train", "eval"], help="train: independent frames; eval: operator sequences")
+    p.add_argument("--out", type=Path, required=True, help="output folder (must be empty or absent)")
+    p.add_argument("--seed", type=int, default=None, help="seed (default: 1 for train, 900000 for eval)")
+    p.add_argument("--frames", type=int, default=8000, help="train: number of frames (default: 8000)")
+    p.add_argument("--scenes", type=int, default=40, help="train: scenery draws (default: 40)")
+    p.add_argument("--sequences-per-case", type=int, default=2, help="eval: sequences per maneuver x background")
+    p.add_argument("--frames-per-sequence", type=int, default=300, help="eval: frames per sequence (10 Hz)")
+    args = p.parse_args()
+    if args.out.exists() and any(args.out.iterdir()):
+        fail("make_dataset.py", f"--out {args.out} is not empty: choose a new folder")
+    if args.set == "train":
+        config = TrainSetConfig(frames=args.frames, scenes=args.scenes,
+                                seed=1 if args.seed is None else args.seed)
+        total, make = config.frames, generate_training_set
+    else:
+        config = EvalSetConfig(sequences_per_case=args.sequences_per_case,
+                               frames_per_sequence=args.frames_per_sequence,
+                               seed=900_000 if args.seed is None else args.seed)
+        total, make = 16 // 2 * config.sequences_per_case * config.frames_per_sequence, generate_evaluation_set
+    with tqdm(total=total, unit="frame", desc=args.set) as bar:
+        manifest = make(args.out, config, progress=bar.update)
+    print(f"wrote {manifest['frames']} frames ({manifest['with_target']} with the target) to {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    run_cli("make_dataset.py", main)
