@@ -1,0 +1,32 @@
+"""The detector interface: an RGB frame in, target detections out (best first)."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from perception.box import Detection
+
+
+class WeightsError(FileNotFoundError):
+    """A weights file is missing, unreadable or of the wrong kind; the message names the path."""
+
+
+class Detector(ABC):
+    """Finds the target in a frame. Implementations: ``YoloDetector`` and adapters.
+
+    ``detect`` returns every detection above the detector's own floor, sorted by confidence
+    (highest first); callers apply their confidence threshold (0.75 by default in chasebench).
+    """
+
+    source: str = "detector"
+
+    @abstractmethod
+    def detect(self, image: np.ndarray) -> list[Detection]:
+        """``image``: (H, W, 3) uint8 RGB."""
+
+    def best(self, image: np.ndarray, threshold: float) -> Detection | None:
+        """The most confident detection at or above ``threshold``, or None."""
+        dets = self.detect(image)
+        return dets[0] if dets and dets[0].confidence >= threshold else None

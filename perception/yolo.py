@@ -1,0 +1,210 @@
+"""A small YOLO-family one-stage detector in torch, sized for a CPU.
+
+Backbone of strided 3x3 conv-BN-SiLU blocks; heads at strides 8 and 16 (the stride-16 map is
+upsampled into the stride-8 one, a minimal FPN). Each cell predicts an objectness logit and a box,
+anchor-free: centre offset ``(2 sigmoid(t) - 0.5)`` cells from the cell corner (the YOLOv5 form,
+so a centre can sit on a cell border), size ``stride * exp(t)``. Decoding keeps cells above a
+score floor and OpenCV's ``NMSBoxes`` removes duplicates. Single class: the target drone.
+
+``YoloDetector`` runs it on RGB frames, in torch (default) or through ONNX Runtime when asked.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+import torch
+from torch import nn
+
+from perception.box import BoundingBox, Detection
+from perception.detector import Detector, WeightsError
+
+STRIDES = (8, 16)
+
+
+@dataclass(frozen=True)
+class YoloConfig:
+    widths: tuple[int, ...] = (8, 16, 32, 64)
+    neck: int = 32
+    max_log_size: float = 3.5  # box side at most stride * e^3.5 (265 px at stride 8)
+
+
+def _block(c_in: int, c_out: int, stride: int) -> nn.Sequential:
+    return nn.Sequential(nn.Conv2d(c_in, c_out, 3, stride, 1, bias=False), nn.BatchNorm2d(c_out), nn.SiLU())
+
+
+class YoloTiny(nn.Module):
+    """Outputs a list of (N, 5, H/s, W/s) maps for s in STRIDES: objectness logit, tx, ty, tw, th."""
+
+    def __init__(self, config: YoloConfig | None = None) -> None:
+        super().__init__()
+        self.config = config = config or YoloConfig()
+        w1, w2, w3, w4 = config.widths
+        self.stem = nn.Sequential(_block(3, w1, 2), _block(w1, w2, 2))
+        self.c3 = nn.Sequential(_block(w2, w3, 2), _block(w3, w3, 1))
+        self.c4 = nn.Sequential(_block(w3, w4, 2), _block(w4, w4, 1))
+        self.fuse = nn.Sequential(nn.Conv2d(w3 + w4, config.neck, 1, bias=False), nn.BatchNorm2d(config.neck),
+                                  nn.SiLU(), _block(config.neck, config.neck, 1))
+        self.head8 = nn.Conv2d(config.neck, 5, 1)
+        self.head16 = nn.Conv2d(w4, 5, 1)
+        prior = -4.6  # objectness starts near 1 %: few cells hold the target
+        for head in (self.head8, self.head16):
+            nn.init.constant_(head.bias, 0.0)
+            with torch.no_grad():
+                head.bias[0] = prior
+
+    def forward(self, x: torch.Tensor) -> list[torch.Tensor]:
+        p3 = self.c3(self.stem(x))
+        p4 = self.c4(p3)
+        up = nn.functional.interpolate(p4, size=p3.shape[-2:], mode="nearest")
+        return [self.head8(self.fuse(torch.cat((p3, up), 1))), self.head16(p4)]
+
+
+def preprocess(image: np.ndarray) -> tuple[np.ndarray, tuple[int, int]]:
+    """RGB uint8 (H, W, 3) -> float32 (1, 3, H', W') padded to a multiple of 16, and the original size."""
+    h, w = image.shape[:2]
+    ph, pw = (-h) % 16, (-w) % 16
+    if ph or pw:
+        image = cv2.copyMakeBorder(image, 0, ph, 0, pw, cv2.BORDER_CONSTANT, value=(114, 114, 114))
+    x = image.astype(np.float32).transpose(2, 0, 1)[None] / 255.0
+    return np.ascontiguousarray(x), (h, w)
+
+
+def decode(maps: list[np.ndarray], score_floor: float = 0.05, max_log_size: float = 3.5,
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """Head maps (1, 5, H, W) per stride -> boxes (K, 4) xyxy in pixels and scores (K,)."""
+    boxes, scores = [], []
+    for stride, m in zip(STRIDES, maps, strict=True):
+        m = m[0]
+        obj = 1.0 / (1.0 + np.exp(-m[0]))
+        ys, xs = np.nonzero(obj >= score_floor)
+        if len(xs) == 0:
+            continue
+        t = m[1:, ys, xs]
+        sig = 1.0 / (1.0 + np.exp(-t[:2]))
+        cx = (xs + 2.0 * sig[0] - 0.5) * stride
+        cy = (ys + 2.0 * sig[1] - 0.5) * stride
+        bw = stride * np.exp(np.clip(t[2], -4.0, max_log_size))
+        bh = stride * np.exp(np.clip(t[3], -4.0, max_log_size))
+        boxes.append(np.stack((cx - bw / 2, cy - bh / 2, cx + bw / 2, cy + bh / 2), axis=1))
+        scores.append(obj[ys, xs])
+    if not boxes:
+        return np.zeros((0, 4), np.float32), np.zeros(0, np.float32)
+    return np.concatenate(boxes).astype(np.float32), np.concatenate(scores).astype(np.float32)
+
+
+def nms(boxes: np.ndarray, scores: np.ndarray, iou_threshold: float = 0.45) -> np.ndarray:
+    """Indices kept by OpenCV's non-maximum suppression, best first."""
+    if len(boxes) == 0:
+        return np.zeros(0, dtype=np.int64)
+    xywh = np.column_stack((boxes[:, :2], boxes[:, 2:] - boxes[:, :2])).tolist()
+    keep = cv2.dnn.NMSBoxes(xywh, scores.tolist(), 0.0, iou_threshold)
+    keep = np.asarray(keep, dtype=np.int64).reshape(-1)
+    return keep[np.argsort(-scores[keep], kind="stable")]
+
+
+def load_model(path: str | Path) -> tuple[YoloTiny, dict]:
+    """A model and its metadata from a ``.pt`` checkpoint (``state_dict`` + ``config`` + ``meta``)."""
+    path = Path(path)
+    if not path.is_file():
+        raise WeightsError(f"detector weights {path} do not exist")
+    try:
+        ckpt = torch.load(path, map_location="cpu", weights_only=True)
+        model = YoloTiny(YoloConfig(**{k: tuple(v) if isinstance(v, list) else v
+                                       for k, v in ckpt["config"].items()}))
+        model.load_state_dict(ckpt["state_dict"])
+    except WeightsError:
+        raise
+    except Exception as exc:
+        raise WeightsError(f"detector weights {path} are unreadable or not chasebench YOLO weights "
+                           f"({type(exc).__name__}: {str(exc).splitlines()[0][:120]})") from exc
+    return model.eval(), ckpt.get("meta", {})
+
+
+def save_model(model: YoloTiny, path: str | Path, meta: dict) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    torch.save({"state_dict": model.state_dict(), "config": asdict(model.config), "meta": meta}, tmp)
+    tmp.replace(path)
+
+
+DEFAULT_WEIGHTS = Path(__file__).resolve().parent / "data" / "yolo_tiny.pt"
+
+
+class YoloDetector(Detector):
+    """The shipped (or any compatible) YOLO weights on RGB frames.
+
+    ``backend="torch"`` runs eager torch in channels-last memory; ``"onnx"`` exports the model
+    once (to a temporary file) and runs ONNX Runtime, about 1.5x faster on one core.
+    ``threads`` sets the intra-op threads (1 beside simulation workers, see measurements).
+    """
+
+    source = "yolo"
+
+    def __init__(self, weights: str | Path = DEFAULT_WEIGHTS, backend: str = "torch", threads: int = 1,
+                 score_floor: float = 0.05, iou_threshold: float = 0.45) -> None:
+        if backend not in ("torch", "onnx"):
+            raise ValueError(f"backend={backend!r} is invalid: allowed 'torch' or 'onnx'")
+        self.model, self.meta = load_model(weights)
+        self.score_floor, self.iou_threshold = score_floor, iou_threshold
+        self.backend = backend
+        self._threads = threads
+        self.model = self.model.to(memory_format=torch.channels_last)
+        self._session = self._onnx_session() if backend == "onnx" else None
+
+    def _onnx_session(self):
+        try:
+            import onnxruntime as ort
+        except ImportError as exc:
+            raise ImportError("backend='onnx' needs onnxruntime: pip install onnxruntime onnx") from exc
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "yolo.onnx"
+            export_onnx(self.model, path)
+            opts = ort.SessionOptions()
+            opts.intra_op_num_threads = self._threads
+            opts.inter_op_num_threads = 1
+            return ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
+
+    def raw(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """All decoded boxes above the score floor, before NMS."""
+        x, (h, w) = preprocess(image)
+        if self._session is not None:
+            maps = self._session.run(None, {"image": x})
+        else:
+            if torch.get_num_threads() != self._threads:
+                torch.set_num_threads(self._threads)
+            with torch.inference_mode():
+                t = torch.from_numpy(x).contiguous(memory_format=torch.channels_last)
+                maps = [m.numpy() for m in self.model(t)]
+        boxes, scores = decode(maps, self.score_floor, self.model.config.max_log_size)
+        np.clip(boxes[:, 0::2], 0, w, out=boxes[:, 0::2])
+        np.clip(boxes[:, 1::2], 0, h, out=boxes[:, 1::2])
+        return boxes, scores
+
+    def detect(self, image: np.ndarray) -> list[Detection]:
+        boxes, scores = self.raw(image)
+        out = []
+        for i in nms(boxes, scores, self.iou_threshold):
+            x0, y0, x1, y1 = (float(v) for v in boxes[i])
+            if x1 > x0 and y1 > y0:
+                out.append(Detection(BoundingBox(x0, y0, x1, y1), float(scores[i]), self.source))
+        return out
+
+
+def export_onnx(model: YoloTiny, path: str | Path, height: int = 304, width: int = 400) -> None:
+    """ONNX (opset 17, legacy exporter) with dynamic image size."""
+    model = model.eval()
+    dummy = torch.zeros(1, 3, height, width)
+    torch.onnx.export(model, (dummy,), str(path), input_names=["image"], output_names=["p8", "p16"],
+                      dynamic_axes={"image": {2: "h", 3: "w"}}, opset_version=17, dynamo=False)
+
+
+def write_model_card(path: str | Path, meta: dict) -> None:
+    Path(path).write_text(json.dumps(meta, indent=2) + "\n")

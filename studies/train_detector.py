@@ -1,0 +1,315 @@
+"""Train the YOLO-style target detector on rendered frames (``studies/make_dataset.py``).
+
+    python studies/train_detector.py --train data/detector/train --val data/detector/val \
+        --epochs 24 --seed 0 --out runs/detector \
+        --ship perception/data/yolo_tiny.pt
+
+Samples are random 256 x 192 crops of rescaled frames (scale 0.6-1.6), with background swaps
+(the target's mask pasted onto another frame), brightness/contrast, blur, noise and flips.
+Loss: sigmoid focal loss on objectness over every cell (normalised by the positives) plus
+2 x (1 - GIoU) on the positive cells; a target is assigned to stride 8 below 32 px and stride 16
+above, on its cell and the two nearest neighbours. AdamW, linear warm-up over 5 % of the steps,
+then cosine decay. Each epoch is validated on full frames (AP50, precision and recall at the
+0.75 threshold, false positives per 100 empty frames) and checkpointed; ``--resume`` continues from ``<out>/last.pt``. The best epoch
+by validation AP50 is shipped with a model card (command, seed, config, metrics) beside it.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import queue
+import shlex
+import sys
+import threading
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from perception.box import BoundingBox, Detection
+from perception.evaluation import evaluate
+from perception.yolo import STRIDES, YoloConfig, YoloTiny, decode, nms, preprocess, save_model, write_model_card
+from studies.cli import OneLineParser, fail, run_cli
+
+CROP_W, CROP_H = 256, 192
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    epochs: int = 24
+    batch: int = 32
+    lr: float = 3e-3
+    weight_decay: float = 5e-4
+    samples_per_epoch: int = 8000
+    scale: tuple[float, float] = (0.6, 1.6)
+    swap_prob: float = 0.3
+    seed: int = 0
+
+
+def read_set(folder: Path) -> tuple[list[np.ndarray], list[np.ndarray | None], list[BoundingBox | None]]:
+    """Images (RGB), target masks and true boxes of a dataset folder."""
+    labels = folder / "labels.csv"
+    if not labels.is_file():
+        raise FileNotFoundError(f"{labels} does not exist: make the set with studies/make_dataset.py")
+    images, masks, boxes = [], [], []
+    with labels.open() as fh:
+        for row in csv.DictReader(fh):
+            img = cv2.imread(str(folder / "images" / row["image"]), cv2.IMREAD_COLOR)
+            if img is None:
+                raise FileNotFoundError(f"{folder / 'images' / row['image']} is missing or unreadable")
+            images.append(cv2.cvtColor(img, cv2.COLOR_BGR2RGB))
+            if row["present"] == "1":
+                masks.append(cv2.imread(str(folder / "masks" / row["image"]), cv2.IMREAD_GRAYSCALE) > 0)
+                boxes.append(BoundingBox(*(float(row[k]) for k in ("xmin", "ymin", "xmax", "ymax"))))
+            else:
+                masks.append(None)
+                boxes.append(None)
+    return images, masks, boxes
+
+
+class Sampler:
+    """Augmented crops with their box in crop pixels (or None), from a seeded generator."""
+
+    def __init__(self, images, masks, boxes, config: TrainConfig) -> None:
+        self.images, self.masks, self.boxes, self.config = images, masks, boxes, config
+
+    def sample(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray | None]:
+        i = int(rng.integers(len(self.images)))
+        img, mask, box = self.images[i], self.masks[i], self.boxes[i]
+        if mask is not None and rng.uniform() < self.config.swap_prob:
+            other = self.images[int(rng.integers(len(self.images)))]
+            img = np.where(mask[..., None], img, other)
+        s = float(np.exp(rng.uniform(*np.log(self.config.scale))))
+        h, w = img.shape[:2]
+        img = cv2.resize(img, (max(CROP_W, round(w * s)), max(CROP_H, round(h * s))), interpolation=cv2.INTER_AREA
+                         if s < 1 else cv2.INTER_LINEAR)
+        sx, sy = img.shape[1] / w, img.shape[0] / h
+        if box is not None and rng.uniform() < 0.9:  # crop around the target most of the time
+            cx, cy = (box.xmin + box.xmax) / 2 * sx, (box.ymin + box.ymax) / 2 * sy
+            x0 = int(np.clip(cx - rng.uniform(0.1, 0.9) * CROP_W, 0, img.shape[1] - CROP_W))
+            y0 = int(np.clip(cy - rng.uniform(0.1, 0.9) * CROP_H, 0, img.shape[0] - CROP_H))
+        else:
+            x0 = int(rng.integers(0, img.shape[1] - CROP_W + 1))
+            y0 = int(rng.integers(0, img.shape[0] - CROP_H + 1))
+        crop = img[y0:y0 + CROP_H, x0:x0 + CROP_W].astype(np.float32)
+        target = None
+        if box is not None:
+            b = np.array([box.xmin * sx - x0, box.ymin * sy - y0, box.xmax * sx - x0, box.ymax * sy - y0])
+            clipped = np.clip(b, 0, [CROP_W, CROP_H, CROP_W, CROP_H])
+            full_area = (b[2] - b[0]) * (b[3] - b[1])
+            area = max(clipped[2] - clipped[0], 0) * max(clipped[3] - clipped[1], 0)
+            if area >= 0.3 * full_area and clipped[2] - clipped[0] >= 2 and clipped[3] - clipped[1] >= 2:
+                target = clipped
+            elif area > 0:
+                target = np.full(4, np.nan)  # a sliver of target: neither positive nor negative
+        gain, bias = rng.uniform(0.7, 1.3), rng.uniform(-25, 25)
+        crop = cv2.convertScaleAbs(crop, alpha=gain, beta=bias).astype(np.float32)
+        if rng.uniform() < 0.3:
+            crop = cv2.GaussianBlur(crop, (0, 0), rng.uniform(0.3, 1.2))
+        if rng.uniform() < 0.5:
+            crop += np.float32(rng.uniform(0, 6)) * rng.standard_normal(crop.shape, dtype=np.float32)
+        if rng.uniform() < 0.5:
+            crop = crop[:, ::-1]
+            if target is not None and not np.isnan(target[0]):
+                target = np.array([CROP_W - target[2], target[1], CROP_W - target[0], target[3]])
+        return np.clip(crop, 0, 255).astype(np.uint8), target
+
+    def batch(self, rng: np.random.Generator, n: int) -> tuple[torch.Tensor, list[np.ndarray | None]]:
+        crops, targets = zip(*(self.sample(rng) for _ in range(n)), strict=True)
+        x = torch.from_numpy(np.stack(crops).transpose(0, 3, 1, 2).astype(np.float32) / 255.0)
+        return x.contiguous(memory_format=torch.channels_last), list(targets)
+
+
+def prefetch(sampler: Sampler, rng: np.random.Generator, batch: int, count: int, depth: int = 4):
+    """Yield ``count`` batches made by one background thread (cv2 and numpy release the GIL), so
+    augmentation overlaps the training step; one producer keeps the order deterministic."""
+    q: queue.Queue = queue.Queue(maxsize=depth)
+
+    def work() -> None:
+        for _ in range(count):
+            q.put(sampler.batch(rng, batch))
+
+    thread = threading.Thread(target=work, daemon=True)
+    thread.start()
+    for _ in range(count):
+        yield q.get()
+    thread.join()
+
+
+def focal(logits: torch.Tensor, target: torch.Tensor, alpha: float = 0.25, gamma: float = 2.0) -> torch.Tensor:
+    p = torch.sigmoid(logits)
+    ce = torch.nn.functional.binary_cross_entropy_with_logits(logits, target, reduction="none")
+    pt = p * target + (1 - p) * (1 - target)
+    return (ce * (1 - pt) ** gamma * (alpha * target + (1 - alpha) * (1 - target))).sum()
+
+
+def giou(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """Generalised IoU of matching rows of (N, 4) xyxy boxes."""
+    iw = (torch.min(a[:, 2], b[:, 2]) - torch.max(a[:, 0], b[:, 0])).clamp(min=0)
+    ih = (torch.min(a[:, 3], b[:, 3]) - torch.max(a[:, 1], b[:, 1])).clamp(min=0)
+    inter = iw * ih
+    area_a = (a[:, 2] - a[:, 0]) * (a[:, 3] - a[:, 1])
+    area_b = (b[:, 2] - b[:, 0]) * (b[:, 3] - b[:, 1])
+    union = area_a + area_b - inter + 1e-9
+    cw = torch.max(a[:, 2], b[:, 2]) - torch.min(a[:, 0], b[:, 0])
+    ch = torch.max(a[:, 3], b[:, 3]) - torch.min(a[:, 1], b[:, 1])
+    hull = cw * ch + 1e-9
+    return inter / union - (hull - union) / hull
+
+
+def detection_loss(maps: list[torch.Tensor], targets: list[np.ndarray | None],
+                   max_log_size: float) -> tuple[torch.Tensor, torch.Tensor]:
+    obj_loss = maps[0].new_zeros(())
+    pred_boxes, true_boxes = [], []
+    n_pos = 0
+    for stride, m in zip(STRIDES, maps, strict=True):
+        n, _, gh, gw = m.shape
+        obj_t = torch.zeros(n, gh, gw)
+        ignore = torch.zeros(n, gh, gw, dtype=torch.bool)
+        for b, t in enumerate(targets):
+            if t is None:
+                continue
+            if np.isnan(t[0]):
+                ignore[b] = True  # do not teach "no target" next to a cut-off sliver of one
+                continue
+            side = max(t[2] - t[0], t[3] - t[1])
+            if (stride == 8) != (side < 32):
+                continue
+            gx, gy = (t[0] + t[2]) / 2 / stride, (t[1] + t[3]) / 2 / stride
+            i, j = int(gx), int(gy)
+            cells = {(i, j), (i - 1 if gx - i < 0.5 else i + 1, j), (i, j - 1 if gy - j < 0.5 else j + 1)}
+            for ci, cj in cells:
+                if 0 <= ci < gw and 0 <= cj < gh:
+                    obj_t[b, cj, ci] = 1.0
+                    tx, ty, tw, th = m[b, 1:, cj, ci]
+                    cx = (ci + 2 * torch.sigmoid(tx) - 0.5) * stride
+                    cy = (cj + 2 * torch.sigmoid(ty) - 0.5) * stride
+                    bw = stride * torch.exp(tw.clamp(-4.0, max_log_size))
+                    bh = stride * torch.exp(th.clamp(-4.0, max_log_size))
+                    pred_boxes.append(torch.stack((cx - bw / 2, cy - bh / 2, cx + bw / 2, cy + bh / 2)))
+                    true_boxes.append(torch.as_tensor(t, dtype=torch.float32))
+                    n_pos += 1
+        keep = ~ignore
+        obj_loss = obj_loss + focal(m[:, 0][keep], obj_t[keep])
+    obj_loss = obj_loss / max(n_pos, 1)
+    if pred_boxes:
+        box_loss = (1 - giou(torch.stack(pred_boxes), torch.stack(true_boxes))).mean()
+    else:
+        box_loss = obj_loss.new_zeros(())
+    return obj_loss, 2.0 * box_loss
+
+
+def predict(model: YoloTiny, image: np.ndarray, score_floor: float = 0.05) -> list[Detection]:
+    x, (h, w) = preprocess(image)
+    with torch.inference_mode():
+        maps = [m.numpy() for m in model(torch.from_numpy(x))]
+    boxes, scores = decode(maps, score_floor, model.config.max_log_size)
+    out = []
+    for k in nms(boxes, scores):
+        x0, y0, x1, y1 = np.clip(boxes[k], 0, [w, h, w, h])
+        if x1 > x0 and y1 > y0:
+            out.append(Detection(BoundingBox(float(x0), float(y0), float(x1), float(y1)), float(scores[k]), "yolo"))
+    return out
+
+
+def validate(model: YoloTiny, images, boxes) -> dict[str, float]:
+    model.eval()
+    dets = [predict(model, img) for img in images]
+    report = evaluate(dets, boxes)
+    big = evaluate(dets, boxes, truth_mask=[b is not None and min(b.width, b.height) >= 12 for b in boxes])
+    model.train()
+    return {"ap50": report.ap50, "ap50_12px": big.ap50, "precision": report.precision, "recall": report.recall,
+            "fp_per_100_empty": report.false_positives_per_100_empty}
+
+
+def main() -> int:
+    p = OneLineParser(prog="train_detector.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("--train", type=Path, default=Path("data/detector/train"))
+    p.add_argument("--val", type=Path, default=Path("data/detector/val"))
+    p.add_argument("--epochs", type=int, default=TrainConfig.epochs)
+    p.add_argument("--batch", type=int, default=TrainConfig.batch)
+    p.add_argument("--lr", type=float, default=TrainConfig.lr)
+    p.add_argument("--samples-per-epoch", type=int, default=TrainConfig.samples_per_epoch)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--out", type=Path, default=Path("runs/detector"), help="checkpoints and log")
+    p.add_argument("--ship", type=Path, default=None, help="write the best weights here (+ .json model card)")
+    p.add_argument("--resume", action="store_true", help="continue from <out>/last.pt")
+    args = p.parse_args()
+    if args.epochs < 1 or args.batch < 1 or not args.lr > 0 or args.samples_per_epoch < args.batch:
+        fail("train_detector.py", f"--epochs={args.epochs}, --batch={args.batch}, --lr={args.lr}, --samples-per-epoch="
+             f"{args.samples_per_epoch}: need epochs >= 1, batch >= 1, lr > 0, samples >= batch")
+    config = TrainConfig(epochs=args.epochs, batch=args.batch, lr=args.lr, seed=args.seed,
+                         samples_per_epoch=args.samples_per_epoch)
+    torch.manual_seed(config.seed)
+    torch.set_num_threads(args.threads)
+    images, masks, boxes = read_set(args.train)
+    val_images, _, val_boxes = read_set(args.val)
+    sampler = Sampler(images, masks, boxes, config)
+    model = YoloTiny(YoloConfig()).to(memory_format=torch.channels_last)
+    steps_per_epoch = config.samples_per_epoch // config.batch
+    opt = torch.optim.AdamW(model.parameters(), lr=config.lr, weight_decay=config.weight_decay)
+    total = config.epochs * steps_per_epoch
+    warmup = max(1, total // 20)
+    sched = torch.optim.lr_scheduler.LambdaLR(
+        opt, lambda k: min(1.0, (k + 1) / warmup) * 0.5 * (1.0 + math.cos(math.pi * min(k, total) / total)))
+    start, best, history = 0, -1.0, []
+    last = args.out / "last.pt"
+    if args.resume:
+        if not last.is_file():
+            fail("train_detector.py", f"--resume: {last} does not exist")
+        ckpt = torch.load(last, map_location="cpu", weights_only=False)
+        model.load_state_dict(ckpt["model"])
+        opt.load_state_dict(ckpt["opt"])
+        sched.load_state_dict(ckpt["sched"])
+        start, best, history = ckpt["epoch"], ckpt["best"], ckpt["history"]
+    args.out.mkdir(parents=True, exist_ok=True)
+    model.train()
+    for epoch in range(start, config.epochs):
+        rng = np.random.default_rng([config.seed, epoch])
+        t0 = time.perf_counter()
+        bar = tqdm(prefetch(sampler, rng, config.batch, steps_per_epoch), total=steps_per_epoch,
+                   desc=f"epoch {epoch + 1}/{config.epochs}", unit="batch")
+        for x, targets in bar:
+            obj, box = detection_loss(model(x), targets, model.config.max_log_size)
+            loss = obj + box
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), 10.0)
+            opt.step()
+            sched.step()
+            bar.set_postfix(obj=f"{obj.item():.3f}", box=f"{box.item():.3f}")
+        metrics = validate(model, val_images, val_boxes)
+        rate = steps_per_epoch * config.batch / (time.perf_counter() - t0)
+        history.append({"epoch": epoch + 1, **metrics, "img_per_s": rate})
+        print(f"epoch {epoch + 1}: " + " ".join(f"{k}={v:.4f}" for k, v in metrics.items()) + f" ({rate:.0f} img/s)",
+              flush=True)
+        if metrics["ap50"] > best:
+            best = metrics["ap50"]
+            save_model(model, args.out / "best.pt", {"epoch": epoch + 1, "val": metrics})
+        tmp = last.with_suffix(".tmp")
+        torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "sched": sched.state_dict(),
+                    "epoch": epoch + 1, "best": best, "history": history}, tmp)
+        tmp.replace(last)
+    if args.ship:
+        from perception.yolo import load_model
+
+        best_model, meta = load_model(args.out / "best.pt")
+        card = {"command": "python studies/train_detector.py " + shlex.join(sys.argv[1:]), "seed": config.seed,
+                "train_config": asdict(config), "model_config": asdict(best_model.config),
+                "parameters": sum(q.numel() for q in best_model.parameters()),
+                "train_set": str(args.train), "val_set": str(args.val), "best_epoch": meta["epoch"],
+                "val": meta["val"], "history": history}
+        save_model(best_model, args.ship, card)
+        write_model_card(args.ship.with_suffix(".json"), card)
+        print(f"shipped {args.ship} (epoch {meta['epoch']}, val AP50 {meta['val']['ap50']:.4f})")
+    return 0
+
+
+if __name__ == "__main__":
+    run_cli("train_detector.py", main)
