@@ -10,8 +10,9 @@ Loss: sigmoid focal loss on objectness over every cell (normalised by the positi
 2 x (1 - GIoU) on the positive cells; a target is assigned to stride 8 below 32 px and stride 16
 above, on its cell and the two nearest neighbours. AdamW, linear warm-up over 5 % of the steps,
 then cosine decay. Each epoch is validated on full frames (AP50, precision and recall at the
-0.75 threshold, false positives per 100 empty frames) and checkpointed; ``--resume`` continues from ``<out>/last.pt``. The best epoch
-by validation AP50 is shipped with a model card (command, seed, config, metrics) beside it.
+0.75 threshold, false positives per 100 empty frames) and checkpointed; ``--resume`` continues
+from ``<out>/last.pt``. The best epoch by validation AP50 is shipped with a model card (command,
+seed, config, metrics) beside it.
 """
 
 from __future__ import annotations
