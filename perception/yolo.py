@@ -12,6 +12,7 @@ score floor and OpenCV's ``NMSBoxes`` removes duplicates. Single class: the targ
 from __future__ import annotations
 
 import json
+import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -199,11 +200,14 @@ class YoloDetector(Detector):
 
 
 def export_onnx(model: YoloTiny, path: str | Path, height: int = 304, width: int = 400) -> None:
-    """ONNX (opset 17, legacy exporter) with dynamic image size."""
+    """ONNX (opset 17) with dynamic image size, through the TorchScript exporter: the newer
+    torch.export one needs the onnxscript package, which chasebench does not otherwise use."""
     model = model.eval()
     dummy = torch.zeros(1, 3, height, width)
-    torch.onnx.export(model, (dummy,), str(path), input_names=["image"], output_names=["p8", "p16"],
-                      dynamic_axes={"image": {2: "h", 3: "w"}}, opset_version=17, dynamo=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        torch.onnx.export(model, (dummy,), str(path), input_names=["image"], output_names=["p8", "p16"],
+                          dynamic_axes={"image": {2: "h", 3: "w"}}, opset_version=17, dynamo=False)
 
 
 def write_model_card(path: str | Path, meta: dict) -> None:
