@@ -6,7 +6,7 @@
 
 Samples are random 256 x 192 crops of rescaled frames (scale 0.6-1.6), with background swaps
 (the target's mask pasted onto another frame), brightness/contrast, blur, noise and flips.
-Loss: sigmoid focal loss on objectness over every cell (normalised by the positives) plus
+Loss: binary cross-entropy on objectness over every cell (normalised by the positives) plus
 2 x (1 - GIoU) on the positive cells; a target is assigned to stride 8 below 32 px and stride 16
 above, on its cell and the two nearest neighbours. AdamW, linear warm-up over 5 % of the steps,
 then cosine decay. Each epoch is validated on full frames (AP50, precision and recall at the
@@ -142,11 +142,11 @@ def prefetch(sampler: Sampler, rng: np.random.Generator, batch: int, count: int,
     thread.join()
 
 
-def focal(logits: torch.Tensor, target: torch.Tensor, alpha: float = 0.25, gamma: float = 2.0) -> torch.Tensor:
-    p = torch.sigmoid(logits)
-    ce = torch.nn.functional.binary_cross_entropy_with_logits(logits, target, reduction="none")
-    pt = p * target + (1 - p) * (1 - target)
-    return (ce * (1 - pt) ** gamma * (alpha * target + (1 - alpha) * (1 - target))).sum()
+def objectness_loss(logits: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Plain binary cross-entropy summed over cells: unweighted, so the scores stay calibrated
+    probabilities that a fixed 0.75 threshold can be applied to (a focal loss, tried first,
+    kept true detections below 0.5)."""
+    return torch.nn.functional.binary_cross_entropy_with_logits(logits, target, reduction="sum")
 
 
 def giou(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
@@ -196,7 +196,7 @@ def detection_loss(maps: list[torch.Tensor], targets: list[np.ndarray | None],
                     true_boxes.append(torch.as_tensor(t, dtype=torch.float32))
                     n_pos += 1
         keep = ~ignore
-        obj_loss = obj_loss + focal(m[:, 0][keep], obj_t[keep])
+        obj_loss = obj_loss + objectness_loss(m[:, 0][keep], obj_t[keep])
     obj_loss = obj_loss / max(n_pos, 1)
     if pred_boxes:
         box_loss = (1 - giou(torch.stack(pred_boxes), torch.stack(true_boxes))).mean()

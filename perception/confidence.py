@@ -1,0 +1,42 @@
+"""Confidence of a correlation-filter response map: APCE (LMCF, Wang et al. 2017) and PSR (MOSSE).
+
+APCE = |R_max - R_min|^2 / mean_{w,h}((R(w,h) - R_min)^2). The denominator is the *mean* over the
+W x H map, as in the LMCF paper; the authors' released tracking code divides by the sum, which
+makes APCE W*H times smaller and its thresholds meaningless at another window size.
+A sharp single peak gives a large APCE; a flat or multi-modal map (target lost or occluded) a
+small one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def apce(response: np.ndarray) -> float:
+    r_max, r_min = float(response.max()), float(response.min())
+    denom = float(np.mean(np.square(response - r_min)))
+    return (r_max - r_min) ** 2 / denom if denom > 0 else 0.0
+
+
+def psr(response: np.ndarray, exclude: int = 11) -> float:
+    """Peak-to-sidelobe ratio: (peak - mean) / std of the map outside an ``exclude`` square at the peak.
+
+    The map is treated as circular (a correlation filter's response wraps around). Sidelobe
+    moments come from whole-map sums minus the excluded square's, with no mask allocation.
+    """
+    h, w = response.shape
+    flat = int(np.argmax(response))
+    py, px = divmod(flat, w)
+    half = exclude // 2
+    rows = np.arange(py - half, py + half + 1) % h
+    cols = np.arange(px - half, px + half + 1) % w
+    core = response[np.ix_(rows, cols)]
+    r64 = response.astype(np.float64, copy=False)
+    n = r64.size - core.size
+    s1 = float(r64.sum()) - float(core.sum(dtype=np.float64))
+    s2 = float(np.vdot(r64, r64)) - float(np.vdot(core.astype(np.float64), core.astype(np.float64)))
+    if n <= 1:
+        return 0.0
+    mean = s1 / n
+    var = max(s2 / n - mean * mean, 0.0)
+    return (float(response.flat[flat]) - mean) / np.sqrt(var) if var > 0 else 0.0

@@ -1,0 +1,93 @@
+"""The tracker interface and the two baselines of the paper's perception study.
+
+A ``Tracker`` turns a stream of frames into one valid target box per frame, or None. Every
+result carries its source ("yolo", "kcf") and confidence; ``stats`` counts what the tracker did.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections import Counter
+
+import cv2
+import numpy as np
+
+from perception.box import Detection
+from perception.detector import Detector
+from perception.kcf import Kcf, KcfConfig
+
+DEFAULT_THRESHOLD = 0.75  # the paper's detector confidence threshold
+
+
+def to_gray(frame: np.ndarray) -> np.ndarray:
+    """RGB uint8 -> float32 grayscale 0-255, KCF's feature."""
+    return cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY).astype(np.float32)
+
+
+class Tracker(ABC):
+    name = "tracker"
+
+    def __init__(self) -> None:
+        self.stats: Counter[str] = Counter()
+
+    def reset(self) -> None:
+        """Forget the target (a new episode or sequence)."""
+        self.stats = Counter()
+
+    @abstractmethod
+    def update(self, frame: np.ndarray) -> Detection | None:
+        """The target in this RGB frame, or None when there is no valid detection."""
+
+
+class YoloTracker(Tracker):
+    """The detector on every frame; a box counts when its confidence reaches the threshold."""
+
+    name = "yolo"
+
+    def __init__(self, detector: Detector, threshold: float = DEFAULT_THRESHOLD) -> None:
+        super().__init__()
+        self.detector, self.threshold = detector, threshold
+
+    def update(self, frame: np.ndarray) -> Detection | None:
+        self.stats["yolo_calls"] += 1
+        det = self.detector.best(frame, self.threshold)
+        self.stats["yolo_accepts" if det else "misses"] += 1
+        return det
+
+
+class KcfTracker(Tracker):
+    """The paper's "KCF" baseline: the detector until the first valid box, then KCF alone, unchecked.
+
+    Without a detector to fall back on it follows whatever its window holds, which is how the
+    paper saw it drift (207 px mean RMSE).
+    """
+
+    name = "kcf"
+
+    def __init__(self, detector: Detector, threshold: float = DEFAULT_THRESHOLD,
+                 config: KcfConfig | None = None) -> None:
+        super().__init__()
+        self.detector, self.threshold = detector, threshold
+        self.kcf = Kcf(config)
+        self._active = False
+
+    def reset(self) -> None:
+        super().reset()
+        self._active = False
+
+    def update(self, frame: np.ndarray) -> Detection | None:
+        gray = to_gray(frame)
+        if not self._active:
+            self.stats["yolo_calls"] += 1
+            det = self.detector.best(frame, self.threshold)
+            if det is None:
+                self.stats["misses"] += 1
+                return None
+            self.kcf.init(gray, det.box)
+            self._active = True
+            self.stats["yolo_accepts"] += 1
+            return det
+        res = self.kcf.detect(gray)
+        self.kcf.update(gray, res.box)
+        self.stats["kcf_accepts"] += 1
+        return Detection(res.box, 1.0, "kcf")

@@ -1,0 +1,67 @@
+"""KCF on a synthetic translating patch, and APCE / PSR on hand-computed maps."""
+
+import cv2
+import numpy as np
+import pytest
+
+from perception.box import BoundingBox
+from perception.confidence import apce, psr
+from perception.kcf import Kcf, KcfConfig
+
+
+def test_apce_uses_the_mean_in_the_denominator():
+    r = np.zeros((3, 3))
+    r[1, 1] = 1.0
+    assert apce(r) == pytest.approx(1.0 / (1.0 / 9.0))  # 9, not 1 (the released code's sum)
+    assert apce(np.ones((4, 4))) == 0.0
+
+
+def test_psr_by_hand():
+    r = np.full((5, 5), 0.1)
+    r[0, 0], r[4, 4] = 0.0, 0.2  # sidelobes: mean 0.1, std sqrt(0.02 / 24)
+    r[2, 2] = 1.0
+    side = np.delete(r.reshape(-1), 12)
+    assert psr(r, exclude=1) == pytest.approx((1.0 - side.mean()) / side.std())
+
+
+def _scene(rng):
+    bg = cv2.GaussianBlur(rng.uniform(0, 255, (240, 320)).astype(np.float32), (0, 0), 3)
+    patch = rng.uniform(0, 255, (20, 20)).astype(np.float32)
+
+    def frame(x: float, y: float, show: bool = True) -> np.ndarray:
+        f = bg.copy()
+        if show:
+            xi, yi = int(x), int(y)
+            shifted = cv2.warpAffine(patch, np.float32([[1, 0, x - xi], [0, 1, y - yi]]), (20, 20),
+                                     borderMode=cv2.BORDER_REFLECT)
+            f[yi:yi + 20, xi:xi + 20] = shifted
+        return f
+
+    return frame
+
+
+def test_kcf_follows_a_translating_patch_to_subpixel_accuracy_and_apce_collapses_when_it_goes():
+    frame = _scene(np.random.default_rng(0))
+    kcf = Kcf()
+    kcf.init(frame(100, 100), BoundingBox(100, 100, 120, 120))
+    errors, apces = [], []
+    for t in range(1, 60):
+        x, y = 100 + 1.3 * t, 100 + 0.7 * t  # 1.5 px per frame, fractional
+        res = kcf.detect(frame(x, y))
+        errors.append(np.hypot(res.box.xmin - x, res.box.ymin - y))
+        apces.append(res.apce)
+        kcf.update(frame(x, y), res.box)
+    assert max(errors) < 1.0
+    assert np.mean(errors) < 0.5
+    assert res.response.shape == (kcf._th, kcf._tw)
+    hidden = kcf.detect(frame(0, 0, show=False))
+    assert hidden.apce < 0.3 * np.median(apces)  # the filter finds no target: the map flattens
+
+
+def test_large_targets_are_resampled_to_the_max_window():
+    frame = _scene(np.random.default_rng(1))
+    kcf = Kcf(KcfConfig(max_window=64))
+    kcf.init(frame(100, 100), BoundingBox(60, 60, 140, 140))
+    assert max(kcf._tw, kcf._th) <= 64
+    res = kcf.detect(frame(100, 100))
+    assert np.allclose(res.box.center, (100, 100), atol=1.0)
