@@ -7,14 +7,14 @@ from dataclasses import dataclass, field
 
 from controllers.base import Limits
 from controllers.observation import ObservationConfig
+from perception.pipeline import PipelineConfig
 from sim.camera import CameraConfig
+from sim.frontends import FRONT_ENDS, DetectorConfig
 from sim.maneuvers import distribution
 from sim.reward import RewardConfig
 from sim.scenery import SceneryConfig
 from sim.sensing import DetectorErrorModel
 from sim.wind import WindConfig
-
-PERCEPTION_MODES = ("projected",)
 
 
 @dataclass(frozen=True)
@@ -66,6 +66,10 @@ class ScenarioConfig:
 
 @dataclass(frozen=True)
 class EnvConfig:
+    """Everything an episode depends on. ``perception`` picks the front-end (``sim.frontends``):
+    ``projected`` (no rendering, the default for training and sweeps) or a tracker on rendered
+    frames: ``yolo``, ``kcf``, ``yolo_kcf`` (the paper's system)."""
+
     scenario: ScenarioConfig = field(default_factory=ScenarioConfig)
     camera: CameraConfig = field(default_factory=CameraConfig)
     wind: WindConfig = field(default_factory=WindConfig)
@@ -74,8 +78,10 @@ class EnvConfig:
     reward: RewardConfig = field(default_factory=RewardConfig)
     observation: ObservationConfig = field(default_factory=ObservationConfig)
     perception: str = "projected"
+    detector: DetectorConfig = field(default_factory=DetectorConfig)
+    pipeline: PipelineConfig = field(default_factory=PipelineConfig)
     airframe: str = "x450"
 
     def __post_init__(self) -> None:
-        if self.perception not in PERCEPTION_MODES:
-            raise ValueError(f"perception={self.perception!r} is invalid: allowed {', '.join(PERCEPTION_MODES)}")
+        if self.perception not in FRONT_ENDS:
+            raise ValueError(f"perception={self.perception!r} is invalid: allowed {', '.join(FRONT_ENDS)}")

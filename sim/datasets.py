@@ -60,8 +60,8 @@ class TrainSetConfig:
     def __post_init__(self) -> None:
         if self.frames < 1 or self.scenes < 1:
             raise ValueError(f"frames={self.frames}, scenes={self.scenes}: allowed >= 1")
-        if not 0 <= self.empty_fraction < 1:
-            raise ValueError(f"empty_fraction={self.empty_fraction} is invalid: allowed [0, 1)")
+        if not 0 <= self.empty_fraction <= 1:
+            raise ValueError(f"empty_fraction={self.empty_fraction} is invalid: allowed [0, 1]")
         lo, hi = self.distance
         if not 0.5 <= lo < hi:
             raise ValueError(f"distance={self.distance} is invalid: need 0.5 <= low < high")

@@ -25,10 +25,11 @@ from perception.box import Detection
 from sim.backdrop import Backdrop
 from sim.camera import FpvCamera, Frame
 from sim.config import EnvConfig
+from sim.frontends import make_front_end
 from sim.maneuvers import Maneuver, distribution
 from sim.quadrotor import Quadrotor, QuadrotorModel, hull_points, ray_points
 from sim.reward import RewardTerms, reward_terms
-from sim.sensing import ProjectedPerception, TargetProjector, TargetView
+from sim.sensing import TargetProjector, TargetView
 from sim.wind import Wind
 from sim.world import World
 
@@ -51,7 +52,8 @@ class ActiveTrackingEnv(gym.Env):
         self.model = QuadrotorModel.load(config.airframe)
         self._hull = hull_points(self.model.airframe)
         self._obs = ObservationBuilder(config.observation, self.intrinsics, self.limits)
-        self._perception = ProjectedPerception(config.sensing, self.intrinsics.width, self.intrinsics.height)
+        self._perception = make_front_end(config.perception, config.sensing, config.detector, config.pipeline,
+                                          self.intrinsics.width, self.intrinsics.height)
         self.distribution = distribution(sc.distribution)
         self._limit_array = self.limits.as_array()
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
@@ -150,7 +152,8 @@ class ActiveTrackingEnv(gym.Env):
         t_pos, t_rot, t_vel, _ = self.target.state()
         cam_pos, r_wc = self.camera.pose(c_pos, c_rot)
         view = self._projector.view(self.world, cam_pos, r_wc, t_pos, t_rot)
-        det = self._perception.detect(view)
+        self._cam = (cam_pos, r_wc)
+        det = self._perception.perceive(view, self.frame)
         yaw = math.atan2(c_rot[1, 0], c_rot[0, 0])
         c, s = math.cos(yaw), math.sin(yaw)
         v_level = (c * c_vel[0] + s * c_vel[1], -s * c_vel[0] + c * c_vel[1], float(c_vel[2]))
@@ -160,7 +163,6 @@ class ActiveTrackingEnv(gym.Env):
             "distance": float(np.linalg.norm(t_pos - c_pos)), "view": view,
             "box": view.box, "in_view": view.in_view, "camera_position": cam_pos, "camera_rotation": r_wc,
         }
-        self._cam = (cam_pos, r_wc)
         return meas, truth
 
     def _measurement(self, det: Detection | None, view: TargetView,

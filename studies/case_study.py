@@ -12,7 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from controllers.registry import BUILTINS, resolve
-from sim.config import PERCEPTION_MODES
+from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
 from studies.cli import OneLineParser, add_override_args, collect_overrides, run_cli
 from studies.results import summary_table
@@ -32,8 +32,9 @@ def parser() -> OneLineParser:
                         f"{','.join(BUILTINS)})")
     p.add_argument("--episodes", type=int, default=25, help="episodes per controller (default: 25, as the paper)")
     p.add_argument("--max-steps", type=int, default=1000, help="step limit of an episode (default: 1000 = 100 s)")
-    p.add_argument("--perception", default="projected", choices=list(PERCEPTION_MODES),
-                   help="perception front-end (default: projected)")
+    p.add_argument("--perception", default="yolo_kcf", choices=list(FRONT_ENDS),
+                   help="perception front-end: yolo_kcf (the paper's system, on rendered frames; default), yolo, "
+                        "kcf, or projected (no rendering: the detector error model, fast)")
     p.add_argument("--workers", type=int, default=0, help="worker processes (default: 0 = one per core)")
     p.add_argument("--seed", type=int, default=0, help="episode i uses seed SEED+i for every controller (default: 0)")
     p.add_argument("--out", type=Path, default=None,

@@ -3,6 +3,8 @@
     python studies/make_dataset.py train --out data/detector/train --frames 8000 --seed 1
     python studies/make_dataset.py train --out data/detector/val --frames 800 --scenes 8 --seed 2
     python studies/make_dataset.py eval --out data/detector/eval --seed 900000
+    python studies/make_dataset.py train --out data/detector/empty --frames 1000 --scenes 10 \
+        --empty-fraction 1 --seed 3
 
 The evaluation set (4 maneuvers x 2 backgrounds x 2 sequences of 300 frames) is seeded apart
 from training. Each folder gets images/, masks/, labels.csv and manifest.json.
@@ -25,13 +27,15 @@ def main() -> int:
     p.add_argument("--seed", type=int, default=None, help="seed (default: 1 for train, 900000 for eval)")
     p.add_argument("--frames", type=int, default=8000, help="train: number of frames (default: 8000)")
     p.add_argument("--scenes", type=int, default=40, help="train: scenery draws (default: 40)")
+    p.add_argument("--empty-fraction", type=float, default=0.12,
+                   help="train: fraction of frames without the target (default: 0.12; 1 = a target-free set)")
     p.add_argument("--sequences-per-case", type=int, default=2, help="eval: sequences per maneuver x background")
     p.add_argument("--frames-per-sequence", type=int, default=300, help="eval: frames per sequence (10 Hz)")
     args = p.parse_args()
     if args.out.exists() and any(args.out.iterdir()):
         fail("make_dataset.py", f"--out {args.out} is not empty: choose a new folder")
     if args.set == "train":
-        config = TrainSetConfig(frames=args.frames, scenes=args.scenes,
+        config = TrainSetConfig(frames=args.frames, scenes=args.scenes, empty_fraction=args.empty_fraction,
                                 seed=1 if args.seed is None else args.seed)
         total, make = config.frames, generate_training_set
     else:

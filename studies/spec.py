@@ -25,7 +25,7 @@ class StudySpec:
     distribution: str = "nominal"
     episodes: int = 25
     max_steps: int = 1000
-    perception: str = "projected"
+    perception: str = "projected"  # the harness default; case_study.py defaults to yolo_kcf
     seed: int = 0
     workers: int = 0
     env: dict[str, Any] = field(default_factory=dict)

@@ -17,7 +17,6 @@ seed, config, metrics) beside it.
 
 from __future__ import annotations
 
-import csv
 import math
 import queue
 import shlex
@@ -36,6 +35,7 @@ from perception.box import BoundingBox, Detection
 from perception.evaluation import evaluate
 from perception.yolo import STRIDES, YoloConfig, YoloTiny, decode, nms, preprocess, save_model, write_model_card
 from studies.cli import OneLineParser, fail, run_cli
+from studies.detector_data import load_rgb, read_labels
 
 CROP_W, CROP_H = 256, 192
 
@@ -54,22 +54,12 @@ class TrainConfig:
 
 def read_set(folder: Path) -> tuple[list[np.ndarray], list[np.ndarray | None], list[BoundingBox | None]]:
     """Images (RGB), target masks and true boxes of a dataset folder."""
-    labels = folder / "labels.csv"
-    if not labels.is_file():
-        raise FileNotFoundError(f"{labels} does not exist: make the set with studies/make_dataset.py")
     images, masks, boxes = [], [], []
-    with labels.open() as fh:
-        for row in csv.DictReader(fh):
-            img = cv2.imread(str(folder / "images" / row["image"]), cv2.IMREAD_COLOR)
-            if img is None:
-                raise FileNotFoundError(f"{folder / 'images' / row['image']} is missing or unreadable")
-            images.append(cv2.cvtColor(img, cv2.COLOR_BGR2RGB))
-            if row["present"] == "1":
-                masks.append(cv2.imread(str(folder / "masks" / row["image"]), cv2.IMREAD_GRAYSCALE) > 0)
-                boxes.append(BoundingBox(*(float(row[k]) for k in ("xmin", "ymin", "xmax", "ymax"))))
-            else:
-                masks.append(None)
-                boxes.append(None)
+    for label in read_labels(folder):
+        images.append(load_rgb(label.image))
+        boxes.append(label.box)
+        mask_path = label.image.parent.parent / "masks" / label.image.name
+        masks.append(cv2.imread(str(mask_path), cv2.IMREAD_GRAYSCALE) > 0 if label.box is not None else None)
     return images, masks, boxes
 
 
@@ -222,7 +212,7 @@ def validate(model: YoloTiny, images, boxes) -> dict[str, float]:
     model.eval()
     dets = [predict(model, img) for img in images]
     report = evaluate(dets, boxes)
-    big = evaluate(dets, boxes, truth_mask=[b is not None and min(b.width, b.height) >= 12 for b in boxes])
+    big = evaluate(dets, boxes, truth_mask=[b is not None and b.size >= 12 for b in boxes])
     model.train()
     return {"ap50": report.ap50, "ap50_12px": big.ap50, "precision": report.precision, "recall": report.recall,
             "fp_per_100_empty": report.false_positives_per_100_empty}

@@ -1,0 +1,90 @@
+"""Perception front-ends of the environment: projected (no frames) or a tracker on rendered frames.
+
+- ``projected``: the detector error model on the true view (``sim.sensing``), no rendering;
+- ``yolo``, ``kcf``, ``yolo_kcf``: the FPV frame is rendered every step and handed to the
+  tracker of that name (``perception.tracking`` / ``perception.pipeline``), which sees pixels only.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from perception.box import Detection
+from perception.pipeline import PipelineConfig, YoloKcfTracker
+from perception.tracking import KcfTracker, Tracker, YoloTracker
+from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
+from sim.camera import Frame
+from sim.sensing import DetectorErrorModel, ProjectedPerception, TargetView
+
+FRONT_ENDS = ("projected", "yolo", "kcf", "yolo_kcf")
+
+
+@dataclass(frozen=True)
+class DetectorConfig:
+    """The rendered front-ends' detector: weights file ('' = the shipped ones) and backend."""
+
+    weights: str = ""
+    backend: Literal["torch", "onnx"] = "torch"
+    threads: int = 1
+    threshold: float = 0.75
+
+    @property
+    def path(self) -> str:
+        return self.weights or str(DEFAULT_WEIGHTS)
+
+
+class FrontEnd:
+    """What the env asks of perception: reset per episode, one result per step."""
+
+    source = "none"
+    needs_frame = False
+
+    def reset(self, rng: np.random.Generator) -> None: ...
+
+    def perceive(self, view: TargetView, frame: Callable[[], Frame]) -> Detection | None:
+        raise NotImplementedError
+
+
+class ProjectedFrontEnd(FrontEnd):
+    source = "projected"
+
+    def __init__(self, model: DetectorErrorModel, width: int, height: int) -> None:
+        self.model = ProjectedPerception(model, width, height)
+
+    def reset(self, rng: np.random.Generator) -> None:
+        self.model.reset(rng)
+
+    def perceive(self, view: TargetView, frame: Callable[[], Frame]) -> Detection | None:
+        return self.model.detect(view)
+
+
+class TrackerFrontEnd(FrontEnd):
+    needs_frame = True
+
+    def __init__(self, tracker: Tracker) -> None:
+        self.tracker = tracker
+        self.source = tracker.name
+
+    def reset(self, rng: np.random.Generator) -> None:
+        self.tracker.reset()
+
+    def perceive(self, view: TargetView, frame: Callable[[], Frame]) -> Detection | None:
+        return self.tracker.update(frame().rgb)
+
+
+def make_front_end(name: str, sensing: DetectorErrorModel, detector: DetectorConfig,
+                   pipeline: PipelineConfig, width: int, height: int) -> FrontEnd:
+    if name == "projected":
+        return ProjectedFrontEnd(sensing, width, height)
+    if name not in FRONT_ENDS:
+        raise ValueError(f"perception={name!r} is invalid: allowed {', '.join(FRONT_ENDS)}")
+    yolo = YoloDetector(detector.path, backend=detector.backend, threads=detector.threads)
+    if name == "yolo":
+        return TrackerFrontEnd(YoloTracker(yolo, detector.threshold))
+    if name == "kcf":
+        return TrackerFrontEnd(KcfTracker(yolo, detector.threshold))
+    return TrackerFrontEnd(YoloKcfTracker(yolo, pipeline))

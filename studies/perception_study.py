@@ -1,0 +1,195 @@
+"""The paper's perception study: YOLO, KCF and YOLO-KCF on the evaluation sequences.
+
+    python studies/perception_study.py --data data/detector/eval --out runs/perception_study
+
+For every sequence (4 maneuvers x 2 backgrounds, filmed by an imperfect operator) each tracker
+starts fresh and sees the frames in order. Per tracker and sequence: frames per second of
+perception time alone (the ``update`` call, one thread), centre RMSE against the true boxes and,
+as the paper reports it, against YOLO's own detections; frames lost (target in view, no valid
+box), false boxes (a box with no target), and the YOLO-call rate. The table gives min / max / mean
+over sequences. Writes per_sequence.csv, table.md, summary.json and two plots (centre error over
+time on one sequence; FPS per tracker).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import time
+from collections import defaultdict
+from pathlib import Path
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from tqdm import tqdm
+
+from controllers.config import write_text_atomic
+from perception.box import BoundingBox, Detection
+from perception.pipeline import YoloKcfTracker
+from perception.tracking import KcfTracker, Tracker, YoloTracker
+from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
+from studies.cli import OneLineParser, fail, run_cli
+from studies.detector_data import load_rgb, read_labels
+
+TRACKERS = ("yolo", "kcf", "yolo_kcf")
+PLOT_SEQUENCE = "random_complex_0"
+
+
+def load_sequences(folder: Path) -> dict[str, list[tuple[Path, BoundingBox | None]]]:
+    seqs: dict[str, list] = defaultdict(list)
+    for label in read_labels(folder):
+        seqs[label.sequence].append((label.frame, label.image, label.box))
+    return {name: [(path, box) for _, path, box in sorted(items, key=lambda x: x[0])] for name, items in seqs.items()}
+
+
+def make_tracker(name: str, detector: YoloDetector) -> Tracker:
+    return {"yolo": YoloTracker, "kcf": KcfTracker, "yolo_kcf": YoloKcfTracker}[name](detector)
+
+
+def _centre_error(a: BoundingBox | None, b: BoundingBox | None) -> float:
+    if a is None or b is None:
+        return math.nan
+    return math.dist(a.center, b.center)
+
+
+def _rmse(errors: list[float]) -> float:
+    e = np.asarray([x for x in errors if not math.isnan(x)])
+    return float(np.sqrt(np.mean(e**2))) if len(e) else math.nan
+
+
+def run_sequence(tracker: Tracker, frames: list[np.ndarray]) -> tuple[list[Detection | None], float]:
+    tracker.reset()
+    out, total = [], 0.0
+    for rgb in frames:
+        t0 = time.perf_counter()
+        out.append(tracker.update(rgb))
+        total += time.perf_counter() - t0
+    return out, total
+
+
+def main() -> int:
+    p = OneLineParser(prog="perception_study.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("--data", type=Path, default=Path("data/detector/eval"))
+    p.add_argument("--weights", type=Path, default=DEFAULT_WEIGHTS)
+    p.add_argument("--backend", choices=["torch", "onnx"], default="torch")
+    p.add_argument("--out", type=Path, default=Path("runs/perception_study"))
+    args = p.parse_args()
+    seqs = load_sequences(args.data)
+    if not seqs:
+        fail("perception_study.py", f"{args.data} holds no sequences")
+    detector = YoloDetector(args.weights, backend=args.backend, threads=1)
+    rows, traces = [], {}
+    for name, items in tqdm(seqs.items(), desc="sequences", unit="seq"):
+        frames = [load_rgb(path) for path, _ in items]
+        truth = [box for _, box in items]
+        results = {}
+        for tracker_name in TRACKERS:
+            tracker = make_tracker(tracker_name, detector)
+            dets, seconds = run_sequence(tracker, frames)
+            results[tracker_name] = (dets, seconds, dict(tracker.stats))
+        yolo_boxes = [d.box if d else None for d in results["yolo"][0]]
+        for tracker_name, (dets, seconds, stats) in results.items():
+            boxes = [d.box if d else None for d in dets]
+            err_truth = [_centre_error(b, t) for b, t in zip(boxes, truth, strict=True)]
+            err_yolo = [_centre_error(b, y) for b, y in zip(boxes, yolo_boxes, strict=True)]
+            rows.append({
+                "sequence": name, "tracker": tracker_name, "frames": len(frames),
+                "fps": len(frames) / seconds, "ms_per_frame": 1e3 * seconds / len(frames),
+                "rmse_truth_px": _rmse(err_truth), "rmse_vs_yolo_px": _rmse(err_yolo),
+                "lost_frames": sum(b is None and t is not None for b, t in zip(boxes, truth, strict=True)),
+                "false_boxes": sum(b is not None and t is None for b, t in zip(boxes, truth, strict=True)),
+                "yolo_call_rate": stats.get("yolo_calls", 0) / len(frames),
+                "rejected_physics": stats.get("rejected_physics", 0), "rejected_apce": stats.get("rejected_apce", 0),
+            })
+            if name == PLOT_SEQUENCE or (PLOT_SEQUENCE not in seqs and name == next(iter(seqs))):
+                traces[tracker_name] = err_truth
+    summary = summarize(rows)
+    write_outputs(args.out, rows, summary, traces, detector)
+    print(table_markdown(summary))
+    print(f"\nwrote {args.out}/per_sequence.csv, table.md, summary.json, centre_error.png, fps.png")
+    return 0
+
+
+def summarize(rows: list[dict]) -> dict:
+    out = {}
+    for tracker in TRACKERS:
+        mine = [r for r in rows if r["tracker"] == tracker]
+        entry = {}
+        for key in ("fps", "rmse_truth_px", "rmse_vs_yolo_px", "yolo_call_rate"):
+            vals = np.array([r[key] for r in mine], dtype=np.float64)
+            vals = vals[~np.isnan(vals)]
+            entry[key] = {"min": float(vals.min()), "max": float(vals.max()), "mean": float(vals.mean())} \
+                if len(vals) else None
+        frames = sum(r["frames"] for r in mine)
+        entry["lost_frames_pct"] = 100.0 * sum(r["lost_frames"] for r in mine) / frames
+        entry["false_boxes_pct"] = 100.0 * sum(r["false_boxes"] for r in mine) / frames
+        entry["mean_ms_per_frame"] = 1e3 * sum(r["frames"] / r["fps"] for r in mine) / frames
+        out[tracker] = entry
+    yolo_ms, yk_ms = out["yolo"]["mean_ms_per_frame"], out["yolo_kcf"]["mean_ms_per_frame"]
+    out["speedup_yolo_kcf_over_yolo"] = yolo_ms / yk_ms
+    return out
+
+
+def table_markdown(summary: dict) -> str:
+    def mmm(entry, key, fmt):
+        s = entry[key]
+        return "n/a" if s is None else f"{s['min']:{fmt}} / {s['max']:{fmt}} / {s['mean']:{fmt}}"
+
+    lines = ["| tracker | FPS min / max / mean | RMSE vs truth px min / max / mean | RMSE vs YOLO px min / max / mean "
+             "| YOLO calls per frame | frames lost | false boxes |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for t in TRACKERS:
+        e = summary[t]
+        lines.append(f"| {t} | {mmm(e, 'fps', '.0f')} | {mmm(e, 'rmse_truth_px', '.2f')} | "
+                     f"{mmm(e, 'rmse_vs_yolo_px', '.2f')} | {e['yolo_call_rate']['mean']:.3f} | "
+                     f"{e['lost_frames_pct']:.1f} % | {e['false_boxes_pct']:.1f} % |")
+    lines.append(f"\nYOLO-KCF runs {summary['speedup_yolo_kcf_over_yolo']:.1f}x the frames per second of YOLO "
+                 "alone (total perception time over all frames).")
+    return "\n".join(lines)
+
+
+def write_outputs(out: Path, rows: list[dict], summary: dict, traces: dict, detector: YoloDetector) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    write_text_atomic(out / "per_sequence.csv", buf.getvalue())
+    write_text_atomic(out / "table.md", table_markdown(summary) + "\n")
+    write_text_atomic(out / "summary.json", json.dumps({"trackers": summary, "backend": detector.backend,
+                                                        "weights_meta": {k: detector.meta.get(k) for k in
+                                                                         ("command", "seed", "best_epoch")}},
+                                                       indent=2) + "\n")
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    for name, err in traces.items():
+        ax.plot(np.arange(len(err)) / 10.0, err, label=name, linewidth=1.0)
+    ax.set_yscale("symlog", linthresh=10)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("centre error vs truth (px)")
+    ax.set_title(f"centre error on {PLOT_SEQUENCE} (gaps: no valid box)", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "centre_error.png", dpi=150)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(4, 3.2))
+    data = [[r["fps"] for r in rows if r["tracker"] == t] for t in TRACKERS]
+    ax.boxplot(data, tick_labels=list(TRACKERS), widths=0.5)
+    ax.set_ylabel("frames per second (perception only, 1 thread)")
+    ax.set_yscale("log")
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "fps.png", dpi=150)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    run_cli("perception_study.py", main)
