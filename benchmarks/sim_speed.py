@@ -1,9 +1,10 @@
-"""Environment steps per second, one process, projected and rendered modes, and real-time factor.
+"""Environment steps per second, one process, per perception mode, and real-time factor.
 
     python benchmarks/sim_speed.py [--steps 2000] [--repeats 3]
 
-Rendered mode renders the default FPV frame every step (what a frame-based perception front-end
-costs before its own work). Actions are random in [-0.3, 0.3] of the limits; an episode that
+Modes: projected (no rendering); the FPV frame rendered every step on top of it (what a
+frame-based front-end costs before its own work); the full pipeline (rendered frame + YOLO-KCF,
+one thread). The PID flies (so the tracker sees a tracked target, as in a study); an episode that
 ends is reset, and reset time is excluded. Prints a markdown table (median of the repeats).
 """
 
@@ -13,25 +14,32 @@ import argparse
 import statistics
 import time
 
-import numpy as np
+from controllers.base import ControllerContext
+from controllers.registry import make
+from sim import ActiveTrackingEnv, EnvConfig
 
-from sim import ActiveTrackingEnv
 
+def measure(perception: str, render: bool, steps: int, seed: int) -> float:
+    env = ActiveTrackingEnv(EnvConfig(perception=perception))
+    sc = env.config.scenario
+    ctl = make("pid")
 
-def measure(render: bool, steps: int, seed: int) -> float:
-    env = ActiveTrackingEnv()
-    env.reset(seed=seed)
-    rng = np.random.default_rng(seed)
-    actions = rng.uniform(-0.3, 0.3, size=(steps, 4)).astype(np.float32)
+    def reset(s: int):
+        _, info = env.reset(seed=s)
+        ctl.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits, s))
+        return info
+
+    info = reset(seed)
     elapsed = 0.0
-    for a in actions:
+    for i in range(steps):
+        action = env.command_to_action(ctl.act(info["measurement"]))
         t0 = time.perf_counter()
-        _, _, term, trunc, _ = env.step(a)
+        _, _, term, trunc, info = env.step(action)
         if render:
             env.frame()
         elapsed += time.perf_counter() - t0
         if term or trunc:
-            env.reset(seed=int(rng.integers(1 << 30)))
+            info = reset(seed + 1000 * (i + 1))
     env.close()
     return steps / elapsed
 
@@ -48,11 +56,12 @@ def main() -> None:
           f"{cam.hfov_deg:.0f} deg, {args.steps} steps x {args.repeats} repeats (median)\n")
     print("| mode | steps/s | ms/step | real-time factor |")
     print("| --- | --- | --- | --- |")
-    for render in (False, True):
-        rates = [measure(render, args.steps if not render else args.steps // 4, seed) for seed in range(args.repeats)]
-        rate = statistics.median(rates)
-        name = "rendered (projected + frame)" if render else "projected"
-        print(f"| {name} | {rate:.0f} | {1e3 / rate:.2f} | {rate * sc.dt:.0f}x |")
+    modes = (("projected", "projected", False), ("rendered frame (projected + frame)", "projected", True),
+             ("full pipeline (frame + YOLO-KCF)", "yolo_kcf", False))
+    for name, perception, render in modes:
+        n = args.steps if perception == "projected" and not render else args.steps // 4
+        rate = statistics.median(measure(perception, render, n, seed) for seed in range(args.repeats))
+        print(f"| {name} | {rate:.0f} | {1e3 / rate:.2f} | {rate * sc.dt:.1f}x |")
 
 
 if __name__ == "__main__":

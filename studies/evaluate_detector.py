@@ -12,6 +12,7 @@ detector_eval.md and recall_vs_size.png into --out.
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 from pathlib import Path
@@ -52,7 +53,7 @@ def main() -> int:
     big = evaluate(dets, truths, THRESHOLD, truth_mask=[b is not None and b.size >= 12 for b in truths])
     free = evaluate(dets + empty_dets, truths + [lab.box for lab in empty], THRESHOLD)
     bins = []
-    for lo, hi in zip(SIZE_BINS[:-1], SIZE_BINS[1:], strict=True):
+    for lo, hi in itertools.pairwise(SIZE_BINS):
         hits = [any(d.confidence >= THRESHOLD and iou(d.box, b) >= 0.5 for d in ds)
                 for ds, b in zip(dets, truths, strict=True) if b is not None and lo <= b.size < hi]
         bins.append({"size_px": [lo, hi], "n": len(hits), "recall": float(np.mean(hits)) if hits else None})

@@ -1,0 +1,36 @@
+"""The shipped weights find the target in a few shipped frames (held-out evaluation sequences)."""
+
+import json
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
+
+DATA = Path(__file__).resolve().parent / "data"
+BOXES = json.loads((DATA / "boxes.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def detector():
+    return YoloDetector(DEFAULT_WEIGHTS)
+
+
+@pytest.mark.parametrize("name", sorted(BOXES))
+def test_shipped_weights_find_the_target_within_a_few_pixels(detector, name):
+    image = cv2.cvtColor(cv2.imread(str(DATA / name)), cv2.COLOR_BGR2RGB)
+    det = detector.best(image, 0.75)
+    assert det is not None, f"no detection at 0.75 in {name}"
+    truth = np.array(BOXES[name])
+    # centre within 3 px and each edge within 4 px: the box is 12-40 px, so this is a tight fit
+    assert np.hypot(*(np.array(det.box.center) - (truth[:2] + truth[2:]) / 2)) < 3.0
+    np.testing.assert_allclose(det.box.as_tuple(), truth, atol=4.0)
+
+
+def test_model_card_ships_beside_the_weights():
+    card = json.loads(DEFAULT_WEIGHTS.with_suffix(".json").read_text())
+    assert card["command"].startswith("python studies/train_detector.py")
+    assert {"seed", "train_config", "val", "parameters"} <= set(card)
+    assert DEFAULT_WEIGHTS.stat().st_size < 5_000_000

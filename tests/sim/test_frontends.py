@@ -1,0 +1,40 @@
+"""Rendered perception front-ends in the environment: the whole pipeline runs an episode."""
+
+import numpy as np
+import pytest
+
+from controllers.base import ControllerContext
+from controllers.registry import make
+from sim import ActiveTrackingEnv, EnvConfig
+
+
+@pytest.mark.parametrize("front_end", ["yolo_kcf", "yolo", "kcf"])
+def test_full_pipeline_episode_runs_and_tracks_at_the_start(front_end):
+    env = ActiveTrackingEnv(EnvConfig(perception=front_end))
+    _, info = env.reset(seed=0)
+    ctl = make("pid")
+    sc = env.config.scenario
+    ctl.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits, 0))
+    sources, errors = [], []
+    for _ in range(40):
+        _, _, term, trunc, info = env.step(env.command_to_action(ctl.act(info["measurement"])))
+        m, truth = info["measurement"], info["truth"]
+        sources.append(m.source)
+        if m.box is not None and truth["box"] is not None:
+            errors.append(np.hypot(*np.subtract(m.box.center, truth["box"].center)))
+        if term or trunc:
+            break
+    assert len(sources) == 40, "the target was lost within 4 s of a nominal start"
+    # the target starts centred at 8 m: the real detector/tracker must find it within a few px
+    assert np.median(errors) < 3.0
+    expected = {"yolo_kcf": {"yolo", "kcf"}, "yolo": {"yolo"}, "kcf": {"yolo", "kcf"}}[front_end]
+    assert set(sources) - {"none"} <= expected
+    if front_end == "yolo_kcf":
+        stats = env._perception.tracker.stats
+        assert stats["kcf_accepts"] > stats["yolo_calls"]  # KCF carries most frames
+    env.close()
+
+
+def test_unknown_front_end_is_refused():
+    with pytest.raises(ValueError, match="allowed projected, yolo, kcf, yolo_kcf"):
+        EnvConfig(perception="sonar")
