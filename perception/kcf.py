@@ -6,8 +6,10 @@ caller can check a detection before letting the filter learn from it; every dete
 its response map.
 
 Defaults and why:
-- ``padding = 1.5``: the window is 2.5x the target, room for the target to move between frames;
-  with ``min_window`` 32 px even a 5 px target gets a usable window.
+- ``padding = 2.5``: the window is 3.5x the target. The TPAMI 1.5 left too little room for a
+  17 px target under a shaking camera: on the development sequences (``data/detector/dev``, seed
+  800000, not the evaluation set) the share of KCF frames within 3 px of the truth rose from 61 %
+  to 87 % with 2.5 and ``min_window`` 48 px.
 - ``output_sigma_factor = 1/16``: measured here, it tracked every synthetic sequence at sub-pixel
   error where the TPAMI 0.1 lost two of four (measurements.md).
 - ``kernel_sigma = 0.2``, ``lambda_ = 1e-4``: the TPAMI values for raw pixels.
@@ -34,12 +36,12 @@ from perception.confidence import apce, psr
 
 @dataclass(frozen=True)
 class KcfConfig:
-    padding: float = 1.5
+    padding: float = 2.5
     lambda_: float = 1e-4
     output_sigma_factor: float = 1.0 / 16.0
     kernel_sigma: float = 0.2
     interp_factor: float = 0.075
-    min_window: int = 32
+    min_window: int = 48
     max_window: int = 96
 
     def __post_init__(self) -> None:

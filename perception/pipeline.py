@@ -10,14 +10,17 @@
 3. Both hold: accept, update the velocity estimate and the filter, keep using KCF.
 4. Either fails: YOLO runs as in 1 (accept and retrain, or no detection and drop the filter).
 
-Thresholds (``PipelineConfig``):
-- ``P_T = max(physics_px, physics_box_factor * box diagonal)``: 12 px or one box diagonal,
-  whichever is larger, so a close, fast target is not rejected for moving as it really does.
-- ``A_T = apce_ratio * running mean of accepted APCE`` once ``apce_warmup`` frames have been
-  accepted (before that the absolute ``apce_min``). Relative, because APCE depends on the target's
-  texture and window: on-target values measured 27-37 (5th percentile 15-25), 6-8 with the
-  target hidden (measurements.md), so 0.45 x the running mean separates the two. The first KCF
-  frame after each (re)training is left out of the mean: its peak is artificially sharp.
+Thresholds (``PipelineConfig``), set on the development sequences (``data/detector/dev``, seed
+800000), never on the evaluation set:
+- ``P_T = max(physics_px, physics_box_factor * box diagonal)``: 16 px or 1.5 box diagonals,
+  whichever is larger, so a close target or a shaking camera is not rejected for moving as it
+  really does (a 2-point velocity is noisy: 12 px / 1 diagonal rejected 23 % of good KCF frames).
+- ``A_T = apce_ratio * running mean of accepted APCE``, the mean an exponential one over
+  ``apce_window`` frames restarted at each (re)training; for the first ``apce_warmup`` frames the
+  absolute ``apce_min``. Relative and recent, because APCE depends on the target's size and on
+  what is behind it: a 17 px drone in a 60 px window gave a median 13 on target (5 over ground
+  texture at the 5th percentile), 5 once the filter had drifted off by 4 px or more. The first
+  KCF frame after each (re)training is left out of the mean: its peak is artificially sharp.
 - The velocity is the displacement between the last two accepted positions over the frames
   between them (``velocity_smoothing`` 0, the paper's estimate; > 0 blends in the previous one).
 A KCF result's confidence is ``min(1, APCE / running mean)``.
@@ -39,11 +42,12 @@ from perception.tracking import DEFAULT_THRESHOLD, Tracker, to_gray
 @dataclass(frozen=True)
 class PipelineConfig:
     threshold: float = DEFAULT_THRESHOLD
-    physics_px: float = 12.0
-    physics_box_factor: float = 1.0
-    apce_ratio: float = 0.45
-    apce_min: float = 10.0
-    apce_warmup: int = 10
+    physics_px: float = 16.0
+    physics_box_factor: float = 1.5
+    apce_ratio: float = 0.4
+    apce_min: float = 5.0
+    apce_warmup: int = 3
+    apce_window: int = 10
     velocity_smoothing: float = 0.0
 
     def __post_init__(self) -> None:
@@ -75,7 +79,7 @@ class YoloKcfTracker(Tracker):
         self._velocity = np.zeros(2)  # px per frame
         self._size = (0.0, 0.0)
         self._since_init = 0
-        self._apce_sum, self._apce_n = 0.0, 0
+        self._apce_mean, self._apce_n = 0.0, 0
         self.predicted: BoundingBox | None = None
         self.last_result = None
 
@@ -87,7 +91,7 @@ class YoloKcfTracker(Tracker):
         c = self.config
         if self._apce_n < c.apce_warmup:
             return c.apce_min
-        return c.apce_ratio * self._apce_sum / self._apce_n
+        return c.apce_ratio * self._apce_mean
 
     def prediction(self) -> np.ndarray | None:
         """``u_P``: the last accepted centre moved on by the velocity estimate."""
@@ -127,10 +131,11 @@ class YoloKcfTracker(Tracker):
                 self._accept(res.box)
                 self._since_init += 1
                 if self._since_init > 1:
-                    self._apce_sum += res.apce
                     self._apce_n += 1
+                    a = max(1.0 / self._apce_n, 1.0 / self.config.apce_window)
+                    self._apce_mean += a * (res.apce - self._apce_mean)
                 self.stats["kcf_accepts"] += 1
-                mean = self._apce_sum / max(self._apce_n, 1)
+                mean = self._apce_mean
                 return Detection(res.box, min(1.0, res.apce / mean) if mean > 0 else 1.0, "kcf")
             self.stats["rejected_physics" if not physics_ok else "rejected_apce"] += 1
             if not physics_ok and not apce_ok:
@@ -149,5 +154,6 @@ class YoloKcfTracker(Tracker):
         self.kcf.init(gray, det.box)
         self._active = True
         self._since_init = 0
+        self._apce_mean, self._apce_n = 0.0, 0
         self._accept(det.box)
         return det

@@ -79,9 +79,10 @@ def test_no_detection_propagates_the_last_estimate_with_its_velocity():
 
 
 def test_physics_threshold_scales_with_the_box():
-    tr = YoloKcfTracker(ScriptedDetector([(box_at(50, 50, 40.0), 0.9)]), PipelineConfig(), ScriptedKcf([]))
+    cfg = PipelineConfig()
+    tr = YoloKcfTracker(ScriptedDetector([(box_at(50, 50, 40.0), 0.9)]), cfg, ScriptedKcf([]))
     tr.update(FRAME)
-    assert tr.physics_threshold() == pytest.approx(np.hypot(40, 40))
+    assert tr.physics_threshold() == pytest.approx(cfg.physics_box_factor * np.hypot(40, 40))
 
 
 def test_yolo_and_kcf_baselines():
