@@ -106,7 +106,7 @@ class ActiveTrackingEnv(gym.Env):
         world, chaser, target, maneuver = self.world, self.chaser, self.target, self.maneuver
         substeps, dt_phys = sc.substeps, 1.0 / sc.physics_hz
         for i in range(substeps):
-            if i % chaser._vel_every == 0:
+            if i % chaser.velocity_loop_every == 0:
                 vx, vy, vz = maneuver.velocity(self.t + i * dt_phys)
                 yaw = target.yaw()
                 c, s = math.cos(yaw), math.sin(yaw)

@@ -206,6 +206,11 @@ class Quadrotor:
         self._t_min = af.thrust_coeff * af.motor_speed_min**2
         self._t_max = af.thrust_coeff * af.motor_speed_max**2
 
+    @property
+    def velocity_loop_every(self) -> int:
+        """Physics steps per velocity-loop update (the rate at which a new set-point matters)."""
+        return self._vel_every
+
     def hide_from_cameras(self) -> None:
         """Stop drawing the body. The chaser hides from its own camera: its near-plane-clipped
         triangles cost TinyRenderer 3 ms a frame (measured) and would never be seen."""
