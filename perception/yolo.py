@@ -70,7 +70,7 @@ def preprocess(image: np.ndarray) -> tuple[np.ndarray, tuple[int, int]]:
     h, w = image.shape[:2]
     ph, pw = (-h) % 16, (-w) % 16
     if ph or pw:
-        image = cv2.copyMakeBorder(image, 0, ph, 0, pw, cv2.BORDER_CONSTANT, value=(114, 114, 114))
+        image = cv2.copyMakeBorder(image, 0, ph, 0, pw, cv2.BORDER_REPLICATE)
     x = image.astype(np.float32).transpose(2, 0, 1)[None] / 255.0
     return np.ascontiguousarray(x), (h, w)
 

@@ -43,10 +43,13 @@ def test_nms_keeps_the_best_of_overlapping_boxes_and_distinct_ones():
     assert nms(np.zeros((0, 4), np.float32), np.zeros(0, np.float32)).size == 0
 
 
-def test_preprocess_pads_to_multiple_of_16():
-    x, size = preprocess(np.zeros((300, 400, 3), np.uint8))
+def test_preprocess_pads_to_multiple_of_16_by_replicating_the_edge():
+    """A constant grey band made the network see a target along the padded rows (measured: 1.5
+    false boxes per empty frame); replicated edge rows carry no edge to respond to."""
+    image = np.random.default_rng(0).integers(0, 255, (300, 400, 3), dtype=np.uint8)
+    x, size = preprocess(image)
     assert x.shape == (1, 3, 304, 400) and size == (300, 400)
-    assert x[0, 0, -1, 0] == pytest.approx(114 / 255)
+    np.testing.assert_array_equal(x[0, :, 300:, :], np.repeat(x[0, :, 299:300, :], 4, axis=1))
 
 
 def test_model_outputs_match_strides():
