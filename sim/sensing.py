@@ -5,8 +5,7 @@ target's outline points projected through the FPV camera, the fraction of it ins
 and occlusion by ray tests against the scenery. ``ProjectedPerception`` turns that truth into
 what a detector would report: misses that grow as the target gets small, leaves the image or
 hides behind scenery; box jitter; rare false positives. Its parameters are the defaults of
-``DetectorErrorModel``, to be refitted against the real detector (``studies/calibrate_sensing.py``
-once the detector exists).
+``DetectorErrorModel``, fitted against the real detector by ``studies/calibrate_sensing.py``.
 """
 
 from __future__ import annotations
@@ -90,16 +89,22 @@ class DetectorErrorModel:
     deviation ``jitter_px + jitter_frac * size``. False positives: with probability
     ``false_positive_rate`` per frame, a box of random size anywhere; it replaces the true one
     half the time. Confidences of kept detections are spread over [threshold, 1].
+
+    Defaults: fitted to the shipped detector (``perception/data/yolo_tiny.pt``) on 1800 rendered
+    frames by ``python studies/calibrate_sensing.py --data data/detector/val --empty
+    data/detector/empty`` (hit = confidence >= 0.75 and IoU >= 0.5), rounded. The detector finds
+    half of the 3.6 px targets and 96 % from 5 px on; partly visible targets barely lower its hit
+    rate (the fitted power is 0.08, from border cases: the frames hold little occlusion).
     """
 
-    size50_px: float = 5.0
-    size_scale_px: float = 1.0
-    p_max: float = 0.995
-    border_power: float = 2.0
-    occlusion_power: float = 2.0
-    jitter_px: float = 0.4
-    jitter_frac: float = 0.03
-    false_positive_rate: float = 0.002
+    size50_px: float = 3.63
+    size_scale_px: float = 0.317
+    p_max: float = 0.956
+    border_power: float = 0.078
+    occlusion_power: float = 0.078
+    jitter_px: float = 0.52
+    jitter_frac: float = 0.018
+    false_positive_rate: float = 0.0089
     false_positive_size_px: tuple[float, float] = (6.0, 30.0)
     confidence_threshold: float = 0.75
 

@@ -42,7 +42,7 @@ def test_detection_probability_falls_with_size_border_and_occlusion():
     m = DetectorErrorModel()
     assert m.detect_probability(_view(20)) == pytest.approx(m.p_max, rel=1e-3)
     assert m.detect_probability(_view(m.size50_px)) == pytest.approx(m.p_max / 2)
-    assert m.detect_probability(_view(20, inside=0.5)) == pytest.approx(m.p_max * 0.25, rel=1e-3)
+    assert m.detect_probability(_view(20, inside=0.5)) == pytest.approx(m.p_max * 0.5**m.border_power, rel=1e-3)
     assert m.detect_probability(_view(20, visible=0.0)) == 0.0
 
 
