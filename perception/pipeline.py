@@ -15,9 +15,10 @@ Thresholds (``PipelineConfig``), set on the development sequences (``data/detect
 - ``P_T = max(physics_px, physics_box_factor * box diagonal)``: 16 px or 1.5 box diagonals,
   whichever is larger, so a close target or a shaking camera is not rejected for moving as it
   really does (a 2-point velocity is noisy: 12 px / 1 diagonal rejected 23 % of good KCF frames).
-- ``A_T = apce_ratio * running mean of accepted APCE``, the mean an exponential one over
-  ``apce_window`` frames restarted at each (re)training; for the first ``apce_warmup`` frames the
-  absolute ``apce_min``. Relative and recent, because APCE depends on the target's size and on
+- ``A_T = max(apce_min, apce_ratio * running mean of accepted APCE)``, the mean an exponential one
+  over ``apce_window`` frames restarted at each (re)training; for the first ``apce_warmup`` frames
+  ``apce_min`` alone. The floor matters: without it a drifting filter drags the recent mean, and
+  with it the threshold, down with it (seen: 5.0 falling to 1.8 over ten drifting frames). Relative and recent, because APCE depends on the target's size and on
   what is behind it: a 17 px drone in a 60 px window gave a median 13 on target (5 over ground
   texture at the 5th percentile), 5 once the filter had drifted off by 4 px or more. The first
   KCF frame after each (re)training is left out of the mean: its peak is artificially sharp.
@@ -91,7 +92,7 @@ class YoloKcfTracker(Tracker):
         c = self.config
         if self._apce_n < c.apce_warmup:
             return c.apce_min
-        return c.apce_ratio * self._apce_mean
+        return max(c.apce_min, c.apce_ratio * self._apce_mean)
 
     def prediction(self) -> np.ndarray | None:
         """``u_P``: the last accepted centre moved on by the velocity estimate."""
