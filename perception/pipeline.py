@@ -19,8 +19,9 @@ Thresholds (``PipelineConfig``), set on the development sequences (``data/detect
   over ``apce_window`` frames restarted at each (re)training; for the first ``apce_warmup`` frames
   ``apce_min`` alone. The floor matters: without it a drifting filter drags the recent mean, and
   with it the threshold, down with it (seen: 5.0 falling to 1.8 over ten drifting frames).
-  Relative and recent, because APCE depends on the target's size and on what is behind it: a 17 px drone in a 60 px window gave a median 13 on target (5 over ground
-  texture at the 5th percentile), 5 once the filter had drifted off by 4 px or more. The first
+  Relative and recent, because APCE depends on the target's size and on what is behind it: a
+  17 px drone in a 60 px window gave a median 13 on target (5 over ground texture at the 5th
+  percentile), 5 once the filter had drifted off by 4 px or more. The first
   KCF frame after each (re)training is left out of the mean: its peak is artificially sharp.
 - The velocity is the displacement between the last two accepted positions over the frames
   between them (``velocity_smoothing`` 0, the paper's estimate; > 0 blends in the previous one).
