@@ -132,11 +132,13 @@ class Kcf:
         self._xf = sfft.rfft2(x)
         self._xx = float(np.sum(x * x))
 
-    def detect(self, gray: np.ndarray) -> KcfResult:
-        """Where the target moved: the response peak in the window around the last box."""
+    def detect(self, gray: np.ndarray, center: tuple[float, float] | None = None) -> KcfResult:
+        """Where the target moved: the response peak in the window around ``center`` (default:
+        the last box's centre; a tracker with a motion model passes its prediction)."""
         if self.box is None:
             raise RuntimeError("Kcf.detect before init")
-        z = self._features(gray, self.box.center)
+        cx, cy = self.box.center if center is None else (float(center[0]), float(center[1]))
+        z = self._features(gray, (cx, cy))
         zf = sfft.rfft2(z)
         kzf = sfft.rfft2(self._kernel(zf, self._xf, float(np.sum(z * z)), self._xx))
         response = sfft.irfft2(self._alphaf * kzf, s=(self._th, self._tw)).astype(np.float32)
@@ -146,7 +148,6 @@ class Kcf:
             sy -= self._th
         if sx > self._tw / 2:
             sx -= self._tw
-        cx, cy = self.box.center
         nx, ny = cx + sx / self._scale, cy + sy / self._scale
         w, h = self.box.width, self.box.height
         box = BoundingBox(nx - w / 2, ny - h / 2, nx + w / 2, ny + h / 2)

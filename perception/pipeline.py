@@ -25,6 +25,10 @@ Thresholds (``PipelineConfig``), set on the development sequences (``data/detect
   KCF frame after each (re)training is left out of the mean: its peak is artificially sharp.
 - The velocity is the displacement between the last two accepted positions over the frames
   between them (``velocity_smoothing`` 0, the paper's estimate; > 0 blends in the previous one).
+- ``search_at_prediction`` (off: the paper's flowchart searches where the target last was): KCF
+  searches around ``u_P`` instead. Measured both ways: in the closed loop (PID, nominal, seeds
+  5000-5005) it kept one more XY episode to the end; on the development sequences, whose operator
+  shake makes the two-point velocity noisy, it raised the centre RMSE from 7 to 58 px.
 A KCF result's confidence is ``min(1, APCE / running mean)``.
 """
 
@@ -51,6 +55,7 @@ class PipelineConfig:
     apce_warmup: int = 3
     apce_window: int = 10
     velocity_smoothing: float = 0.0
+    search_at_prediction: bool = False
 
     def __post_init__(self) -> None:
         if not 0 < self.threshold < 1:
@@ -123,10 +128,11 @@ class YoloKcfTracker(Tracker):
         self._gap += 1
         self.last_result = None
         if self._active:
-            res = self.kcf.detect(gray)
+            u_p = self.prediction()
+            res = self.kcf.detect(gray, center=u_p if self.config.search_at_prediction else None)
             self.last_result = res
             u_kcf = np.array(res.box.center)
-            physics_ok = float(np.linalg.norm(u_kcf - self.prediction())) < self.physics_threshold()
+            physics_ok = float(np.linalg.norm(u_kcf - u_p)) < self.physics_threshold()
             apce_ok = res.apce > self.apce_threshold()
             if physics_ok and apce_ok:
                 self.kcf.update(gray, res.box)

@@ -35,7 +35,7 @@ class ScriptedKcf:
     def init(self, gray, box):
         self.inits.append(box)
 
-    def detect(self, gray):
+    def detect(self, gray, center=None):
         self.detects += 1
         box, apce = self.script.pop(0)
         return KcfResult(box, np.zeros((4, 4)), 1.0, apce, 10.0)
