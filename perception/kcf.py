@@ -107,6 +107,11 @@ class Kcf:
         self._alphaf = self._solve(x)
         self._set_model(x)
 
+    @property
+    def template_size(self) -> tuple[int, int]:
+        """(width, height) of the filter's template, in template pixels (the FFT size)."""
+        return self._tw, self._th
+
     def _features(self, gray: np.ndarray, center: tuple[float, float]) -> np.ndarray:
         """The search window around ``center`` resampled to the template size, normalised and windowed."""
         patch = cv2.getRectSubPix(gray, (round(self._win[0]), round(self._win[1])), center)

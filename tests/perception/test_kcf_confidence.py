@@ -53,7 +53,7 @@ def test_kcf_follows_a_translating_patch_to_subpixel_accuracy_and_apce_collapses
         kcf.update(frame(x, y), res.box)
     assert max(errors) < 1.0
     assert np.mean(errors) < 0.5
-    assert res.response.shape == (kcf._th, kcf._tw)
+    assert res.response.shape == kcf.template_size[::-1]
     hidden = kcf.detect(frame(0, 0, show=False))
     assert hidden.apce < 0.3 * np.median(apces)  # the filter finds no target: the map flattens
 
@@ -62,6 +62,6 @@ def test_large_targets_are_resampled_to_the_max_window():
     frame = _scene(np.random.default_rng(1))
     kcf = Kcf(KcfConfig(max_window=64))
     kcf.init(frame(100, 100), BoundingBox(60, 60, 140, 140))
-    assert max(kcf._tw, kcf._th) <= 64
+    assert max(kcf.template_size) <= 64
     res = kcf.detect(frame(100, 100))
     assert np.allclose(res.box.center, (100, 100), atol=1.0)
