@@ -1,0 +1,183 @@
+"""EKF of the target's position and velocity relative to the chaser, from boxes and ranges.
+
+State ``x = [p, v]``: the target's position relative to the chaser (m) and its velocity (m/s),
+both in world-aligned axes (ENU), a constant-velocity model driven by white acceleration noise of
+``accel_std``. The chaser's own motion (odometry: velocity and attitude, from the ``Measurement``)
+enters the prediction as a known input: ``p' = p + dt (v - v_chaser)``.
+
+Measurements: the box centre ``(u, v)`` in pixels through the pinhole model and the range ``d``,
+measured when the scenario provides it, else from the box width and the target's known width
+(``target_width * fx / w``, with a larger variance). Robustness: no update on a missed frame
+(prediction only); innovations beyond the chi-square gate ``gate_probability`` are rejected as
+outliers; position variance is capped at ``max_position_var`` (the estimate is then flagged
+``lost`` and the next detection re-initialises the filter); ``reinit_after`` consecutive gated
+detections also re-initialise it (the target really is elsewhere).
+
+filterpy's ``ExtendedKalmanFilter`` does the algebra; this class supplies the models.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from filterpy.kalman import ExtendedKalmanFilter
+from scipy.stats import chi2
+
+from perception.box import BoundingBox
+from perception.camera_model import CameraIntrinsics
+
+_R_BODY_FROM_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
+
+
+@dataclass(frozen=True)
+class EstimatorConfig:
+    accel_std: float = 2.5  # m/s^2: a nominal sine's RMS acceleration is A 2 pi f / sqrt 2 = 2.2
+    pixel_std: float = 1.0
+    range_std_frac: float = 0.03
+    range_std_min: float = 0.1
+    box_range_std_frac: float = 0.12
+    target_width: float = 0.57
+    init_velocity_std: float = 4.0
+    gate_probability: float = 0.999
+    max_position_var: float = 25.0
+    reinit_after: int = 3
+
+    def __post_init__(self) -> None:
+        for name in ("accel_std", "pixel_std", "range_std_frac", "box_range_std_frac", "target_width",
+                     "init_velocity_std", "max_position_var"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"estimator.{name}={getattr(self, name)} is invalid: allowed > 0")
+        if not 0 < self.gate_probability < 1:
+            raise ValueError(f"estimator.gate_probability={self.gate_probability}: allowed (0, 1)")
+
+
+def camera_rotation(yaw: float, pitch: float = 0.0, roll: float = 0.0) -> np.ndarray:
+    """World <- optical rotation of a forward-looking camera on a body with these ZYX angles."""
+    cy, sy, cp, sp, cr, sr = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch), math.cos(roll), \
+        math.sin(roll)
+    r_wb = np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+    return r_wb @ _R_BODY_FROM_OPTICAL
+
+
+class TargetEstimator:
+    """Feed ``step`` once per control period; read ``position``, ``velocity``, ``predicted_pixel``."""
+
+    def __init__(self, intrinsics: CameraIntrinsics, dt: float, config: EstimatorConfig | None = None) -> None:
+        self.k = intrinsics
+        self.dt = dt
+        self.config = c = config or EstimatorConfig()
+        self._gate = float(chi2.ppf(c.gate_probability, 3))
+        f = np.eye(6)
+        f[:3, 3:] = dt * np.eye(3)
+        q1 = np.array([[dt**4 / 4, dt**3 / 2], [dt**3 / 2, dt**2]]) * c.accel_std**2
+        self._q = np.kron(q1, np.eye(3))
+        self._f = f
+        self._b = np.vstack((-dt * np.eye(3), np.zeros((3, 3))))
+        self.reset()
+
+    def reset(self) -> None:
+        self.ekf: ExtendedKalmanFilter | None = None
+        self.lost = True
+        self.last_nis = math.nan
+        self.rejected = 0
+        self.stats = {"updates": 0, "predict_only": 0, "gated": 0, "reinits": 0}
+
+    # ------------------------------------------------------------------ models
+    def _measurement(self, box: BoundingBox, range_m: float | None) -> tuple[np.ndarray, np.ndarray]:
+        c = self.config
+        u, v = box.center
+        if range_m is not None and range_m > 0:
+            d, sd = range_m, max(c.range_std_min, c.range_std_frac * range_m)
+        else:
+            d = c.target_width * self.k.fx / max(box.width, 1.0)
+            sd = c.box_range_std_frac * d
+        return np.array([u, v, d]), np.diag([c.pixel_std**2, c.pixel_std**2, sd**2])
+
+    def _hx(self, x: np.ndarray, r_wc: np.ndarray) -> np.ndarray:
+        pc = r_wc.T @ x[:3]
+        z = max(pc[2], 1e-3)
+        return np.array([self.k.fx * pc[0] / z + self.k.cx, self.k.fy * pc[1] / z + self.k.cy,
+                         float(np.linalg.norm(x[:3]))])
+
+    def _h_jacobian(self, x: np.ndarray, r_wc: np.ndarray) -> np.ndarray:
+        pc = r_wc.T @ x[:3]
+        z = max(pc[2], 1e-3)
+        d_uv = np.array([[self.k.fx / z, 0.0, -self.k.fx * pc[0] / z**2],
+                         [0.0, self.k.fy / z, -self.k.fy * pc[1] / z**2]]) @ r_wc.T
+        h = np.zeros((3, 6))
+        h[:2, :3] = d_uv
+        h[2, :3] = x[:3] / max(float(np.linalg.norm(x[:3])), 1e-6)
+        return h
+
+    def _init(self, z: np.ndarray, r: np.ndarray, r_wc: np.ndarray, v_chaser: np.ndarray) -> None:
+        c = self.config
+        ray = r_wc @ self.k.bearing(z[0], z[1])
+        ekf = ExtendedKalmanFilter(dim_x=6, dim_z=3)
+        ekf.x = np.concatenate((z[2] * ray, np.zeros(3)))
+        # position: range variance along the ray, pixel variance across it; velocity: a prior only
+        across = (c.pixel_std / self.k.fx * z[2]) ** 2
+        p_pos = across * np.eye(3) + (r[2, 2] - across) * np.outer(ray, ray)
+        ekf.P = np.block([[p_pos, np.zeros((3, 3))], [np.zeros((3, 3)), c.init_velocity_std**2 * np.eye(3)]])
+        ekf.F, ekf.Q, ekf.B = self._f, self._q, self._b
+        self.ekf = ekf
+        self.lost = False
+        self.rejected = 0
+        self.stats["reinits"] += 1
+
+    # ------------------------------------------------------------------ one control period
+    def step(self, box: BoundingBox | None, range_m: float | None, v_chaser_world: np.ndarray,
+             r_wc: np.ndarray) -> None:
+        """Predict over dt with the chaser's velocity, then update with this period's box if any."""
+        v_chaser_world = np.asarray(v_chaser_world, dtype=np.float64)
+        if self.ekf is not None:
+            self.ekf.predict(u=v_chaser_world)
+            if np.trace(self.ekf.P[:3, :3]) / 3 > self.config.max_position_var:
+                self.lost = True
+        if box is None:
+            self.stats["predict_only"] += 1
+            return
+        z, r = self._measurement(box, range_m)
+        if self.ekf is None or self.lost:
+            self._init(z, r, r_wc, v_chaser_world)
+            return
+        h = self._h_jacobian(self.ekf.x, r_wc)
+        hx = self._hx(self.ekf.x, r_wc)
+        y = z - hx
+        s = h @ self.ekf.P @ h.T + r
+        nis = float(y @ np.linalg.solve(s, y))
+        self.last_nis = nis
+        if nis > self._gate:
+            self.stats["gated"] += 1
+            self.rejected += 1
+            if self.rejected >= self.config.reinit_after:
+                self._init(z, r, r_wc, v_chaser_world)
+            return
+        self.rejected = 0
+        # linearised at the prior, so the Jacobian and prediction computed for the gate are reused
+        self.ekf.update(z, lambda _x: h, lambda _x: hx, R=r)
+        self.stats["updates"] += 1
+
+    # ------------------------------------------------------------------ outputs
+    @property
+    def ready(self) -> bool:
+        return self.ekf is not None and not self.lost
+
+    @property
+    def position(self) -> np.ndarray:
+        return self.ekf.x[:3].copy()
+
+    @property
+    def velocity(self) -> np.ndarray:
+        return self.ekf.x[3:].copy()
+
+    @property
+    def covariance(self) -> np.ndarray:
+        return self.ekf.P.copy()
+
+    def predicted_pixel(self, r_wc: np.ndarray) -> tuple[float, float]:
+        z = self._hx(self.ekf.x, r_wc)
+        return float(z[0]), float(z[1])
