@@ -83,6 +83,8 @@ class Measurement:
     ``range`` is the measured distance to the target (m) or None. ``velocity`` is the chaser's
     own velocity in its level frame (odometry) and ``yaw`` its heading (rad, world).
     ``age`` is how old the perception result is (s): 0 unless a compute model delays it.
+    ``roll`` and ``pitch`` are the chaser's attitude (rad, ZYX with ``yaw``) from its IMU: the camera
+    is body-fixed, so a controller that reasons in 3-D needs them to place a pixel in the world.
     """
 
     t: float
@@ -94,6 +96,8 @@ class Measurement:
     yaw: float
     intrinsics: CameraIntrinsics
     age: float = 0.0
+    roll: float = 0.0
+    pitch: float = 0.0
 
     @property
     def detected(self) -> bool:

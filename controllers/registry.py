@@ -11,6 +11,7 @@ from controllers.config import ConfigError, merge
 
 BUILTINS: dict[str, str] = {
     "pid": "controllers.pid:IbvsPid",
+    "ekf_ibvs": "controllers.ekf_ibvs:EkfIbvs",
 }
 ENTRY_POINT_GROUP = "chasebench.controllers"
 

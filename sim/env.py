@@ -155,9 +155,11 @@ class ActiveTrackingEnv(gym.Env):
         self._cam = (cam_pos, r_wc)
         det = self._perception.perceive(view, self.frame)
         yaw = math.atan2(c_rot[1, 0], c_rot[0, 0])
+        pitch = math.asin(max(-1.0, min(1.0, -c_rot[2, 0])))
+        roll = math.atan2(c_rot[2, 1], c_rot[2, 2])
         c, s = math.cos(yaw), math.sin(yaw)
         v_level = (c * c_vel[0] + s * c_vel[1], -s * c_vel[0] + c * c_vel[1], float(c_vel[2]))
-        meas = self._measurement(det, view, v_level, yaw)
+        meas = self._measurement(det, view, v_level, (roll, pitch, yaw))
         truth = {
             "chaser_position": c_pos, "target_position": t_pos, "target_velocity": t_vel,
             "distance": float(np.linalg.norm(t_pos - c_pos)), "view": view,
@@ -165,16 +167,16 @@ class ActiveTrackingEnv(gym.Env):
         }
         return meas, truth
 
-    def _measurement(self, det: Detection | None, view: TargetView,
-                     v_level: tuple[float, float, float], yaw: float) -> Measurement:
+    def _measurement(self, det: Detection | None, view: TargetView, v_level: tuple[float, float, float],
+                     attitude: tuple[float, float, float]) -> Measurement:
         noise = self._range_rng.standard_normal()
         rng_m = None
         if det is not None:
             rng_m = max(view.distance * (1.0 + self.config.scenario.range_noise * noise), 0.0)
         return Measurement(
             t=self.t, box=det.box if det else None, confidence=det.confidence if det else 0.0,
-            source=det.source if det else "none", range=rng_m, velocity=v_level, yaw=yaw,
-            intrinsics=self.intrinsics,
+            source=det.source if det else "none", range=rng_m, velocity=v_level, yaw=attitude[2],
+            intrinsics=self.intrinsics, roll=attitude[0], pitch=attitude[1],
         )
 
     # ------------------------------------------------------------------ frames
