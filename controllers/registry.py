@@ -12,6 +12,7 @@ from controllers.config import ConfigError, merge
 BUILTINS: dict[str, str] = {
     "pid": "controllers.pid:IbvsPid",
     "ekf_ibvs": "controllers.ekf_ibvs:EkfIbvs",
+    "mpc": "controllers.mpc:Mpc",
 }
 ENTRY_POINT_GROUP = "chasebench.controllers"
 
