@@ -7,7 +7,8 @@ velocity in its level frame: each feature error is driven to zero at its gain, a
 target velocity (the ``de/dt`` term) is fed forward so the chaser moves with the target instead of
 reacting to where it was:
 
-- yaw rate = ``k_psi`` x horizontal bearing + the line-of-sight rate the target's motion causes;
+- yaw rate = ``k_psi`` x horizontal bearing + the line-of-sight rate of the relative motion
+  (target minus chaser velocity: once the chaser moves with the target there is none to turn for);
 - lateral and vertical speeds = the target's level-frame velocity + ``k_y``, ``k_z`` x offsets;
 - forward speed = the target's forward velocity + ``k_x`` x (range - d*) x cos^2(elevation): the
   approach is damped while the target is far above or below, where closing in would steepen the
@@ -78,7 +79,8 @@ class EkfIbvs(Controller):
         distance = math.hypot(horizontal, pz)
         bearing = math.atan2(py, px)
         self._side = 1.0 if bearing > 0 else -1.0
-        los_rate = (px * vy - py * vx) / horizontal**2
+        rel_x, rel_y = vx - vl[0], vy - vl[1]  # relative velocity, level frame
+        los_rate = (px * rel_y - py * rel_x) / horizontal**2
         cos_el = horizontal / distance
         ff = c.feedforward
         return VelocityCommand(

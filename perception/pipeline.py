@@ -47,6 +47,8 @@ from perception.tracking import DEFAULT_THRESHOLD, Tracker, to_gray
 
 @dataclass(frozen=True)
 class PipelineConfig:
+    """``threshold``: YOLO's confidence threshold (in the env it is ``detector.threshold``)."""
+
     threshold: float = DEFAULT_THRESHOLD
     physics_px: float = 16.0
     physics_box_factor: float = 1.5

@@ -21,8 +21,9 @@ from sim.wind import WindConfig
 class ScenarioConfig:
     """Start, maneuver distribution, timing and termination, as in the paper.
 
-    ``range_noise``: the measured distance is the true one times (1 + N(0, range_noise)),
-    available only with a valid detection, standing in for the paper's distance input.
+    ``range_noise``: the measured distance is the true one times (1 + N(0, range_noise)), from a
+    rangefinder along the detected box's centre ray: available only when a valid box's centre lies
+    on the target (a false or drifted box gets no range), standing in for the paper's distance input.
     """
 
     distribution: str = "nominal"

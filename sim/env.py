@@ -21,7 +21,7 @@ import numpy as np
 
 from controllers.base import Measurement, VelocityCommand
 from controllers.observation import ObservationBuilder
-from perception.box import Detection
+from perception.box import BoundingBox, Detection
 from sim.backdrop import Backdrop
 from sim.camera import FpvCamera, Frame
 from sim.config import EnvConfig
@@ -35,6 +35,10 @@ from sim.world import World
 
 TARGET_COLOR = (0.10, 0.10, 0.12, 1.0)
 CHASER_COLOR = (0.75, 0.2, 0.15, 1.0)
+
+
+def _contains(box: BoundingBox, point: tuple[float, float]) -> bool:
+    return box.xmin <= point[0] <= box.xmax and box.ymin <= point[1] <= box.ymax
 
 
 class ActiveTrackingEnv(gym.Env):
@@ -171,7 +175,8 @@ class ActiveTrackingEnv(gym.Env):
                      attitude: tuple[float, float, float]) -> Measurement:
         noise = self._range_rng.standard_normal()
         rng_m = None
-        if det is not None:
+        if det is not None and view.full_box is not None and _contains(view.full_box, det.box.center):
+            # a rangefinder along the box centre's ray returns the target only if the ray hits it
             rng_m = max(view.distance * (1.0 + self.config.scenario.range_noise * noise), 0.0)
         return Measurement(
             t=self.t, box=det.box if det else None, confidence=det.confidence if det else 0.0,

@@ -8,7 +8,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -25,12 +25,19 @@ FRONT_ENDS = ("projected", "yolo", "kcf", "yolo_kcf")
 
 @dataclass(frozen=True)
 class DetectorConfig:
-    """The rendered front-ends' detector: weights file ('' = the shipped ones) and backend."""
+    """The rendered front-ends' detector: weights file ('' = the shipped ones), backend, threads,
+    and the confidence threshold every rendered front-end applies (the paper's 0.75)."""
 
     weights: str = ""
     backend: Literal["torch", "onnx"] = "torch"
     threads: int = 1
     threshold: float = 0.75
+
+    def __post_init__(self) -> None:
+        if not 0 < self.threshold < 1:
+            raise ValueError(f"detector.threshold={self.threshold} is invalid: allowed (0, 1)")
+        if self.threads < 1:
+            raise ValueError(f"detector.threads={self.threads} is invalid: allowed >= 1")
 
     @property
     def path(self) -> str:
@@ -87,4 +94,4 @@ def make_front_end(name: str, sensing: DetectorErrorModel, detector: DetectorCon
         return TrackerFrontEnd(YoloTracker(yolo, detector.threshold))
     if name == "kcf":
         return TrackerFrontEnd(KcfTracker(yolo, detector.threshold))
-    return TrackerFrontEnd(YoloKcfTracker(yolo, pipeline))
+    return TrackerFrontEnd(YoloKcfTracker(yolo, replace(pipeline, threshold=detector.threshold)))

@@ -4,10 +4,12 @@ The paper's sine maneuvers fly ``v_x = 0.5`` forward and ``A sin(2 pi f t)`` lat
 or vertically (YZ plane). ``DISTRIBUTIONS`` holds the case-study draws of ``A`` and ``f``.
 
 Clipping (documented physical range): ``f`` is clipped to [0.05, 0.25] Hz and ``A`` to
-[0, mu_A + 3 sigma_A]. The lower frequency bound keeps a YZ-plane excursion ``A / (2 pi f)``
-of the strongest high_amp draw (13 m/s) at 41 m, under the 50 m start altitude, so no target
-flies into the ground; 0.25 Hz is the nominal mean plus 3 sigma. A negative amplitude is the
-same maneuver half a period later, so amplitudes below 0 are clipped to 0 (a straight line).
+[mu_A - 3 sigma_A, mu_A + 3 sigma_A]. A negative amplitude is a mirrored maneuver (XY: to the
+other side first; YZ: down first), kept as drawn, so low_amp's A ~ N(1, 1) is not turned into
+straight lines. A YZ target's altitude swings by ``2 A / (2 pi f)`` on one side of its start;
+the 0.05 Hz floor bounds the strongest high_amp climb (13 m/s) to 83 m and the deepest dive
+(low_amp, A = -2 m/s) to 13 m, under the 50 m start altitude. 0.25 Hz is the nominal mean
+plus 3 sigma.
 """
 
 from __future__ import annotations
@@ -98,7 +100,8 @@ class SineDistribution:
     freq_std: float = 0.05
 
     def sample(self, rng: np.random.Generator) -> SineManeuver:
-        amp = float(np.clip(rng.normal(self.amp_mean, self.amp_std), 0.0, self.amp_mean + 3 * self.amp_std))
+        spread = 3 * self.amp_std
+        amp = float(np.clip(rng.normal(self.amp_mean, self.amp_std), self.amp_mean - spread, self.amp_mean + spread))
         freq = float(np.clip(rng.normal(self.freq_mean, self.freq_std), *FREQ_RANGE))
         plane = "xy" if rng.uniform() < 0.5 else "yz"
         return SineManeuver(amp, freq, plane)

@@ -14,7 +14,7 @@ from pathlib import Path
 from controllers.registry import BUILTINS, resolve
 from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
-from studies.cli import OneLineParser, add_override_args, collect_overrides, run_cli
+from studies.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
 from studies.results import summary_table
 from studies.run import run_study
 from studies.spec import StudySpec
@@ -58,7 +58,7 @@ def main() -> int:
         perception=args.perception, seed=args.seed, workers=args.workers, env=env_overrides,
         controller_config=overrides, save_trajectories=args.save_trajectories,
     )
-    out = args.out or Path("runs") / "case_study" / args.dist
+    out = output_folder(args.out or Path("runs") / "case_study" / args.dist)
     results = run_study(spec, out, progress=not args.quiet, plots=not args.no_plots)
     print(f"\n{args.dist}: {args.episodes} episodes x {len(controllers)} controllers, "
           f"{args.max_steps} max steps, {args.perception} perception (median [q1, q3])\n")

@@ -5,13 +5,15 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any, NoReturn
 
 from controllers.config import ConfigError, load_yaml, parse_overrides
 from controllers.registry import UnknownControllerError
 from sim.maneuvers import UnknownDistributionError
 
-USER_ERRORS = (ConfigError, UnknownControllerError, UnknownDistributionError, FileNotFoundError)
+# bad input, in files or values: one line and exit status 2 (configs raise ValueError subclasses)
+USER_ERRORS = (ConfigError, UnknownControllerError, UnknownDistributionError, ValueError, OSError, ImportError)
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -36,6 +38,13 @@ def run_cli(prog: str, main: Callable[[], int]) -> NoReturn:
         sys.stderr.write(f"{prog}: interrupted\n")
         raise SystemExit(130) from None
     raise SystemExit(code)
+
+
+def output_folder(path: Path) -> Path:
+    """Check before any work that ``path`` can be a folder for results."""
+    if path.exists() and not path.is_dir():
+        raise ConfigError(f"--out {path} is a file: give a folder")
+    return path
 
 
 def add_override_args(parser: argparse.ArgumentParser) -> None:

@@ -16,7 +16,14 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from sim.datasets import EvalSetConfig, TrainSetConfig, generate_evaluation_set, generate_training_set
+from sim.datasets import (
+    BACKGROUNDS,
+    MANEUVERS,
+    EvalSetConfig,
+    TrainSetConfig,
+    generate_evaluation_set,
+    generate_training_set,
+)
 from studies.cli import OneLineParser, fail, run_cli
 
 
@@ -32,8 +39,10 @@ def main() -> int:
     p.add_argument("--sequences-per-case", type=int, default=2, help="eval: sequences per maneuver x background")
     p.add_argument("--frames-per-sequence", type=int, default=300, help="eval: frames per sequence (10 Hz)")
     args = p.parse_args()
-    if args.out.exists() and any(args.out.iterdir()):
-        fail("make_dataset.py", f"--out {args.out} is not empty: choose a new folder")
+    if args.out.exists() and (not args.out.is_dir() or any(args.out.iterdir())):
+        fail("make_dataset.py", f"--out {args.out} exists and is not an empty folder: choose a new one")
+    if args.seed is not None and args.seed < 0:
+        fail("make_dataset.py", f"--seed={args.seed} is invalid: allowed >= 0")
     if args.set == "train":
         config = TrainSetConfig(frames=args.frames, scenes=args.scenes, empty_fraction=args.empty_fraction,
                                 seed=1 if args.seed is None else args.seed)
@@ -42,7 +51,8 @@ def main() -> int:
         config = EvalSetConfig(sequences_per_case=args.sequences_per_case,
                                frames_per_sequence=args.frames_per_sequence,
                                seed=900_000 if args.seed is None else args.seed)
-        total, make = 16 // 2 * config.sequences_per_case * config.frames_per_sequence, generate_evaluation_set
+        total = len(MANEUVERS) * len(BACKGROUNDS) * config.sequences_per_case * config.frames_per_sequence
+        make = generate_evaluation_set
     with tqdm(total=total, unit="frame", desc=args.set) as bar:
         manifest = make(args.out, config, progress=bar.update)
     print(f"wrote {manifest['frames']} frames ({manifest['with_target']} with the target) to {args.out}")

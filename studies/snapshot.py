@@ -27,8 +27,10 @@ def main() -> int:
     p.add_argument("--step", type=int, default=40, help="control steps to fly before the frame (default: 40)")
     p.add_argument("--out", type=Path, default=Path("docs/fpv.png"))
     args = p.parse_args()
-    if args.step < 0:
-        fail("snapshot.py", f"--step={args.step} is invalid: allowed >= 0")
+    if args.step < 0 or args.seed < 0:
+        fail("snapshot.py", f"--step={args.step}, --seed={args.seed}: both must be >= 0")
+    if args.out.suffix.lower() != ".png":
+        fail("snapshot.py", f"--out {args.out} is invalid: give a .png path")
     env = ActiveTrackingEnv(EnvConfig(scenario=ScenarioConfig(distribution=args.dist)))
     _, info = env.reset(seed=args.seed)
     sc = env.config.scenario

@@ -44,20 +44,21 @@ def test_distribution_draws_have_documented_statistics_and_clipping(name, mean):
     amps = np.array([d.amplitude for d in draws])
     freqs = np.array([d.frequency for d in draws])
     planes = np.array([d.plane == "xy" for d in draws])
-    assert amps.min() >= 0.0 and amps.max() <= mean + 3.0
+    assert amps.min() >= mean - 3.0 and amps.max() <= mean + 3.0
     assert freqs.min() >= FREQ_RANGE[0] and freqs.max() <= FREQ_RANGE[1]
     # 4000 draws: standard error of a proportion < 0.8 %, of the mean amplitude < 0.02
     assert planes.mean() == pytest.approx(0.5, abs=0.03)
-    if name != "low_amp":  # low_amp clips a sixth of its mass at 0, which moves its mean
-        assert amps.mean() == pytest.approx(mean, abs=0.06)
-        assert amps.std() == pytest.approx(1.0, abs=0.05)
+    assert amps.mean() == pytest.approx(mean, abs=0.06)  # clipping at 3 sigma moves neither
+    assert amps.std() == pytest.approx(1.0, abs=0.05)
     assert np.median(freqs) == pytest.approx(0.1, abs=0.005)
     assert (freqs == FREQ_RANGE[0]).mean() == pytest.approx(0.159, abs=0.02)  # P(N(0.1,0.05) < 0.05)
 
 
-def test_yz_excursion_stays_above_ground_for_every_allowed_draw():
-    a_max = DISTRIBUTIONS["high_amp"].amp_mean + 3 * DISTRIBUTIONS["high_amp"].amp_std
-    assert a_max / (2 * math.pi * FREQ_RANGE[0]) < 50.0
+def test_yz_dive_stays_above_ground_for_every_allowed_draw():
+    """Altitude swings by 2 A / (2 pi f) on the side of A's sign; only negative A dives."""
+    deepest = min(d.amp_mean - 3 * d.amp_std for d in DISTRIBUTIONS.values())
+    assert deepest < 0
+    assert 2 * -deepest / (2 * math.pi * FREQ_RANGE[0]) < 50.0 - 5.0
 
 
 def test_unknown_distribution_names_the_allowed_ones():
