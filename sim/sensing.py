@@ -88,7 +88,7 @@ class DetectorErrorModel:
     the geometric mean of the visible box's sides (px). Edge jitter: Gaussian with standard
     deviation ``jitter_px + jitter_frac * size``. False positives: with probability
     ``false_positive_rate`` per frame, a box of random size anywhere; it replaces the true one
-    half the time. Confidences of kept detections are spread over [threshold, 1].
+    half the time. Confidences of kept detections lie in [threshold + (1 - threshold) / 2, 1].
 
     Defaults: fitted to the shipped detector (``perception/data/yolo_tiny.pt``) on 1800 rendered
     frames by ``python studies/calibrate_sensing.py --data data/detector/val --empty

@@ -122,13 +122,19 @@ def prefetch(sampler: Sampler, rng: np.random.Generator, batch: int, count: int,
     q: queue.Queue = queue.Queue(maxsize=depth)
 
     def work() -> None:
-        for _ in range(count):
-            q.put(sampler.batch(rng, batch))
+        try:
+            for _ in range(count):
+                q.put(sampler.batch(rng, batch))
+        except BaseException as exc:  # handed to the consumer, which would otherwise wait forever
+            q.put(exc)
 
     thread = threading.Thread(target=work, daemon=True)
     thread.start()
     for _ in range(count):
-        yield q.get()
+        item = q.get()
+        if isinstance(item, BaseException):
+            raise item
+        yield item
     thread.join()
 
 
