@@ -24,10 +24,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
-from perception.estimator import EstimatorConfig, TargetEstimator, camera_rotation
+from perception.estimator import EstimatorConfig, TargetEstimator
 
 
 @dataclass(frozen=True)
@@ -65,9 +63,8 @@ class EkfIbvs(Controller):
         c, ctx = self.config, self.context
         cy, sy = math.cos(m.yaw), math.sin(m.yaw)
         vl = m.velocity
-        v_chaser = np.array([cy * vl[0] - sy * vl[1], sy * vl[0] + cy * vl[1], vl[2]])
         est = self.estimator
-        est.step(m.box, m.range, v_chaser, camera_rotation(m.yaw, m.pitch, m.roll))
+        est.step_from_odometry(m.box, m.range, vl, m.yaw, m.pitch, m.roll)
         if not est.ready:
             return VelocityCommand(yaw_rate=self._side * c.search_yaw_fraction * ctx.limits.yaw_rate)
         p, v = est.position, est.velocity

@@ -161,6 +161,16 @@ class TargetEstimator:
         self.ekf.update(z, lambda _x: h, lambda _x: hx, R=r)
         self.stats["updates"] += 1
 
+    def step_from_odometry(self, box: BoundingBox | None, range_m: float | None,
+                           velocity_level: tuple[float, float, float], yaw: float, pitch: float,
+                           roll: float) -> None:
+        """``step`` from what a controller's measurement carries: the chaser's level-frame velocity
+        and attitude (the camera on the body axis, without up-tilt)."""
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        vx, vy, vz = velocity_level
+        v_world = np.array([cy * vx - sy * vy, sy * vx + cy * vy, vz])
+        self.step(box, range_m, v_world, camera_rotation(yaw, pitch, roll))
+
     # ------------------------------------------------------------------ outputs
     @property
     def ready(self) -> bool:
