@@ -57,7 +57,16 @@ class StudySpec:
         return self.workers or os.cpu_count() or 1
 
     def env_config(self) -> EnvConfig:
-        """The environment configuration every episode of the study runs with."""
+        """The environment configuration every episode of the study runs with.
+
+        The distribution, step limit and perception front-end are the study's own fields; setting
+        them again through ``env`` overrides is refused rather than silently overwritten."""
+        scenario = self.env.get("scenario", {}) if isinstance(self.env.get("scenario", {}), dict) else {}
+        for key, flag in (("distribution", "--dist"), ("max_steps", "--max-steps")):
+            if key in scenario:
+                raise ConfigError(f"env.scenario.{key} is set by the study: use {flag} instead")
+        if "perception" in self.env:
+            raise ConfigError("env.perception is set by the study: use --perception instead")
         base = merge(EnvConfig(), self.env, "env") if self.env else EnvConfig()
         scenario = dataclasses.replace(base.scenario, distribution=self.distribution, max_steps=self.max_steps)
         try:

@@ -71,3 +71,7 @@ def test_spec_refuses_bad_values():
         StudySpec(distribution="wild")
     with pytest.raises(ConfigError, match="unknown config key env.wind.gusty"):
         StudySpec(env={"wind": {"gusty": True}})
+    with pytest.raises(ConfigError, match="use --max-steps instead"):
+        StudySpec(env={"scenario": {"max_steps": 10}})
+    with pytest.raises(ConfigError, match="use --perception instead"):
+        StudySpec(env={"perception": "yolo"})
