@@ -1,5 +1,9 @@
 """A CasADi model-predictive controller on the EKF's target estimate.
 
+Horizon: 15 steps of 0.1 s. The issue's starting point was 20; at 20 the act() median sat at its
+2 ms budget on this machine (1.9-2.2 ms over six runs), at 15 it is 1.5 ms, and 1.5 s still
+spans the chaser's 0.32 s velocity lag almost five times.
+
 Model over the horizon (``horizon`` steps of ``step`` s): the target's position relative to the
 chaser ``p`` (world axes) moves with the EKF's target velocity, held constant, minus the chaser's
 velocity ``v``; ``v`` follows the level-frame command rotated by the heading through a first-order
@@ -35,7 +39,7 @@ from perception.estimator import EstimatorConfig, TargetEstimator
 
 @dataclass(frozen=True)
 class MpcConfig:
-    horizon: int = 20
+    horizon: int = 15
     step: float = 0.1
     tau_velocity: float = 0.32
     w_range: float = 1.0
