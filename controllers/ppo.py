@@ -1,0 +1,152 @@
+"""The paper's neuro-controller: a stable-baselines3 PPO policy over the 13 discrete actions.
+
+It builds its observation from the measurement stream with ``controllers.observation`` (the
+code the environment uses) and maps the chosen index through ``controllers.actions`` (the table
+the environment's ``DiscreteActions`` uses), so a policy acts in evaluation exactly as it was
+trained. Deterministic: the most probable action.
+
+A policy is an SB3 ``.zip`` with a model card beside it (same name, ``.json``) that records
+the observation and action settings it was trained with, and how it was trained
+(``studies/train_ppo.py`` writes both). The shipped policy is ``controllers/data/ppo_policy.zip``.
+"""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from controllers.actions import ACTION_TABLE, action_commands
+from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
+from controllers.config import ConfigError
+from controllers.observation import ObservationBuilder, ObservationConfig
+
+SHIPPED_POLICY = Path(__file__).parent / "data" / "ppo_policy.zip"
+CARD_FORMAT = "chasebench-ppo/1"
+
+
+class PolicyError(ConfigError):
+    """A policy file that is missing, unreadable, or not compatible with this controller."""
+
+
+@dataclass(frozen=True)
+class PolicyCard:
+    """What a policy needs from its surroundings, plus how it was made (free-form ``training``)."""
+
+    observation: ObservationConfig
+    linear_fraction: float
+    yaw_fraction: float
+    training: dict[str, Any]
+
+    def to_json(self) -> dict[str, Any]:
+        o = self.observation
+        return {"format": CARD_FORMAT,
+                "observation": {"history": o.history, "normalize": o.normalize, "range_scale": o.range_scale},
+                "actions": {"table": [n for n, _ in ACTION_TABLE], "linear_fraction": self.linear_fraction,
+                            "yaw_fraction": self.yaw_fraction},
+                "training": self.training}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any], where: str) -> PolicyCard:
+        if data.get("format") != CARD_FORMAT:
+            raise PolicyError(f"{where}: format {data.get('format')!r} is not supported: allowed {CARD_FORMAT!r}")
+        try:
+            actions = data["actions"]
+            if list(actions["table"]) != [n for n, _ in ACTION_TABLE]:
+                raise PolicyError(f"{where}: the policy's action table differs from controllers.actions")
+            return cls(ObservationConfig(**data["observation"]), float(actions["linear_fraction"]),
+                       float(actions["yaw_fraction"]), dict(data.get("training", {})))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise PolicyError(f"{where}: malformed model card ({type(exc).__name__}: {exc})") from None
+
+
+def card_path(policy: Path) -> Path:
+    return policy.with_suffix(".json")
+
+
+def load_card(policy: Path) -> PolicyCard:
+    path = card_path(policy)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise PolicyError(f"policy {policy}: its model card {path} is missing") from None
+    except (OSError, json.JSONDecodeError) as exc:
+        raise PolicyError(f"policy {policy}: model card {path} is unreadable ({exc})") from None
+    return PolicyCard.from_json(data, str(path))
+
+
+def load_policy(path: Path, card: PolicyCard) -> Any:
+    """The SB3 actor-critic policy in ``path``, checked against the card's observation and actions."""
+    from stable_baselines3 import PPO  # heavy import, only when a PPO controller is built
+
+    if not path.is_file():
+        raise PolicyError(f"policy {path} does not exist: train one with studies/train_ppo.py "
+                          f"or give policy=PATH to an SB3 .zip")
+    try:
+        # schedules are training-only; replacing them avoids unpickling closures from another version
+        model = PPO.load(path, device="cpu", custom_objects={"learning_rate": 0.0, "lr_schedule": lambda _: 0.0,
+                                                             "clip_range": lambda _: 0.0})
+    except (zipfile.BadZipFile, KeyError, ValueError, RuntimeError, EOFError) as exc:
+        raise PolicyError(f"policy {path} is not a readable stable-baselines3 PPO file "
+                          f"({type(exc).__name__}: {exc})") from None
+    n_obs = card.observation.history * 9
+    obs_shape = tuple(model.observation_space.shape or ())
+    if obs_shape != (n_obs,):
+        raise PolicyError(f"policy {path} expects observations of shape {obs_shape}; its card's observation "
+                          f"(history {card.observation.history}) gives ({n_obs},)")
+    n_actions = getattr(model.action_space, "n", None)
+    if n_actions != len(ACTION_TABLE):
+        raise PolicyError(f"policy {path} has action space {model.action_space}: allowed Discrete({len(ACTION_TABLE)})")
+    policy = model.policy
+    policy.set_training_mode(False)
+    return policy
+
+
+@dataclass(frozen=True)
+class PpoConfig:
+    """``policy``: an SB3 PPO ``.zip`` with its ``.json`` card; empty means the shipped policy."""
+
+    policy: str = ""
+
+    def path(self) -> Path:
+        return Path(self.policy).expanduser() if self.policy else SHIPPED_POLICY
+
+
+class PpoPolicy(Controller):
+    name = "ppo"
+    Config = PpoConfig
+
+    def __init__(self, config: PpoConfig | None = None) -> None:
+        super().__init__(config)
+        import torch
+
+        self._torch = torch
+        path = self.config.path()
+        self.card = load_card(path)
+        self._policy = load_policy(path, self.card)
+        self._builder: ObservationBuilder | None = None
+        self.last_observation: np.ndarray | None = None
+        self.last_action: int | None = None
+
+    def reset(self, context: ControllerContext) -> None:
+        super().reset(context)
+        self._builder = ObservationBuilder(self.card.observation, context.intrinsics, context.limits)
+        self._commands = action_commands(context.limits, self.card.linear_fraction, self.card.yaw_fraction)
+
+    def action_index(self, observation: np.ndarray) -> int:
+        """The most probable action for one observation (the policy's deterministic choice)."""
+        torch, policy = self._torch, self._policy
+        with torch.inference_mode():
+            obs = torch.as_tensor(observation, dtype=torch.float32).unsqueeze(0)
+            return int(policy.get_distribution(obs).mode().item())
+
+    def act(self, measurement: Measurement) -> VelocityCommand:
+        if self._builder is None:
+            raise RuntimeError("PpoPolicy.act() before reset()")
+        self.last_observation = self._builder.push(measurement)
+        self.last_action = self.action_index(self.last_observation)
+        return self._commands[self.last_action]
