@@ -138,11 +138,13 @@ class PpoPolicy(Controller):
         self._commands = action_commands(context.limits, self.card.linear_fraction, self.card.yaw_fraction)
 
     def action_index(self, observation: np.ndarray) -> int:
-        """The most probable action for one observation (the policy's deterministic choice)."""
+        """The most probable action for one observation: SB3's ``predict(deterministic=True)``, without
+        its batching and distribution objects (44 against 100 microseconds a call)."""
         torch, policy = self._torch, self._policy
         with torch.inference_mode():
             obs = torch.as_tensor(observation, dtype=torch.float32).unsqueeze(0)
-            return int(policy.get_distribution(obs).mode().item())
+            latent = policy.mlp_extractor.forward_actor(policy.pi_features_extractor(obs))
+            return int(policy.action_net(latent).argmax(dim=1).item())
 
     def act(self, measurement: Measurement) -> VelocityCommand:
         if self._builder is None:

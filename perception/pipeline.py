@@ -129,10 +129,12 @@ class YoloKcfTracker(Tracker):
         gray = to_gray(frame)
         self._gap += 1
         self.last_result = None
+        self.last_apce = math.nan
         if self._active:
             u_p = self.prediction()
             res = self.kcf.detect(gray, center=u_p if self.config.search_at_prediction else None)
             self.last_result = res
+            self.last_apce = res.apce
             u_kcf = np.array(res.box.center)
             physics_ok = float(np.linalg.norm(u_kcf - u_p)) < self.physics_threshold()
             apce_ok = res.apce > self.apce_threshold()

@@ -6,6 +6,7 @@ result carries its source ("yolo", "kcf") and confidence; ``stats`` counts what 
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from collections import Counter
 
@@ -29,10 +30,12 @@ class Tracker(ABC):
 
     def __init__(self) -> None:
         self.stats: Counter[str] = Counter()
+        self.last_apce = math.nan  # KCF's APCE on the latest frame, NaN when KCF did not run
 
     def reset(self) -> None:
         """Forget the target (a new episode or sequence)."""
         self.stats = Counter()
+        self.last_apce = math.nan
 
     @abstractmethod
     def update(self, frame: np.ndarray) -> Detection | None:
@@ -77,6 +80,7 @@ class KcfTracker(Tracker):
 
     def update(self, frame: np.ndarray) -> Detection | None:
         gray = to_gray(frame)
+        self.last_apce = math.nan
         if not self._active:
             self.stats["yolo_calls"] += 1
             det = self.detector.best(frame, self.threshold)
@@ -88,6 +92,7 @@ class KcfTracker(Tracker):
             self.stats["yolo_accepts"] += 1
             return det
         res = self.kcf.detect(gray)
+        self.last_apce = res.apce
         self.kcf.update(gray, res.box)
         self.stats["kcf_accepts"] += 1
         return Detection(res.box, 1.0, "kcf")

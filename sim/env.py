@@ -5,7 +5,8 @@ in units of the scenario ``Limits`` (a Box of 4 in [-1, 1], as gymnasium and SB3
 clipped to it: ``action = command / limits``; ``command_to_action`` converts. Observation: the
 paper's stack of the last 5 tuples ``[xmin, ymin, xmax, ymax, d, vx, vy, vz, yaw]``, flattened
 (``controllers.observation``). ``info`` holds the
-``Measurement`` a controller would see and the ground truth.
+``Measurement`` a controller would see, the ground truth, and the tracker's APCE (NaN when no
+correlation filter ran).
 
 Episode end: ``terminated`` after ``lost_steps`` consecutive steps without a valid detection
 ("lost") or on any contact of the chaser ("crash"); ``truncated`` at ``max_steps``.
@@ -96,7 +97,7 @@ class ActiveTrackingEnv(gym.Env):
         self._obs.reset()
         meas, truth = self._sense()
         obs = self._obs.push(meas)
-        return obs, {"measurement": meas, "truth": truth, "maneuver": self.maneuver}
+        return obs, {"measurement": meas, "truth": truth, "maneuver": self.maneuver, "apce": self._perception.apce}
 
     def step(self, action):
         a = np.asarray(action, dtype=np.float64).reshape(-1)
@@ -136,7 +137,7 @@ class ActiveTrackingEnv(gym.Env):
             reason = "max_steps"
         obs = self._obs.push(meas)
         info = {"measurement": meas, "truth": truth, "reward_terms": terms, "command": cmd,
-                "termination": reason}
+                "termination": reason, "apce": self._perception.apce}
         return obs, float(terms.total), terminated, truncated, info
 
     def command_to_action(self, cmd: VelocityCommand) -> np.ndarray:

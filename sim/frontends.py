@@ -7,6 +7,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Literal
@@ -50,6 +51,11 @@ class FrontEnd:
     source = "none"
     needs_frame = False
 
+    @property
+    def apce(self) -> float:
+        """The tracker's confidence (APCE) on the latest frame; NaN without a correlation filter."""
+        return math.nan
+
     def reset(self, rng: np.random.Generator) -> None: ...
 
     def perceive(self, view: TargetView, frame: Callable[[], Frame]) -> Detection | None:
@@ -81,6 +87,10 @@ class TrackerFrontEnd(FrontEnd):
 
     def perceive(self, view: TargetView, frame: Callable[[], Frame]) -> Detection | None:
         return self.tracker.update(frame().rgb)
+
+    @property
+    def apce(self) -> float:
+        return self.tracker.last_apce
 
 
 def make_front_end(name: str, sensing: DetectorErrorModel, detector: DetectorConfig,

@@ -15,6 +15,7 @@ from controllers.registry import BUILTINS, resolve
 from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
 from studies.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
+from studies.episode_log import SAVE_CHOICES
 from studies.results import summary_table
 from studies.run import run_study
 from studies.spec import StudySpec
@@ -39,7 +40,9 @@ def parser() -> OneLineParser:
     p.add_argument("--seed", type=int, default=0, help="episode i uses seed SEED+i for every controller (default: 0)")
     p.add_argument("--out", type=Path, default=None,
                    help="output folder (default: runs/case_study/<dist>)")
-    p.add_argument("--save-trajectories", action="store_true", help="also keep per-step logs (npz per episode)")
+    p.add_argument("--save-episodes", default="none", choices=list(SAVE_CHOICES),
+                   help="keep per-step logs (episodes/*.npz, for studies/episode.py --from): the worst or best "
+                        "episode of each controller, all, or none (default: none)")
     p.add_argument("--no-plots", action="store_true", help="skip the box plots")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     add_override_args(p)
@@ -56,7 +59,7 @@ def main() -> int:
     spec = StudySpec(
         controllers=controllers, distribution=args.dist, episodes=args.episodes, max_steps=args.max_steps,
         perception=args.perception, seed=args.seed, workers=args.workers, env=env_overrides,
-        controller_config=overrides, save_trajectories=args.save_trajectories,
+        controller_config=overrides, save_episodes=args.save_episodes,
     )
     out = output_folder(args.out or Path("runs") / "case_study" / args.dist)
     results = run_study(spec, out, progress=not args.quiet, plots=not args.no_plots)

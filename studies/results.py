@@ -1,4 +1,4 @@
-"""Study outputs: ``episodes.csv``, ``summary.json``, ``config.yaml``, optional trajectories."""
+"""Study outputs: ``episodes.csv``, ``summary.json``, ``config.yaml``, optional per-step episode logs."""
 
 from __future__ import annotations
 
@@ -14,6 +14,8 @@ import numpy as np
 import yaml
 
 from controllers.config import to_dict, write_text_atomic
+from studies import episode_log
+from studies.episode_log import EpisodeLog
 from studies.metrics import METRICS
 from studies.rollout import EpisodeResult
 
@@ -62,23 +64,18 @@ def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str]) -> d
 
 
 def write_outputs(out: Path, results: Sequence[EpisodeResult], summary: dict[str, Any],
-                  config: dict[str, Any]) -> dict[str, Path]:
+                  config: dict[str, Any], episodes: Sequence[EpisodeLog] = ()) -> dict[str, Path]:
     """Write the study folder; each file is written whole or not at all."""
     out.mkdir(parents=True, exist_ok=True)
     paths = {"episodes": out / "episodes.csv", "summary": out / "summary.json", "config": out / "config.yaml"}
     write_text_atomic(paths["config"], yaml.safe_dump(to_dict(config), sort_keys=False))
     write_text_atomic(paths["episodes"], episodes_csv(results))
     write_text_atomic(paths["summary"], json.dumps(summary, indent=2) + "\n")
-    trajectories = [r for r in results if r.trajectory is not None]
-    if trajectories:
-        folder = out / "trajectories"
-        folder.mkdir(exist_ok=True)
-        for r in trajectories:
-            target = folder / f"{r.controller.replace(':', '_').replace('/', '_')}_ep{r.episode:03d}.npz"
-            tmp = target.with_suffix(".tmp.npz")
-            np.savez_compressed(tmp, **r.trajectory)
-            tmp.replace(target)
-        paths["trajectories"] = folder
+    if episodes:
+        folder = out / "episodes"
+        for log in episodes:
+            episode_log.save(folder / episode_log.file_name(log.meta["controller"], log.meta["episode"]), log)
+        paths["episodes_dir"] = folder
     return paths
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import time
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -47,13 +48,15 @@ class _Trajectory:
     def __init__(self) -> None:
         self.rows: dict[str, list] = {k: [] for k in (
             "t", "chaser_position", "target_position", "distance", "box", "true_box",
-            "source", "command", "reward_terms", "in_view")}
+            "source", "command", "reward_terms", "in_view", "centering_px", "apce")}
 
-    def add(self, info: dict[str, Any], t: float) -> None:
+    def add(self, info: dict[str, Any], t: float, centering_px: float) -> None:
         m, truth = info["measurement"], info["truth"]
         nan4 = (math.nan,) * 4
         r = self.rows
         r["t"].append(t)
+        r["centering_px"].append(centering_px)
+        r["apce"].append(info.get("apce", math.nan))
         r["chaser_position"].append(truth["chaser_position"])
         r["target_position"].append(truth["target_position"])
         r["distance"].append(truth["distance"])
@@ -81,17 +84,32 @@ def _env_for(config: EnvConfig) -> ActiveTrackingEnv:
     return env
 
 
-def run_episode(task: EpisodeTask) -> EpisodeResult:
+def _centering_px(truth: dict[str, Any], k: Any) -> float:
+    """Pixel distance of the target's true box centre from the image centre (NaN out of view)."""
+    if truth["in_view"] and truth["box"] is not None:
+        u, v = truth["view"].full_box.center
+        return math.hypot(u - k.cx, v - k.cy)
+    return math.nan
+
+
+Observer = Callable[[ActiveTrackingEnv, dict[str, Any]], None]
+
+
+def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeResult:
+    """One episode; ``observer(env, info)`` (optional, in-process only) sees every step, reset included,
+    e.g. to grab the frame for a video."""
     env = _env_for(task.env_config)
     sc = task.env_config.scenario
     _, info = env.reset(seed=task.seed)
     maneuver = {k: v for k, v in vars(env.maneuver).items() if isinstance(v, int | float | str)}
     log = StepLog.empty()
     traj = _Trajectory() if task.save_trajectory else None
-    if traj:
-        traj.add(info, env.t)
-    limits = env.limits.as_array()
     k = env.intrinsics
+    if traj:
+        traj.add(info, env.t, _centering_px(info["truth"], k))
+    if observer:
+        observer(env, info)
+    limits = env.limits.as_array()
     termination, error, stats = "max_steps", "", {}
     controller = None
     try:
@@ -109,16 +127,14 @@ def run_episode(task: EpisodeTask) -> EpisodeResult:
             log.distance.append(truth["distance"])
             log.in_view.append(truth["in_view"])
             log.detected.append(m.box is not None)
-            box = truth["box"]
-            if truth["in_view"] and box is not None:
-                u, v = truth["view"].full_box.center
-                log.centering_px.append(math.hypot(u - k.cx, v - k.cy))
-            else:
-                log.centering_px.append(math.nan)
+            centering = _centering_px(truth, k)
+            log.centering_px.append(centering)
             applied = info["command"].as_array() / limits
             log.effort.append(float(applied @ applied))
             if traj:
-                traj.add(info, env.t)
+                traj.add(info, env.t, centering)
+            if observer:
+                observer(env, info)
             if terminated or truncated:
                 termination = info["termination"]
                 break

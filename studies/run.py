@@ -13,6 +13,7 @@ from tqdm import tqdm
 
 from controllers.config import to_dict
 from controllers.registry import make, resolve
+from studies import episode_log
 from studies.plots import box_plot
 from studies.results import summarize, write_outputs
 from studies.rollout import EpisodeResult, EpisodeTask, run_episode
@@ -33,7 +34,8 @@ class Results:
 def tasks(spec: StudySpec) -> list[EpisodeTask]:
     env_config = spec.env_config()
     return [
-        EpisodeTask(name, spec.controller_config.get(name, {}), env_config, i, spec.seed + i, spec.save_trajectories)
+        EpisodeTask(name, spec.controller_config.get(name, {}), env_config, i, spec.seed + i,
+                    spec.save_episodes != "none")
         for i in range(spec.episodes) for name in spec.controllers
     ]
 
@@ -79,7 +81,9 @@ def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = T
     if out is not None:
         out = Path(out)
         config = {"study": to_dict(spec), "env": to_dict(spec.env_config()), "controllers": configs}
-        paths = write_outputs(out, results, summary, config)
+        env_config = spec.env_config()
+        keep = [episode_log.from_result(r, env_config) for r in episode_log.select(results, spec.save_episodes)]
+        paths = write_outputs(out, results, summary, config, keep)
         if plots:
             title = f"{spec.distribution}, {spec.episodes} episodes, {spec.perception} perception"
             dstar = spec.env_config().scenario.desired_distance

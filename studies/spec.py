@@ -10,6 +10,7 @@ from typing import Any
 from controllers.config import ConfigError, merge
 from sim.config import EnvConfig
 from sim.maneuvers import distribution
+from studies.episode_log import SAVE_CHOICES
 
 
 @dataclass(frozen=True)
@@ -30,7 +31,7 @@ class StudySpec:
     workers: int = 0
     env: dict[str, Any] = field(default_factory=dict)
     controller_config: dict[str, dict[str, Any]] = field(default_factory=dict)
-    save_trajectories: bool = False
+    save_episodes: str = "none"  # per-step logs kept: none, worst, best (per controller) or all
 
     def __post_init__(self) -> None:
         if not self.controllers:
@@ -46,6 +47,8 @@ class StudySpec:
         if self.seed < 0:
             raise ConfigError(f"seed={self.seed} is invalid: allowed >= 0")
         distribution(self.distribution)
+        if self.save_episodes not in SAVE_CHOICES:
+            raise ConfigError(f"save_episodes={self.save_episodes!r} is invalid: allowed {', '.join(SAVE_CHOICES)}")
         unknown = sorted(set(self.controller_config) - set(self.controllers))
         if unknown:
             raise ConfigError(f"configuration given for {unknown[0]!r}, which is not among the "

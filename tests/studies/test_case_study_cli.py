@@ -19,7 +19,7 @@ def test_help_explains_every_option():
     out = _run("--help")
     assert out.returncode == 0
     for opt in ("--dist", "--controllers", "--episodes", "--max-steps", "--perception", "--workers",
-                "--seed", "--out", "--set", "--config", "--save-trajectories"):
+                "--seed", "--out", "--set", "--config", "--save-episodes"):
         assert opt in out.stdout
 
 

@@ -1,0 +1,117 @@
+"""Look at one episode: trajectory and time-series figures, and optionally an FPV video with the overlay.
+
+    python studies/episode.py --controller pid --dist high_amp --seed 3 --video
+    python studies/episode.py --from runs/case_study/high_amp/episodes/pid_ep003.npz
+
+A study's episode i ran with seed SEED+i (episodes.csv has the seed column); replaying that
+seed with the study's controller, distribution, perception and step limit gives the same episode.
+``--from`` plots a log a study kept (``case_study.py --save-episodes``) without re-running.
+Writes into --out: episode.npz (the per-step log), trajectory.png, timeseries.png, metrics.json,
+and with --video episode.mp4 (plus a few PNG stills of it).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import cv2
+
+from controllers.config import write_text_atomic
+from controllers.registry import resolve
+from sim.frontends import FRONT_ENDS
+from sim.maneuvers import DISTRIBUTIONS
+from studies import episode_log
+from studies.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
+from studies.episode_plots import timeseries_figure, trajectory_figure
+from studies.episode_video import EpisodeVideo
+from studies.rollout import EpisodeTask, run_episode
+from studies.spec import StudySpec
+
+
+def parser() -> OneLineParser:
+    p = OneLineParser(prog="episode.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("--controller", default="pid", help="controller name or module:Class (default: pid)")
+    p.add_argument("--dist", default="nominal", choices=list(DISTRIBUTIONS), help="maneuver distribution")
+    p.add_argument("--seed", type=int, default=0, help="episode seed (a study's episode i: its seed + i)")
+    p.add_argument("--perception", default="yolo_kcf", choices=list(FRONT_ENDS),
+                   help="perception front-end (default: yolo_kcf, as case_study.py)")
+    p.add_argument("--max-steps", type=int, default=1000, help="step limit (default: 1000, as case_study.py)")
+    p.add_argument("--video", action="store_true", help="also write episode.mp4 of the FPV view with the overlay")
+    p.add_argument("--stills", type=int, default=4, help="PNG stills taken from the video (default: 4)")
+    p.add_argument("--from", dest="source", type=Path, default=None,
+                   help="plot a saved episode log (.npz) instead of running one")
+    p.add_argument("--out", type=Path, default=None, help="output folder (default: runs/episode/<name>)")
+    add_override_args(p)
+    return p
+
+
+def replay(controller: str, distribution: str, seed: int, perception: str, max_steps: int,
+           overrides: dict[str, Any] | None = None, video: Path | None = None) -> episode_log.EpisodeLog:
+    """Run one episode exactly as a study would, keeping its per-step log (and writing a video)."""
+    overrides = dict(overrides or {})
+    env_overrides = overrides.pop("env", {})
+    spec = StudySpec(controllers=(controller,), distribution=distribution, episodes=1, max_steps=max_steps,
+                     perception=perception, seed=seed, workers=1, env=env_overrides,
+                     controller_config=overrides)
+    env_config = spec.env_config()
+    task = EpisodeTask(controller, overrides.get(controller, {}), env_config, 0, seed, save_trajectory=True)
+    writer = EpisodeVideo(video) if video else None
+    result = run_episode(task, observer=writer)
+    if writer:
+        writer.close()
+    return episode_log.from_result(result, env_config)
+
+
+def stills(video: Path, count: int, out: Path) -> list[Path]:
+    """Evenly spaced frames of the video as PNGs (for pages that cannot play MP4)."""
+    cap = cv2.VideoCapture(str(video))
+    n = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))
+    paths = []
+    for k in range(count):
+        idx = min(n - 1, round((k + 0.5) * n / count))
+        cap.set(cv2.CAP_PROP_POS_FRAMES, idx)
+        ok, frame = cap.read()
+        if ok:
+            path = out / f"still_{idx:04d}.png"
+            cv2.imwrite(str(path), frame)
+            paths.append(path)
+    cap.release()
+    return paths
+
+
+def main() -> int:
+    args = parser().parse_args()
+    if args.source is not None:
+        log = episode_log.load(args.source)
+        out = output_folder(args.out or args.source.with_suffix(""))
+    else:
+        resolve(args.controller)
+        if args.seed < 0:
+            raise ValueError(f"--seed {args.seed} is invalid: allowed >= 0")
+        if args.stills < 0:
+            raise ValueError(f"--stills {args.stills} is invalid: allowed >= 0")
+        name = f"{args.controller.replace(':', '_')}_{args.dist}_{args.perception}_s{args.seed}"
+        out = output_folder(args.out or Path("runs") / "episode" / name)
+        overrides = collect_overrides(args.config, args.overrides)
+        log = replay(args.controller, args.dist, args.seed, args.perception, args.max_steps, overrides,
+                     video=out / "episode.mp4" if args.video else None)
+        episode_log.save(out / "episode.npz", log)
+    out.mkdir(parents=True, exist_ok=True)
+    written = [trajectory_figure(log, out / "trajectory.png"), timeseries_figure(log, out / "timeseries.png")]
+    write_text_atomic(out / "metrics.json", json.dumps({k: log.meta[k] for k in ("controller", "seed", "termination",
+                                                                                  "metrics")}, indent=2) + "\n")
+    written.append(out / "metrics.json")
+    if args.source is None and args.video:
+        written += [out / "episode.mp4", *stills(out / "episode.mp4", args.stills, out)]
+    m = log.meta["metrics"]
+    print(f"{log.meta['controller']} seed {log.meta['seed']}: {log.steps} steps, {log.meta['termination']}, "
+          f"avg distance {m['avg_distance']:.2f} m, mean centring {m['mean_centering_error_px']:.1f} px")
+    for path in written:
+        print(f"  {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    run_cli("episode.py", main)

@@ -1,0 +1,129 @@
+"""PPO: training runs and resumes, the controller sees what the env sees, bad policy files fail clearly."""
+
+import json
+import shutil
+import subprocess
+import sys
+from argparse import Namespace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from controllers.actions import action_commands
+from controllers.base import ControllerContext, VelocityCommand
+from controllers.ppo import SHIPPED_POLICY, PolicyError, PpoConfig, PpoPolicy
+from sim import ActiveTrackingEnv
+from studies.train_ppo import parser, train
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _args(out: Path, steps: int, resume: bool = False) -> Namespace:
+    args = parser().parse_args(["--out", str(out), "--steps", str(steps), "--n-envs", "2", "--vec-env", "dummy",
+                                "--eval-every", "1024", "--eval-episodes", "1", "--checkpoint-every", "1024",
+                                "--no-tensorboard", "--quiet", "--set", "ppo.n_steps=256",
+                                "--set", "ppo.batch_size=128", "--set", "ppo.n_epochs=2"])
+    args.resume = resume
+    return args
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory) -> Path:
+    """A 2048-step run (a few seconds), then resumed to 3072: the files a real run leaves."""
+    out = tmp_path_factory.mktemp("ppo") / "run"
+    first = train(_args(out, 2048))
+    assert first["timesteps"] == 2048
+    second = train(_args(out, 3072, resume=True))
+    assert second["timesteps"] == 3072
+    return out
+
+
+def test_training_resumes_from_its_newest_checkpoint_and_writes_its_logs(trained):
+    segments = json.loads((trained / "segments.json").read_text())
+    assert [s["until_timesteps"] for s in segments] == [2048, 3072]
+    assert segments[1]["resumed_from"] == "ppo_2048_steps.zip"
+    episodes = np.loadtxt(trained / "episodes.csv", delimiter=",", skiprows=1, ndmin=2)
+    assert len(episodes) > 0 and np.all(np.diff(episodes[:, 0]) >= 0)  # logged in step order across the resume
+    assert np.all((episodes[:, 2] >= 1) & (episodes[:, 2] <= 500))  # 500-step training episodes
+    evals = np.loadtxt(trained / "evaluations.csv", delimiter=",", skiprows=1, ndmin=2)
+    assert len(evals) >= 2
+    card = json.loads((trained / "policy.json").read_text())
+    assert card["training"]["timesteps"] == 3072 and card["training"]["seed"] == 0
+    assert (trained / "learning_curves.png").stat().st_size > 0
+
+
+def test_env_and_controller_build_identical_observations(trained):
+    env = ActiveTrackingEnv()
+    sc = env.config.scenario
+    ctl = PpoPolicy(PpoConfig(policy=str(trained / "policy.zip")))
+    ctl.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits))
+    obs, info = env.reset(seed=3)
+    commands = action_commands(env.limits, 1.0, 0.5)
+    detections = 0
+    for _ in range(120):
+        cmd = ctl.act(info["measurement"])
+        np.testing.assert_array_equal(ctl.last_observation, obs)  # same code, same stream: bit-identical
+        assert cmd == commands[ctl.last_action]
+        assert ctl.last_action == int(ctl._policy.predict(obs, deterministic=True)[0])  # SB3's own choice
+        obs, _, term, trunc, info = env.step(env.command_to_action(cmd))
+        detections += info["measurement"].box is not None
+        if term or trunc:
+            break
+    env.close()
+    assert detections > 0  # the stream had boxes in it, not only the all-zero rows
+
+
+@pytest.mark.skipif(not SHIPPED_POLICY.exists(), reason="no shipped policy yet")
+def test_the_shipped_policy_loads_and_acts_within_the_action_table():
+    env = ActiveTrackingEnv()
+    sc = env.config.scenario
+    ctl = PpoPolicy()
+    ctl.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits))
+    _, info = env.reset(seed=0)
+    cmd = ctl.act(info["measurement"])
+    env.close()
+    assert isinstance(cmd, VelocityCommand) and cmd in action_commands(env.limits)
+    assert ctl.card.training["timesteps"] >= 1_500_000
+
+
+def test_missing_policy_file_names_the_path(tmp_path):
+    with pytest.raises(PolicyError, match="missing"):
+        PpoPolicy(PpoConfig(policy=str(tmp_path / "nope.zip")))
+
+
+def test_corrupt_policy_file_is_a_clear_error(trained, tmp_path):
+    shutil.copy(trained / "policy.json", tmp_path / "bad.json")
+    (tmp_path / "bad.zip").write_bytes(b"not a zip at all")
+    with pytest.raises(PolicyError, match="not a readable stable-baselines3 PPO file"):
+        PpoPolicy(PpoConfig(policy=str(tmp_path / "bad.zip")))
+
+
+def test_incompatible_policy_is_refused(trained, tmp_path):
+    shutil.copy(trained / "policy.zip", tmp_path / "p.zip")
+    card = json.loads((trained / "policy.json").read_text())
+    card["observation"]["history"] = 3  # a card promising 27 features for a 45-feature network
+    (tmp_path / "p.json").write_text(json.dumps(card))
+    with pytest.raises(PolicyError, match=r"expects observations of shape \(45,\)"):
+        PpoPolicy(PpoConfig(policy=str(tmp_path / "p.zip")))
+    card["observation"]["history"] = 5
+    card["actions"]["table"] = card["actions"]["table"][:-1]
+    (tmp_path / "p.json").write_text(json.dumps(card))
+    with pytest.raises(PolicyError, match="action table"):
+        PpoPolicy(PpoConfig(policy=str(tmp_path / "p.zip")))
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--steps", "-5"], "--steps -5 is invalid"),
+    (["--n-envs", "0"], "--n-envs 0 is invalid"),
+    (["--set", "ppo.gamma=1.5"], "ppo.gamma=1.5 is invalid"),
+    (["--set", "nope.x=1"], "'nope' is unknown"),
+    (["--resume"], "is not a training run folder"),
+])
+def test_train_cli_bad_input_is_one_line_and_exit_2(tmp_path, argv, needle):
+    out = tmp_path / "run"
+    proc = subprocess.run([sys.executable, str(ROOT / "studies" / "train_ppo.py"), "--out", str(out), *argv],
+                          capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.count("\n") == 1 and needle in proc.stderr
+    assert not out.exists() or not any(out.iterdir())  # nothing half-written
