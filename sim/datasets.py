@@ -141,6 +141,7 @@ class RenderRig:
         quat = Rotation.from_matrix(target_rot).as_quat().tolist()
         p.resetBasePositionAndOrientation(self.target, target_pos.tolist(), quat, physicsClientId=self.world.client)
         view = self.projector.view(self.world, cam_pos, r_wc, target_pos, target_rot)
+        self.world.ensure_visuals()
         return self.camera.render(self.world.client, cam_pos, r_wc, self.backdrop, lighting), view
 
     def close(self) -> None:

@@ -190,6 +190,7 @@ class ActiveTrackingEnv(gym.Env):
         """The FPV frame of the current step (rendered once per step, on demand)."""
         if self._frame is None:
             cam_pos, r_wc = self._cam
+            self.world.ensure_visuals()
             self._frame = self.camera.render(self.world.client, cam_pos, r_wc, self._backdrop)
         return self._frame
 

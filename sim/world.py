@@ -44,9 +44,28 @@ class World:
         p.setTimeStep(1.0 / self.physics_hz, physicsClientId=cid)
         ground = self._ground(scenery)
         mesh = savannah_mesh(scenery, rng)
-        body = None if mesh.empty else self._static_mesh(mesh)
+        body = None if mesh.empty else self._static_collision(mesh)
+        self._unseen = None if mesh.empty else mesh
         self.bodies = SceneBodies(ground, body)
         return self.bodies
+
+    def ensure_visuals(self) -> None:
+        """Give the scenery its visual mesh, once per episode, before the first rendered frame.
+
+        PyBullet never frees visual shapes (2.6 MB per episode measured, even across a reconnect),
+        so episodes that render nothing (projected perception, PPO training) must not create one.
+        Collisions and ray tests use the collision mesh made at reset either way."""
+        if self._unseen is None:
+            return
+        mesh, self._unseen = self._unseen, None
+        cid = self.client
+        visual = p.createVisualShape(p.GEOM_MESH, vertices=mesh.vertices.tolist(), indices=mesh.indices.tolist(),
+                                     uvs=mesh.uvs.tolist(), normals=mesh.normals.tolist(), physicsClientId=cid)
+        if visual < 0:
+            raise SimulationError(f"PyBullet refused the scenery mesh ({len(mesh.vertices)} vertices)")
+        body = p.createMultiBody(0, -1, visual, (0, 0, 0), useMaximalCoordinates=True, physicsClientId=cid)
+        tex = p.loadTexture(atlas_texture(), physicsClientId=cid)
+        p.changeVisualShape(body, -1, textureUniqueId=tex, rgbaColor=(1, 1, 1, 1), physicsClientId=cid)
 
     def _ground(self, scenery: SceneryConfig) -> int:
         """The ground's collision plane; its pixels are painted by ``sim.backdrop``."""
@@ -56,21 +75,14 @@ class World:
         p.changeVisualShape(body, -1, rgbaColor=(1, 1, 1, 0), physicsClientId=self.client)
         return body
 
-    def _static_mesh(self, mesh: Mesh) -> int:
+    def _static_collision(self, mesh: Mesh) -> int:
         cid = self.client
-        verts = mesh.vertices.tolist()
-        idx = mesh.indices.tolist()
-        visual = p.createVisualShape(p.GEOM_MESH, vertices=verts, indices=idx, uvs=mesh.uvs.tolist(),
-                                     normals=mesh.normals.tolist(), physicsClientId=cid)
-        collision = p.createCollisionShape(p.GEOM_MESH, vertices=verts, indices=idx,
-                                           flags=p.GEOM_FORCE_CONCAVE_TRIMESH, physicsClientId=cid)
-        if visual < 0 or collision < 0:
-            raise SimulationError(f"PyBullet refused the scenery mesh ({len(verts)} vertices)")
-        body = p.createMultiBody(0, collision, visual, (0, 0, 0), useMaximalCoordinates=True,
-                                 physicsClientId=cid)
-        tex = p.loadTexture(atlas_texture(), physicsClientId=cid)
-        p.changeVisualShape(body, -1, textureUniqueId=tex, rgbaColor=(1, 1, 1, 1), physicsClientId=cid)
-        return body
+        collision = p.createCollisionShape(p.GEOM_MESH, vertices=mesh.vertices.tolist(),
+                                           indices=mesh.indices.tolist(), flags=p.GEOM_FORCE_CONCAVE_TRIMESH,
+                                           physicsClientId=cid)
+        if collision < 0:
+            raise SimulationError(f"PyBullet refused the scenery collision mesh ({len(mesh.vertices)} vertices)")
+        return p.createMultiBody(0, collision, -1, (0, 0, 0), useMaximalCoordinates=True, physicsClientId=cid)
 
     def step(self) -> None:
         p.stepSimulation(physicsClientId=self.client)

@@ -87,15 +87,23 @@ class _Logs:
             if not path.exists():
                 path.write_text(",".join(header) + "\n")
 
+    def truncate(self, timesteps: int) -> None:
+        """Drop rows logged after ``timesteps`` (by a run stopped past the checkpoint resumed from)."""
+        for path in (self.episodes, self.evaluations):
+            lines = path.read_text().splitlines(keepends=True)
+            kept = [lines[0]] + [ln for ln in lines[1:] if int(float(ln.split(",")[0])) <= timesteps]
+            if len(kept) != len(lines):
+                write_text_atomic(path, "".join(kept))
+
     @staticmethod
     def append(path: Path, row: tuple[float, ...]) -> None:
         with path.open("a", newline="") as f:
             csv.writer(f).writerow(row)
 
 
-def _callbacks(setup: TrainingSetup, out: Path, args: Any, logs: _Logs) -> list[Any]:
+def _callbacks(setup: TrainingSetup, out: Path, args: Any, logs: _Logs, segments: Segments) -> list[Any]:
     import numpy as np
-    from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback, EveryNTimesteps
 
     class EpisodeLog(BaseCallback):
         def _on_step(self) -> bool:
@@ -103,6 +111,11 @@ def _callbacks(setup: TrainingSetup, out: Path, args: Any, logs: _Logs) -> list[
                 if "episode" in info:
                     logs.append(logs.episodes, (self.num_timesteps, round(info["episode"]["r"], 4),
                                                 info["episode"]["l"]))
+            return True
+
+    class Progress(BaseCallback):
+        def _on_step(self) -> bool:
+            segments.update(self.num_timesteps)
             return True
 
     class EvalLog(BaseCallback):
@@ -115,7 +128,8 @@ def _callbacks(setup: TrainingSetup, out: Path, args: Any, logs: _Logs) -> list[
     per_env = max(1, setup.n_envs)
     callbacks: list[Any] = [EpisodeLog(),
                             CheckpointCallback(max(1, args.checkpoint_every // per_env), str(out / "checkpoints"),
-                                               name_prefix="ppo")]
+                                               name_prefix="ppo"),
+                            EveryNTimesteps(args.checkpoint_every, Progress())]
     if args.eval_every > 0:
         eval_env = make_vec(setup, setup.seed + EVAL_SEED_OFFSET, n_envs=1)
         callbacks.append(EvalCallback(eval_env, n_eval_episodes=args.eval_episodes,
@@ -155,28 +169,41 @@ def train(args: Any) -> dict[str, Any]:
         model = PPO("MlpPolicy", env, seed=setup.seed, device="cpu", tensorboard_log=tensorboard, verbose=0,
                     **setup.ppo.sb3_kwargs())
     remaining = args.steps - model.num_timesteps
-    t0 = time.perf_counter()
+    logs.truncate(model.num_timesteps)
+    segments = Segments(out, model.num_timesteps, checkpoint)
     if remaining > 0:
-        model.learn(remaining, callback=_callbacks(setup, out, args, logs), progress_bar=not args.quiet,
+        model.learn(remaining, callback=_callbacks(setup, out, args, logs, segments), progress_bar=not args.quiet,
                     reset_num_timesteps=checkpoint is None, tb_log_name="ppo")
-    wall = time.perf_counter() - t0
     env.close()
-    segments = _record_segment(out, model.num_timesteps, wall, checkpoint)
-    _write_policy(model, setup, out, args, segments)
+    every = segments.update(model.num_timesteps)
+    wall = segments.current["wall_s"]
+    _write_policy(model, setup, out, args, every)
     from studies.learning_curves import learning_curves
 
     learning_curves(logs.episodes, logs.evaluations, out / "learning_curves.png")
     return {"timesteps": model.num_timesteps, "segment_wall_s": wall,
-            "total_wall_s": sum(s["wall_s"] for s in segments)}
+            "total_wall_s": sum(s["wall_s"] for s in every)}
 
 
-def _record_segment(out: Path, timesteps: int, wall: float, checkpoint: Path | None) -> list[dict[str, Any]]:
-    path = out / "segments.json"
-    segments = json.loads(path.read_text()) if path.exists() else []
-    segments.append({"until_timesteps": timesteps, "wall_s": round(wall, 1),
-                     "resumed_from": str(checkpoint.name) if checkpoint else None})
-    write_text_atomic(path, json.dumps(segments, indent=2) + "\n")
-    return segments
+class Segments:
+    """segments.json: one entry per training process, rewritten at every checkpoint, so the wall
+    time of a run stopped and resumed is the sum of its segments up to the checkpoints it used."""
+
+    def __init__(self, out: Path, start_timesteps: int, checkpoint: Path | None) -> None:
+        self.path = out / "segments.json"
+        done = json.loads(self.path.read_text()) if self.path.exists() else []
+        # a segment past the checkpoint we resume from did work that is thrown away: count it up to there
+        self.previous = [dict(s, until_timesteps=min(s["until_timesteps"], start_timesteps)) for s in done
+                         if s.get("from_timesteps", 0) < start_timesteps or not start_timesteps]
+        self.current = {"from_timesteps": start_timesteps, "until_timesteps": start_timesteps, "wall_s": 0.0,
+                        "resumed_from": checkpoint.name if checkpoint else None}
+        self.t0 = time.perf_counter()
+
+    def update(self, timesteps: int) -> list[dict[str, Any]]:
+        self.current.update(until_timesteps=timesteps, wall_s=round(time.perf_counter() - self.t0, 1))
+        every = [*self.previous, self.current]
+        write_text_atomic(self.path, json.dumps(every, indent=2) + "\n")
+        return every
 
 
 def _write_policy(model: Any, setup: TrainingSetup, out: Path, args: Any, segments: list[dict[str, Any]]) -> None:

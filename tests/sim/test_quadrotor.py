@@ -6,30 +6,13 @@ import numpy as np
 import pytest
 
 from controllers.base import VelocityCommand
-from sim.bullet import pybullet as p
-from sim.quadrotor import Quadrotor, QuadrotorModel
+from sim.step_response import step_response
 
 
 def _step_response(cmd: VelocityCommand, axis: int, body_rate: bool = False, seconds: float = 4.0):
-    cid = p.connect(p.DIRECT)
-    try:
-        p.setGravity(0, 0, -9.81, physicsClientId=cid)
-        p.setTimeStep(1 / 240, physicsClientId=cid)
-        quad = Quadrotor(cid, QuadrotorModel.load(), (0, 0, 50))
-        for _ in range(240):  # settle one second in hover
-            quad.substep()
-            p.stepSimulation(physicsClientId=cid)
-        start_z = quad.state()[0][2]
-        quad.set_command(cmd)
-        out = []
-        for _ in range(int(seconds * 240)):
-            quad.substep()
-            p.stepSimulation(physicsClientId=cid)
-            pos, rot, vel, ang = quad.state()
-            out.append((rot.T @ ang)[2] if body_rate else vel[axis])
-        return np.array(out), pos[2] - start_z
-    finally:
-        p.disconnect(cid)
+    name = "yaw_rate" if body_rate else ("vx", "vy", "vz")[axis]
+    r = step_response(name, getattr(cmd, name), seconds)
+    return r.y, r.climb
 
 
 def _t90_overshoot(y: np.ndarray, target: float) -> tuple[float, float]:
