@@ -15,6 +15,7 @@ from controllers.base import ControllerContext, VelocityCommand
 from controllers.registry import make
 from sim.config import EnvConfig
 from sim.env import ActiveTrackingEnv
+from sim.maneuvers import Maneuver
 from studies.metrics import StepLog, episode_metrics
 
 
@@ -26,6 +27,7 @@ class EpisodeTask:
     episode: int
     seed: int
     save_trajectory: bool = False
+    maneuver: Maneuver | None = None  # fixed maneuver instead of a draw from the distribution
 
 
 @dataclass
@@ -100,7 +102,7 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
     e.g. to grab the frame for a video."""
     env = _env_for(task.env_config)
     sc = task.env_config.scenario
-    _, info = env.reset(seed=task.seed)
+    _, info = env.reset(seed=task.seed, options={"maneuver": task.maneuver} if task.maneuver else None)
     maneuver = {k: v for k, v in vars(env.maneuver).items() if isinstance(v, int | float | str)}
     log = StepLog.empty()
     traj = _Trajectory() if task.save_trajectory else None

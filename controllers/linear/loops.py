@@ -17,7 +17,7 @@ Both are built by ``control.interconnect`` from named blocks, so each signal can
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import control
@@ -78,12 +78,23 @@ def estimator(dt: float, gain: np.ndarray) -> control.StateSpace:
                       inputs=["pm", "vc"], outputs=["phat", "vhat"], name="estimator")
 
 
+def loop_margins(open_loop: control.LTI, dt: float) -> dict[str, float]:
+    """Gain and phase margins from the loop's frequency response on a dense grid up to Nyquist
+    (the polynomial route of ``stability_margins`` is ill-conditioned at these orders)."""
+    w = np.logspace(-3, math.log10(0.999 * math.pi / dt), 4000)
+    frd = control.frd(open_loop.frequency_response(w).complex.ravel(), w)
+    gm, pm, _, wpc, wgc, _ = control.stability_margins(frd)
+    return {"gain_margin_db": 20 * math.log10(gm) if np.isfinite(gm) and gm > 0 else math.inf,
+            "phase_margin_deg": float(pm), "crossover_hz": float(wgc) / (2 * math.pi),
+            "phase_crossover_hz": float(wpc) / (2 * math.pi)}
+
+
 @dataclass(frozen=True)
 class LoopSetup:
     distance: float = 8.0  # d*
     dt: float = 0.1
     delay_steps: int = 0
-    limits: Limits = Limits()
+    limits: Limits = field(default_factory=Limits)
 
 
 @dataclass
@@ -99,16 +110,9 @@ class TrackingLoop:
     setup: LoopSetup
 
     def margins(self) -> dict[str, float]:
-        """Gain and phase margins of the loop broken at the sensor, from its frequency response on a
-        dense grid up to Nyquist (the polynomial route is ill-conditioned for these orders)."""
-        w = np.logspace(-3, math.log10(0.999 * math.pi / self.setup.dt), 4000)
-        frd = control.frd(self.open_loop.frequency_response(w).complex.ravel(), w)
-        gm, pm, _, wpc, wgc, _ = control.stability_margins(frd)
         poles = np.abs(control.poles(self.closed))
-        return {"gain_margin_db": 20 * math.log10(gm) if np.isfinite(gm) and gm > 0 else math.inf,
-                "phase_margin_deg": float(pm), "crossover_hz": float(wgc) / (2 * math.pi),
-                "phase_crossover_hz": float(wpc) / (2 * math.pi), "max_pole_radius": float(poles.max()),
-                # a pole on the unit circle is the EKF-IBVS's neutral mode (offset sideways, yawed to look)
+        # a pole on the unit circle is the EKF-IBVS's neutral mode (offset sideways, yawed to look)
+        return {**loop_margins(self.open_loop, self.setup.dt), "max_pole_radius": float(poles.max()),
                 "stable": bool(poles.max() < 1.0 + 1e-9)}
 
     def response(self, frequency_hz: np.ndarray) -> dict[str, np.ndarray]:
@@ -159,7 +163,7 @@ def _assemble(controller: str, axis: Axis, setup: LoopSetup, blocks: list, sense
 
 def pid_loop(config: PidConfig, model: AutopilotModel, axis: Axis, setup: LoopSetup = LoopSetup()) -> TrackingLoop:
     dt, d, tau = setup.dt, setup.distance, config.derivative_tau
-    blocks = _plants(model, axis, dt) + [_bearing(setup, axis)]
+    blocks = [*_plants(model, axis, dt), _bearing(setup, axis)]
     if axis == "horizontal":
         c_psi = discrete_pid(config.k_psi, config.ki_psi, config.kd_psi, tau, dt)
         c_y = discrete_pid(config.k_y, config.ki_y, config.kd_y, tau, dt) * d  # input: e_u * d metres
@@ -179,8 +183,8 @@ def ekf_loop(config: EkfIbvsConfig, model: AutopilotModel, axis: Axis, fx: float
     dt, d, ff = setup.dt, setup.distance, config.feedforward
     est = config.estimator
     gain = kalman_gain(dt, est.accel_std, d * est.pixel_std / fx)
-    blocks = _plants(model, axis, dt) + [_bearing(setup, axis), estimator(dt, gain)]
-    blocks[-1] = control.ss(blocks[-1], inputs=["p_m", "vc"], outputs=["phat", "vhat"], name="estimator")
+    filt = control.ss(estimator(dt, gain), inputs=["p_m", "vc"], outputs=["phat", "vhat"], name="estimator")
+    blocks = [*_plants(model, axis, dt), _bearing(setup, axis), filt]
     if axis == "horizontal":
         # vy = ff vhat + k_y (phat - psi d);  r = k_psi (phat / d - psi) + ff (vhat - vc) / d
         law = [[config.k_y, ff, -config.k_y * d, 0.0],
