@@ -16,6 +16,7 @@ from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
 from studies.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
 from studies.episode_log import SAVE_CHOICES
+from studies.executors import EXECUTORS
 from studies.results import summary_table
 from studies.run import run_study
 from studies.spec import StudySpec
@@ -36,7 +37,13 @@ def parser() -> OneLineParser:
     p.add_argument("--perception", default="yolo_kcf", choices=list(FRONT_ENDS),
                    help="perception front-end: yolo_kcf (the paper's system, on rendered frames; default), yolo, "
                         "kcf, or projected (no rendering: the detector error model, fast)")
-    p.add_argument("--workers", type=int, default=0, help="worker processes (default: 0 = one per core)")
+    p.add_argument("--workers", type=int, default=0,
+                   help="worker processes, or Ray CPUs for a local Ray (default: 0 = one per core)")
+    p.add_argument("--executor", default="local", choices=list(EXECUTORS),
+                   help="local process pool (default) or ray (pip install 'chasebench[ray]')")
+    p.add_argument("--ray-address", default=None, help="an existing Ray cluster, e.g. ray://head:10001 or auto")
+    p.add_argument("--step-budget", type=float, default=1.0,
+                   help="seconds an act() may take before its episode fails as hung (default: 1.0)")
     p.add_argument("--seed", type=int, default=0, help="episode i uses seed SEED+i for every controller (default: 0)")
     p.add_argument("--out", type=Path, default=None,
                    help="output folder (default: runs/case_study/<dist>)")
@@ -59,10 +66,13 @@ def main() -> int:
     spec = StudySpec(
         controllers=controllers, distribution=args.dist, episodes=args.episodes, max_steps=args.max_steps,
         perception=args.perception, seed=args.seed, workers=args.workers, env=env_overrides,
-        controller_config=overrides, save_episodes=args.save_episodes,
+        controller_config=overrides, save_episodes=args.save_episodes, step_budget_s=args.step_budget,
+        executor=args.executor, ray_address=args.ray_address,
     )
     out = output_folder(args.out or Path("runs") / "case_study" / args.dist)
     results = run_study(spec, out, progress=not args.quiet, plots=not args.no_plots)
+    if results.resumed:
+        print(f"resumed: {results.resumed} episodes were already in {out}")
     print(f"\n{args.dist}: {args.episodes} episodes x {len(controllers)} controllers, "
           f"{args.max_steps} max steps, {args.perception} perception (median [q1, q3])\n")
     print(summary_table(results.summary, TABLE_METRICS))

@@ -11,6 +11,7 @@ from typing import Any, NoReturn
 from controllers.config import ConfigError, load_yaml, parse_overrides
 from controllers.registry import UnknownControllerError
 from sim.maneuvers import UnknownDistributionError
+from studies.executors import StudyInterruptedError
 
 # bad input, in files or values: one line and exit status 2 (configs raise ValueError subclasses)
 USER_ERRORS = (ConfigError, UnknownControllerError, UnknownDistributionError, ValueError, OSError, ImportError)
@@ -35,8 +36,11 @@ def run_cli(prog: str, main: Callable[[], int]) -> NoReturn:
     except USER_ERRORS as exc:
         fail(prog, str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
     except KeyboardInterrupt:
-        sys.stderr.write(f"{prog}: interrupted\n")
+        sys.stderr.write(f"{prog}: interrupted; finished episodes are kept: rerun with the same --out to resume\n")
         raise SystemExit(130) from None
+    except StudyInterruptedError as exc:
+        sys.stderr.write(f"{prog}: {exc}\n")
+        raise SystemExit(3) from None
     raise SystemExit(code)
 
 

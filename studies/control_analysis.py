@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -31,8 +32,8 @@ from sim.camera import FpvCamera
 from sim.maneuvers import SineManeuver
 from studies import control_plots
 from studies.cli import OneLineParser, output_folder, run_cli
+from studies.executors import local
 from studies.rollout import EpisodeTask
-from studies.run import _execute
 from studies.spec import StudySpec
 
 AMPLITUDES = np.arange(1.0, 13.0, 1.0)
@@ -57,7 +58,7 @@ def simulate_grid(max_steps: int, workers: int, seed: int) -> dict[str, dict[str
                                         save_trajectory=True, maneuver=SineManeuver(float(a), float(f), "xy")))
     out = {n: {"length": np.zeros((len(AMPLITUDES), len(FREQUENCIES))),
                "peak_bearing": np.full((len(AMPLITUDES), len(FREQUENCIES)), math.nan)} for n in ("pid", "ekf_ibvs")}
-    for res in _execute(todo, workers):
+    for res in local(todo, workers or os.cpu_count() or 1):
         i, j = divmod(res.episode, len(FREQUENCIES))
         out[res.controller]["length"][i, j] = res.metrics["length"]
         boxes = res.trajectory["true_box"]

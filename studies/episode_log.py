@@ -82,7 +82,7 @@ def select(results: Sequence[Any], which: str) -> list[Any]:
         return list(results)
     picked = []
     for name in dict.fromkeys(r.controller for r in results):
-        mine = [r for r in results if r.controller == name and r.trajectory is not None]
+        mine = [r for r in results if r.controller == name]
 
         def key(r: Any) -> tuple[float, float]:
             centring = r.metrics.get("mean_centering_error_px", float("nan"))

@@ -14,8 +14,6 @@ import numpy as np
 import yaml
 
 from controllers.config import to_dict, write_text_atomic
-from studies import episode_log
-from studies.episode_log import EpisodeLog
 from studies.metrics import METRICS
 from studies.rollout import EpisodeResult
 
@@ -48,8 +46,12 @@ def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str]) -> d
         ok = [r for r in mine if not r.failed]
         entry: dict[str, Any] = {"episodes": len(mine), "failed": len(mine) - len(ok),
                                  "terminations": {}, "metrics": {}}
+        entry["failures"] = {}
         for r in mine:
             entry["terminations"][r.termination] = entry["terminations"].get(r.termination, 0) + 1
+            if r.failed:
+                reason = r.error.split(":")[0] or "unknown"
+                entry["failures"][reason] = entry["failures"].get(reason, 0) + 1
         for metric in METRICS:
             vals = np.array([r.metrics[metric] for r in ok], dtype=np.float64)
             vals = vals[~np.isnan(vals)]
@@ -64,18 +66,13 @@ def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str]) -> d
 
 
 def write_outputs(out: Path, results: Sequence[EpisodeResult], summary: dict[str, Any],
-                  config: dict[str, Any], episodes: Sequence[EpisodeLog] = ()) -> dict[str, Path]:
+                  config: dict[str, Any]) -> dict[str, Path]:
     """Write the study folder; each file is written whole or not at all."""
     out.mkdir(parents=True, exist_ok=True)
     paths = {"episodes": out / "episodes.csv", "summary": out / "summary.json", "config": out / "config.yaml"}
     write_text_atomic(paths["config"], yaml.safe_dump(to_dict(config), sort_keys=False))
     write_text_atomic(paths["episodes"], episodes_csv(results))
     write_text_atomic(paths["summary"], json.dumps(summary, indent=2) + "\n")
-    if episodes:
-        folder = out / "episodes"
-        for log in episodes:
-            episode_log.save(folder / episode_log.file_name(log.meta["controller"], log.meta["episode"]), log)
-        paths["episodes_dir"] = folder
     return paths
 
 

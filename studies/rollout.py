@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import math
+import signal
+import threading
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -13,6 +16,7 @@ import numpy as np
 
 from controllers.base import ControllerContext, VelocityCommand
 from controllers.registry import make
+from sim.bullet import pybullet
 from sim.config import EnvConfig
 from sim.env import ActiveTrackingEnv
 from sim.maneuvers import Maneuver
@@ -28,6 +32,32 @@ class EpisodeTask:
     seed: int
     save_trajectory: bool = False
     maneuver: Maneuver | None = None  # fixed maneuver instead of a draw from the distribution
+    step_budget_s: float = 1.0  # an act() running longer fails the episode ("hangs")
+
+
+class StepBudgetError(TimeoutError):
+    """A controller's act() ran past the per-step budget."""
+
+
+@contextmanager
+def step_budget(seconds: float) -> Iterator[None]:
+    """Interrupt the block after ``seconds`` (SIGALRM; main thread of a POSIX process only). Where
+    signals are not available the caller still checks the elapsed time afterwards."""
+    usable = hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
+    if not usable or not math.isfinite(seconds):
+        yield
+        return
+
+    def expire(signum: int, frame: Any) -> None:
+        raise StepBudgetError(f"act() ran past the {seconds:g} s step budget")
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 @dataclass
@@ -94,15 +124,28 @@ def _centering_px(truth: dict[str, Any], k: Any) -> float:
     return math.nan
 
 
+def _reset(task: EpisodeTask) -> tuple[ActiveTrackingEnv, dict[str, Any]]:
+    """The cached env, reset for this episode; a dead PyBullet client gets a fresh env (once)."""
+    for attempt in (0, 1):
+        env = _env_for(task.env_config)
+        try:
+            _, info = env.reset(seed=task.seed, options={"maneuver": task.maneuver} if task.maneuver else None)
+            return env, info
+        except pybullet.error:
+            _ENV_CACHE.pop(task.env_config, None)
+            if attempt:
+                raise
+    raise AssertionError("unreachable")
+
+
 Observer = Callable[[ActiveTrackingEnv, dict[str, Any]], None]
 
 
 def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeResult:
     """One episode; ``observer(env, info)`` (optional, in-process only) sees every step, reset included,
     e.g. to grab the frame for a video."""
-    env = _env_for(task.env_config)
+    env, info = _reset(task)
     sc = task.env_config.scenario
-    _, info = env.reset(seed=task.seed, options={"maneuver": task.maneuver} if task.maneuver else None)
     maneuver = {k: v for k, v in vars(env.maneuver).items() if isinstance(v, int | float | str)}
     log = StepLog.empty()
     traj = _Trajectory() if task.save_trajectory else None
@@ -120,8 +163,12 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
         m = info["measurement"]
         while True:
             t0 = time.perf_counter()
-            cmd = controller.act(m)
-            log.act_ms.append((time.perf_counter() - t0) * 1e3)
+            with step_budget(task.step_budget_s):
+                cmd = controller.act(m)
+            elapsed = time.perf_counter() - t0
+            if elapsed > task.step_budget_s:
+                raise StepBudgetError(f"act() took {elapsed:.3g} s, past the {task.step_budget_s:g} s step budget")
+            log.act_ms.append(elapsed * 1e3)
             if not isinstance(cmd, VelocityCommand) or not cmd.is_finite():
                 raise FloatingPointError(f"act() returned {cmd!r}; need a finite VelocityCommand")
             _, _, terminated, truncated, info = env.step(env.command_to_action(cmd))
@@ -144,7 +191,7 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
     except Exception as exc:  # a faulty controller fails its episode, not the study
         termination = "failed"
         error = f"{type(exc).__name__}: {exc}".replace("\n", " ")[:300]
-        if not isinstance(exc, FloatingPointError | ValueError):
+        if not isinstance(exc, FloatingPointError | ValueError | StepBudgetError):
             error += " @ " + traceback.extract_tb(exc.__traceback__)[-1].name
     metrics = episode_metrics(log, sc.desired_distance)
     return EpisodeResult(task.controller, task.episode, task.seed, maneuver, metrics, termination,

@@ -1,11 +1,13 @@
-"""``run_study``: paired episodes of several controllers, in a local process pool, then the outputs."""
+"""``run_study``: paired episodes of several controllers on an executor, journaled, then the outputs.
+
+With an output folder the study is resumable: finished episodes are journaled as they arrive
+(``studies.journal``), and a rerun with the same ``--out`` runs only the missing ones. The final
+files are written from all of them, sorted, so they do not depend on the order episodes finished in.
+"""
 
 from __future__ import annotations
 
-import multiprocessing
-from collections.abc import Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -14,9 +16,11 @@ from tqdm import tqdm
 from controllers.config import to_dict
 from controllers.registry import make, resolve
 from studies import episode_log
+from studies.executors import execute
+from studies.journal import Journal
 from studies.plots import box_plot
 from studies.results import summarize, write_outputs
-from studies.rollout import EpisodeResult, EpisodeTask, run_episode
+from studies.rollout import EpisodeResult, EpisodeTask
 from studies.spec import StudySpec
 
 
@@ -26,6 +30,7 @@ class Results:
     episodes: list[EpisodeResult]
     summary: dict[str, Any]
     paths: dict[str, Path]
+    resumed: int = 0  # episodes found done in the folder
 
     def of(self, controller: str) -> list[EpisodeResult]:
         return [r for r in self.episodes if r.controller == controller]
@@ -35,21 +40,9 @@ def tasks(spec: StudySpec) -> list[EpisodeTask]:
     env_config = spec.env_config()
     return [
         EpisodeTask(name, spec.controller_config.get(name, {}), env_config, i, spec.seed + i,
-                    spec.save_episodes != "none")
+                    spec.save_episodes != "none", step_budget_s=spec.step_budget_s)
         for i in range(spec.episodes) for name in spec.controllers
     ]
-
-
-def _execute(todo: list[EpisodeTask], workers: int) -> Iterator[EpisodeResult]:
-    if workers <= 1 or len(todo) <= 1:
-        for task in todo:
-            yield run_episode(task)
-        return
-    ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx) as pool:
-        futures = [pool.submit(run_episode, t) for t in todo]
-        for fut in as_completed(futures):
-            yield fut.result()
 
 
 def controller_configs(spec: StudySpec) -> dict[str, Any]:
@@ -64,12 +57,27 @@ def controller_configs(spec: StudySpec) -> dict[str, Any]:
 
 def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = True,
               plots: bool = True) -> Results:
-    """Run every (episode, controller) pair; results are independent of the worker count."""
+    """Run every (episode, controller) pair not already in ``out``; results do not depend on the
+    worker count, the executor, or on being resumed."""
     configs = controller_configs(spec)
+    env_config = spec.env_config()
+    config = {"study": to_dict(spec), "env": to_dict(env_config), "controllers": configs}
     todo = tasks(spec)
-    results: list[EpisodeResult] = []
-    bar = tqdm(total=len(todo), desc="episodes", unit="ep", disable=not progress, dynamic_ncols=True)
-    for res in _execute(todo, spec.worker_count):
+    journal = Journal(Path(out), {"study": spec.fingerprint(), "env": config["env"], "controllers": configs}) \
+        if out is not None else None
+    done = journal.open() if journal else {}
+    results = [done[k] for k in ((t.controller, t.episode) for t in todo) if k in done]
+    remaining = [t for t in todo if (t.controller, t.episode) not in done]
+    logs_dir = Path(out) / "episodes" if out is not None else None
+    bar = tqdm(total=len(todo), initial=len(results), desc="episodes", unit="ep", disable=not progress,
+               dynamic_ncols=True)
+    for res in execute(remaining, spec.worker_count, spec.executor, spec.ray_address):
+        if logs_dir is not None and res.trajectory is not None:
+            log = episode_log.from_result(res, env_config)
+            episode_log.save(logs_dir / episode_log.file_name(res.controller, res.episode), log)
+            res = replace(res, trajectory=None)
+        if journal:
+            journal.append(res)
         results.append(res)
         bar.update()
         bar.set_postfix_str(f"{res.controller} ep{res.episode}: {res.termination} @ {int(res.metrics['length'])}")
@@ -80,14 +88,18 @@ def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = T
     paths: dict[str, Path] = {}
     if out is not None:
         out = Path(out)
-        config = {"study": to_dict(spec), "env": to_dict(spec.env_config()), "controllers": configs}
-        env_config = spec.env_config()
-        keep = [episode_log.from_result(r, env_config) for r in episode_log.select(results, spec.save_episodes)]
-        paths = write_outputs(out, results, summary, config, keep)
+        paths = write_outputs(out, results, summary, config)
+        if spec.save_episodes != "none":
+            keep = {episode_log.file_name(r.controller, r.episode)
+                    for r in episode_log.select(results, spec.save_episodes)}
+            for path in logs_dir.glob("*.npz"):
+                if path.name not in keep:
+                    path.unlink()
+            paths["episodes_dir"] = logs_dir
         if plots:
             title = f"{spec.distribution}, {spec.episodes} episodes, {spec.perception} perception"
-            dstar = spec.env_config().scenario.desired_distance
+            dstar = env_config.scenario.desired_distance
             paths["plot_length"] = box_plot(results, spec.controllers, "length", title, out / "box_length")[0]
             paths["plot_distance"] = box_plot(results, spec.controllers, "avg_distance", title,
                                               out / "box_distance", reference=dstar)[0]
-    return Results(spec, results, summary, paths)
+    return Results(spec, results, summary, paths, resumed=len(done))

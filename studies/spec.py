@@ -7,10 +7,11 @@ import os
 from dataclasses import dataclass, field
 from typing import Any
 
-from controllers.config import ConfigError, merge
+from controllers.config import ConfigError, merge, to_dict
 from sim.config import EnvConfig
 from sim.maneuvers import distribution
 from studies.episode_log import SAVE_CHOICES
+from studies.executors import EXECUTORS
 
 
 @dataclass(frozen=True)
@@ -32,6 +33,9 @@ class StudySpec:
     env: dict[str, Any] = field(default_factory=dict)
     controller_config: dict[str, dict[str, Any]] = field(default_factory=dict)
     save_episodes: str = "none"  # per-step logs kept: none, worst, best (per controller) or all
+    step_budget_s: float = 1.0  # an act() slower than this fails its episode (a hung controller)
+    executor: str = "local"  # or "ray"
+    ray_address: str | None = None  # an existing Ray cluster (executor "ray")
 
     def __post_init__(self) -> None:
         if not self.controllers:
@@ -47,6 +51,12 @@ class StudySpec:
         if self.seed < 0:
             raise ConfigError(f"seed={self.seed} is invalid: allowed >= 0")
         distribution(self.distribution)
+        if not self.step_budget_s > 0:
+            raise ConfigError(f"step_budget_s={self.step_budget_s} is invalid: allowed > 0 seconds")
+        if self.executor not in EXECUTORS:
+            raise ConfigError(f"executor={self.executor!r} is invalid: allowed {', '.join(EXECUTORS)}")
+        if self.ray_address and self.executor != "ray":
+            raise ConfigError("ray_address needs executor 'ray'")
         if self.save_episodes not in SAVE_CHOICES:
             raise ConfigError(f"save_episodes={self.save_episodes!r} is invalid: allowed {', '.join(SAVE_CHOICES)}")
         unknown = sorted(set(self.controller_config) - set(self.controllers))
@@ -54,6 +64,13 @@ class StudySpec:
             raise ConfigError(f"configuration given for {unknown[0]!r}, which is not among the "
                               f"study's controllers {', '.join(self.controllers)}")
         self.env_config()
+
+    def fingerprint(self) -> dict[str, Any]:
+        """What the results depend on: everything but where and how many processes run them."""
+        d = to_dict(self)
+        for key in ("workers", "executor", "ray_address"):
+            d.pop(key)
+        return d
 
     @property
     def worker_count(self) -> int:

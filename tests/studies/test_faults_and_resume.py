@@ -1,0 +1,131 @@
+"""Faults inside episodes, resuming an interrupted study, and the same numbers on every executor."""
+
+import csv
+import io
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from controllers.config import ConfigError
+from studies import StudySpec, run_study
+from studies.metrics import TIMING_METRICS
+
+HERE = Path(__file__).resolve().parent
+SCRIPT = HERE.parents[1] / "studies" / "case_study.py"
+
+
+def _csv_without_timing(path: Path) -> str:
+    rows = list(csv.DictReader(path.read_text().splitlines()))
+    for r in rows:
+        for k in TIMING_METRICS:
+            r.pop(k)
+    buf = io.StringIO()
+    if rows:
+        w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+    return buf.getvalue()
+
+
+def test_hang_solver_failure_and_lost_physics_fail_their_episodes_only(tmp_path):
+    names = ("sample_controllers:HangsAtStep3", "sample_controllers:SolverFailsAtStep4",
+             "sample_controllers:LosesPhysicsAtStep5", "pid")
+    spec = StudySpec(controllers=names, episodes=2, max_steps=30, workers=1, step_budget_s=0.5)
+    t0 = time.perf_counter()
+    res = run_study(spec, tmp_path, progress=False, plots=False)
+    assert time.perf_counter() - t0 < 30  # the two 60 s hangs were cut at the 0.5 s budget
+    hang, solver, lost, pid = (res.of(n) for n in names)
+    assert all(r.failed and "step budget" in r.error and r.metrics["length"] == 2 for r in hang)
+    assert all(r.failed and r.error.startswith("SolverFailureError: fatrop") for r in solver)
+    assert all(r.failed and "physics server" in r.error.lower() for r in lost)
+    assert all(not r.failed and r.metrics["length"] == 30 for r in pid)  # a fresh env after each loss
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary[names[0]]["failures"] == {"StepBudgetError": 2}
+    assert summary[names[1]]["failures"] == {"SolverFailureError": 2}
+    assert summary["pid"]["failed"] == 0 and summary["pid"]["failures"] == {}
+
+
+SMALL = dict(controllers=("pid", "sample_controllers:Hover"), distribution="high_amp", episodes=3, max_steps=40)
+
+
+def test_a_study_resumes_from_its_journal_with_the_same_numbers(tmp_path):
+    full = tmp_path / "full"
+    run_study(StudySpec(**SMALL, workers=1), full, progress=False, plots=False)
+    part = tmp_path / "part"
+    part.mkdir()
+    shutil.copy(full / "study.json", part)
+    lines = (full / "episodes.jsonl").read_text().splitlines(keepends=True)
+    assert len(lines) == 6
+    (part / "episodes.jsonl").write_text("".join(lines[:3]) + lines[3][:25])  # a crash mid-line
+    res = run_study(StudySpec(**SMALL, workers=1), part, progress=False, plots=False)
+    assert res.resumed == 3
+    assert len((part / "episodes.jsonl").read_text().splitlines()) == 6  # the fragment was dropped
+    assert _csv_without_timing(part / "episodes.csv") == _csv_without_timing(full / "episodes.csv")
+
+
+def test_a_different_study_in_the_same_folder_is_refused(tmp_path):
+    run_study(StudySpec(**SMALL, workers=1), tmp_path, progress=False, plots=False)
+    with pytest.raises(ConfigError, match=r"different study \(env.scenario.max_steps: 40 there, 50 now\)"):
+        run_study(StudySpec(**{**SMALL, "max_steps": 50}, workers=1), tmp_path, progress=False, plots=False)
+
+
+def _cli(out: Path, workers: int) -> list[str]:
+    return [sys.executable, str(SCRIPT), "--dist", "high_amp", "--controllers", "pid,sample_controllers:Hover",
+            "--episodes", "4", "--max-steps", "60", "--perception", "projected", "--workers", str(workers),
+            "--out", str(out), "--quiet", "--no-plots"]
+
+
+def _wait_for_lines(path: Path, n: int, proc: subprocess.Popen, timeout: float = 120) -> None:
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        if path.exists() and len(path.read_text().splitlines()) >= n:
+            return
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.05)
+    raise AssertionError(f"{path} did not reach {n} lines")
+
+
+def _env() -> dict:
+    return {**os.environ, "PYTHONPATH": str(HERE)}
+
+
+@pytest.mark.parametrize("how", ["ctrl-c", "killed worker"])
+def test_an_interrupted_cli_study_leaves_a_consistent_folder_and_resumes(tmp_path, how):
+    ref = tmp_path / "ref"
+    assert subprocess.run(_cli(ref, 1), env=_env(), capture_output=True, timeout=300).returncode == 0
+    out = tmp_path / "cut"
+    proc = subprocess.Popen(_cli(out, 1 if how == "ctrl-c" else 2), env=_env(), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    _wait_for_lines(out / "episodes.jsonl", 2, proc)
+    if how == "ctrl-c":
+        proc.send_signal(signal.SIGINT)
+        code = 130
+    else:
+        workers = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+        os.kill(int(workers[-1]), signal.SIGKILL)
+        code = 3
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == code and "rerun with the same --out to resume" in err
+    assert not (out / "episodes.csv").exists()  # no final outputs from a partial study
+    done = len((out / "episodes.jsonl").read_text().splitlines())
+    assert 2 <= done < 8
+    again = subprocess.run(_cli(out, 2), env=_env(), capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr
+    assert f"resumed: {done} episodes" in again.stdout
+    assert _csv_without_timing(out / "episodes.csv") == _csv_without_timing(ref / "episodes.csv")
+
+
+def test_ray_executor_gives_the_local_pool_s_numbers(tmp_path):
+    pytest.importorskip("ray")
+    spec = dict(SMALL, episodes=2)
+    run_study(StudySpec(**spec, workers=2), tmp_path / "local", progress=False, plots=False)
+    run_study(StudySpec(**spec, workers=2, executor="ray"), tmp_path / "ray", progress=False, plots=False)
+    assert _csv_without_timing(tmp_path / "ray" / "episodes.csv") == \
+        _csv_without_timing(tmp_path / "local" / "episodes.csv")
