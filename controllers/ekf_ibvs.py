@@ -80,9 +80,9 @@ class EkfIbvs(Controller):
         los_rate = (px * rel_y - py * rel_x) / horizontal**2
         cos_el = horizontal / distance
         ff = c.feedforward
-        return VelocityCommand(
+        return ctx.limits.clip(VelocityCommand(
             vx=ff * vx + c.k_x * (distance - ctx.desired_distance) * cos_el**2,
             vy=ff * vy + c.k_y * py,
             vz=ff * vz + c.k_z * pz,
             yaw_rate=c.k_psi * bearing + ff * los_rate,
-        )
+        ))
