@@ -17,7 +17,7 @@ import numpy as np
 from perception.box import Detection
 from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.tracking import KcfTracker, Tracker, YoloTracker
-from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
+from perception.yolo import DEFAULT_WEIGHTS, YoloDetector, load_model
 from sim.camera import Frame
 from sim.sensing import DetectorErrorModel, ProjectedPerception, TargetView
 
@@ -105,3 +105,10 @@ def make_front_end(name: str, sensing: DetectorErrorModel, detector: DetectorCon
     if name == "kcf":
         return TrackerFrontEnd(KcfTracker(yolo, detector.threshold))
     return TrackerFrontEnd(YoloKcfTracker(yolo, replace(pipeline, threshold=detector.threshold)))
+
+
+def check_front_end(name: str, detector: DetectorConfig) -> None:
+    """Fail now, in the calling process, on weights a worker would fail to load (missing, corrupt,
+    not YOLO weights): a study must not start, or write anything, with a front-end it cannot build."""
+    if name != "projected":
+        load_model(detector.path)

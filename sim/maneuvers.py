@@ -36,6 +36,14 @@ class SineManeuver:
     plane: Literal["xy", "yz"]
     forward_speed: float = 0.5
 
+    def __post_init__(self) -> None:
+        if not math.isfinite(self.amplitude):
+            raise ValueError(f"maneuver amplitude={self.amplitude} is invalid: allowed a finite value (m/s)")
+        if not (math.isfinite(self.frequency) and self.frequency > 0):
+            raise ValueError(f"maneuver frequency={self.frequency} is invalid: allowed a finite value > 0 Hz")
+        if self.plane not in ("xy", "yz"):
+            raise ValueError(f"maneuver plane={self.plane!r} is invalid: allowed 'xy' or 'yz'")
+
     def velocity(self, t: float) -> tuple[float, float, float]:
         s = self.amplitude * math.sin(2.0 * math.pi * self.frequency * t)
         return (self.forward_speed, s, 0.0) if self.plane == "xy" else (self.forward_speed, 0.0, s)

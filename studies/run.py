@@ -15,6 +15,7 @@ from tqdm import tqdm
 
 from controllers.config import to_dict
 from controllers.registry import make, resolve
+from sim.frontends import check_front_end
 from studies import episode_log
 from studies.executors import execute
 from studies.journal import Journal
@@ -61,6 +62,7 @@ def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = T
     worker count, the executor, or on being resumed."""
     configs = controller_configs(spec)
     env_config = spec.env_config()
+    check_front_end(env_config.perception, env_config.detector)
     config = {"study": to_dict(spec), "env": to_dict(env_config), "controllers": configs}
     todo = tasks(spec)
     journal = Journal(Path(out), {"study": spec.fingerprint(), "env": config["env"], "controllers": configs}) \

@@ -1,0 +1,66 @@
+"""Bad input to every command line: one line on stderr naming the value and what is allowed, exit
+status 2, no traceback, and no output folder left behind."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from sim.maneuvers import SineManeuver
+
+STUDIES = Path(__file__).resolve().parents[2] / "studies"
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    d = tmp_path_factory.mktemp("inputs")
+    (d / "bad.yaml").write_text("env: [unclosed\n")
+    (d / "bad.pt").write_bytes(b"not torch weights")
+    (d / "bad.npz").write_bytes(b"not an archive")
+    return d
+
+
+CASES = [
+    ("case_study.py", ["--episodes", "-3"], "episodes=-3 is invalid: allowed >= 1"),
+    ("case_study.py", ["--controllers", "pid,nosuch"], "unknown controller 'nosuch'"),
+    ("case_study.py", ["--dist", "wild"], "invalid choice: 'wild'"),
+    ("case_study.py", ["--set", "env.camera.hfov_deg=200"], "hfov_deg=200.0 is invalid: allowed 0 < hfov_deg < 180"),
+    ("case_study.py", ["--set", "env.scenario.dt=-0.1"], "scenario.dt=-0.1 is invalid"),
+    ("case_study.py", ["--config", "{d}/bad.yaml"], "not valid YAML"),
+    ("case_study.py", ["--set", "env.detector.weights=/nope.pt"], "detector weights /nope.pt do not exist"),
+    ("case_study.py", ["--set", "env.detector.weights={d}/bad.pt"], "not chasebench YOLO weights"),
+    ("case_study.py", ["--step-budget", "0"], "step_budget_s=0.0 is invalid: allowed > 0"),
+    ("case_study.py", ["--ray-address", "auto"], "ray_address needs executor 'ray'"),
+    ("episode.py", ["--seed", "-1"], "--seed -1 is invalid: allowed >= 0"),
+    ("episode.py", ["--max-steps", "0", "--perception", "projected"], "max_steps=0 is invalid: allowed >= 1"),
+    ("episode.py", ["--from", "{d}/bad.npz"], "is unreadable"),
+    ("train_ppo.py", ["--steps", "0"], "--steps 0 is invalid: allowed >= 1"),
+    ("control_analysis.py", ["--max-steps", "0"], "--max-steps 0 is invalid: allowed >= 1"),
+    ("control_analysis.py", ["--model", "{d}/bad.yaml", "--no-sim"], "not valid YAML"),
+    ("tune_pid.py", ["--evals", "-1"], "--evals=-1 is invalid: allowed >= 1"),
+    ("make_dataset.py", ["train", "--frames", "-5"], "-5"),
+    ("train_detector.py", ["--lr", "-1"], "lr=-1.0"),
+    ("evaluate_detector.py", ["--weights", "{d}/bad.pt"], "not chasebench YOLO weights"),
+    ("calibrate_sensing.py", ["--weights", "/nope.pt"], "detector weights /nope.pt do not exist"),
+    ("snapshot.py", ["--step", "-1"], "--step=-1"),
+]
+
+
+@pytest.mark.parametrize("script, argv, needle", CASES, ids=[f"{c[0]}:{' '.join(c[1])}" for c in CASES])
+def test_bad_input_is_one_line_and_exit_2(files, tmp_path, script, argv, needle):
+    out = tmp_path / "out"
+    args = [a.replace("{d}", str(files)) for a in argv]
+    proc = subprocess.run([sys.executable, str(STUDIES / script), *args, "--out", str(out)], capture_output=True,
+                          text=True, timeout=180, cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr, proc.stderr
+    assert needle.replace("{d}", str(files)) in proc.stderr
+    assert not out.exists()  # nothing half-written
+
+
+def test_a_sine_maneuver_refuses_a_non_positive_frequency():
+    with pytest.raises(ValueError, match="frequency=0 is invalid: allowed a finite value > 0 Hz"):
+        SineManeuver(5.0, 0, "xy")
+    with pytest.raises(ValueError, match="plane='xz'"):
+        SineManeuver(5.0, 0.1, "xz")
