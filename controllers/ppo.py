@@ -108,9 +108,13 @@ def load_policy(path: Path, card: PolicyCard) -> Any:
 
 @dataclass(frozen=True)
 class PpoConfig:
-    """``policy``: an SB3 PPO ``.zip`` with its ``.json`` card; empty means the shipped policy."""
+    """``policy``: an SB3 PPO ``.zip`` with its ``.json`` card; empty means the shipped policy.
+    ``sample``: draw the action from the policy's distribution (seeded by the episode) instead of
+    taking the most probable one: PPO trains the stochastic policy, which is what its training curve
+    measures; the paper's deterministic controller is the default."""
 
     policy: str = ""
+    sample: bool = False
 
     def path(self) -> Path:
         return Path(self.policy).expanduser() if self.policy else SHIPPED_POLICY
@@ -136,15 +140,24 @@ class PpoPolicy(Controller):
         super().reset(context)
         self._builder = ObservationBuilder(self.card.observation, context.intrinsics, context.limits)
         self._commands = action_commands(context.limits, self.card.linear_fraction, self.card.yaw_fraction)
+        self._rng = np.random.default_rng(context.seed)
 
-    def action_index(self, observation: np.ndarray) -> int:
-        """The most probable action for one observation: SB3's ``predict(deterministic=True)``, without
-        its batching and distribution objects (44 against 100 microseconds a call)."""
+    def logits(self, observation: np.ndarray) -> np.ndarray:
+        """The policy's action logits for one observation (SB3's actor, without its batching and
+        distribution objects: 44 against 100 microseconds a call)."""
         torch, policy = self._torch, self._policy
         with torch.inference_mode():
             obs = torch.as_tensor(observation, dtype=torch.float32).unsqueeze(0)
             latent = policy.mlp_extractor.forward_actor(policy.pi_features_extractor(obs))
-            return int(policy.action_net(latent).argmax(dim=1).item())
+            return policy.action_net(latent)[0].numpy()
+
+    def action_index(self, observation: np.ndarray) -> int:
+        """The most probable action (SB3's ``predict(deterministic=True)``), or a draw with ``sample``."""
+        z = self.logits(observation)
+        if not self.config.sample:
+            return int(z.argmax())
+        p = np.exp(z - z.max())
+        return int(self._rng.choice(len(p), p=p / p.sum()))
 
     def act(self, measurement: Measurement) -> VelocityCommand:
         if self._builder is None:

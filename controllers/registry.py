@@ -13,6 +13,7 @@ BUILTINS: dict[str, str] = {
     "pid": "controllers.pid:IbvsPid",
     "ekf_ibvs": "controllers.ekf_ibvs:EkfIbvs",
     "mpc": "controllers.mpc:Mpc",
+    "ppo": "controllers.ppo:PpoPolicy",
 }
 ENTRY_POINT_GROUP = "chasebench.controllers"
 

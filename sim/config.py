@@ -9,6 +9,7 @@ from controllers.base import Limits
 from controllers.observation import ObservationConfig
 from perception.pipeline import PipelineConfig
 from sim.camera import CameraConfig
+from sim.compute import profile as compute_profile
 from sim.frontends import FRONT_ENDS, DetectorConfig
 from sim.maneuvers import distribution
 from sim.reward import RewardConfig
@@ -82,7 +83,9 @@ class EnvConfig:
     detector: DetectorConfig = field(default_factory=DetectorConfig)
     pipeline: PipelineConfig = field(default_factory=PipelineConfig)
     airframe: str = "x450"
+    hardware: str = "none"  # perception compute profile (sim.compute): none = no latency, as the paper
 
     def __post_init__(self) -> None:
+        compute_profile(self.hardware)
         if self.perception not in FRONT_ENDS:
             raise ValueError(f"perception={self.perception!r} is invalid: allowed {', '.join(FRONT_ENDS)}")

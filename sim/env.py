@@ -15,6 +15,7 @@ Episode end: ``terminated`` after ``lost_steps`` consecutive steps without a val
 from __future__ import annotations
 
 import math
+import time
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -25,6 +26,8 @@ from controllers.observation import ObservationBuilder
 from perception.box import BoundingBox, Detection
 from sim.backdrop import Backdrop
 from sim.camera import FpvCamera, Frame
+from sim.compute import ComputeModel
+from sim.compute import profile as compute_profile
 from sim.config import EnvConfig
 from sim.frontends import make_front_end
 from sim.maneuvers import Maneuver, distribution
@@ -57,6 +60,7 @@ class ActiveTrackingEnv(gym.Env):
         self.model = QuadrotorModel.load(config.airframe)
         self._hull = hull_points(self.model.airframe)
         self._obs = ObservationBuilder(config.observation, self.intrinsics, self.limits)
+        self._compute = ComputeModel(compute_profile(config.hardware))
         self._perception = make_front_end(config.perception, config.sensing, config.detector, config.pipeline,
                                           self.intrinsics.width, self.intrinsics.height)
         self.distribution = distribution(sc.distribution)
@@ -88,6 +92,7 @@ class ActiveTrackingEnv(gym.Env):
         self.maneuver = options.get("maneuver") or self.distribution.sample(rng_maneuver)
         self.wind = Wind(self.config.wind, rng_wind)
         self._perception.reset(rng_sense)
+        self._compute.reset()
         self._range_rng = rng_sense
         self.t = 0.0
         self.steps = 0
@@ -137,7 +142,8 @@ class ActiveTrackingEnv(gym.Env):
             reason = "max_steps"
         obs = self._obs.push(meas)
         info = {"measurement": meas, "truth": truth, "reward_terms": terms, "command": cmd,
-                "termination": reason, "apce": self._perception.apce}
+                "termination": reason, "apce": self._perception.apce,
+                "frames": {"processed": self._compute.processed, "dropped": self._compute.dropped}}
         return obs, float(terms.total), terminated, truncated, info
 
     def command_to_action(self, cmd: VelocityCommand) -> np.ndarray:
@@ -158,13 +164,13 @@ class ActiveTrackingEnv(gym.Env):
         cam_pos, r_wc = self.camera.pose(c_pos, c_rot)
         view = self._projector.view(self.world, cam_pos, r_wc, t_pos, t_rot)
         self._cam = (cam_pos, r_wc)
-        det = self._perception.perceive(view, self.frame)
+        det, rng_m, age = self._perceive(view)
         yaw = math.atan2(c_rot[1, 0], c_rot[0, 0])
         pitch = math.asin(max(-1.0, min(1.0, -c_rot[2, 0])))
         roll = math.atan2(c_rot[2, 1], c_rot[2, 2])
         c, s = math.cos(yaw), math.sin(yaw)
         v_level = (c * c_vel[0] + s * c_vel[1], -s * c_vel[0] + c * c_vel[1], float(c_vel[2]))
-        meas = self._measurement(det, view, v_level, (roll, pitch, yaw))
+        meas = self._measurement(det, rng_m, age, v_level, (roll, pitch, yaw))
         truth = {
             "chaser_position": c_pos, "target_position": t_pos, "target_velocity": t_vel,
             "distance": float(np.linalg.norm(t_pos - c_pos)), "view": view,
@@ -172,17 +178,42 @@ class ActiveTrackingEnv(gym.Env):
         }
         return meas, truth
 
-    def _measurement(self, det: Detection | None, view: TargetView, v_level: tuple[float, float, float],
-                     attitude: tuple[float, float, float]) -> Measurement:
+    def _range(self, det: Detection | None, view: TargetView) -> float | None:
         noise = self._range_rng.standard_normal()
-        rng_m = None
         if det is not None and view.full_box is not None and _contains(view.full_box, det.box.center):
             # a rangefinder along the box centre's ray returns the target only if the ray hits it
-            rng_m = max(view.distance * (1.0 + self.config.scenario.range_noise * noise), 0.0)
+            return max(view.distance * (1.0 + self.config.scenario.range_noise * noise), 0.0)
+        return None
+
+    def _perceive(self, view: TargetView) -> tuple[Detection | None, float | None, float]:
+        """This step's detection and range, and their age: through the compute model when perception
+        has a cost (``sim.compute``), directly otherwise."""
+        compute = self._compute
+        if compute.hardware.zero:
+            det = self._perception.perceive(view, self.frame)
+            return det, self._range(det, view), 0.0
+        if compute.accepts(self.t):
+            before = self._perception.calls()
+            t0 = time.perf_counter()
+            det = self._perception.perceive(view, self.frame)
+            wall = time.perf_counter() - t0
+            after = self._perception.calls()
+            cost = compute.hardware.cost(after[0] - before[0], after[1] - before[1], wall)
+            compute.submit(self.t, cost, (det, self._range(det, view)))
+        else:
+            self._range_rng.standard_normal()  # one draw per step either way: streams stay aligned
+        res = compute.latest(self.t)
+        if res is None:
+            return None, None, 0.0
+        det, rng_m = res.payload
+        return det, rng_m, self.t - res.frame_time
+
+    def _measurement(self, det: Detection | None, rng_m: float | None, age: float,
+                     v_level: tuple[float, float, float], attitude: tuple[float, float, float]) -> Measurement:
         return Measurement(
             t=self.t, box=det.box if det else None, confidence=det.confidence if det else 0.0,
             source=det.source if det else "none", range=rng_m, velocity=v_level, yaw=attitude[2],
-            intrinsics=self.intrinsics, roll=attitude[0], pitch=attitude[1],
+            intrinsics=self.intrinsics, age=age, roll=attitude[0], pitch=attitude[1],
         )
 
     # ------------------------------------------------------------------ frames

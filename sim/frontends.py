@@ -61,6 +61,10 @@ class FrontEnd:
     def perceive(self, view: TargetView, frame: Callable[[], Frame]) -> Detection | None:
         raise NotImplementedError
 
+    def calls(self) -> tuple[int, int]:
+        """Detector and correlation-filter calls so far this episode (what a compute model prices)."""
+        raise NotImplementedError
+
 
 class ProjectedFrontEnd(FrontEnd):
     source = "projected"
@@ -70,9 +74,14 @@ class ProjectedFrontEnd(FrontEnd):
 
     def reset(self, rng: np.random.Generator) -> None:
         self.model.reset(rng)
+        self._calls = 0
 
     def perceive(self, view: TargetView, frame: Callable[[], Frame]) -> Detection | None:
+        self._calls += 1
         return self.model.detect(view)
+
+    def calls(self) -> tuple[int, int]:
+        return self._calls, 0  # it stands in for the detector on every frame
 
 
 class TrackerFrontEnd(FrontEnd):
@@ -91,6 +100,10 @@ class TrackerFrontEnd(FrontEnd):
     @property
     def apce(self) -> float:
         return self.tracker.last_apce
+
+    def calls(self) -> tuple[int, int]:
+        s = self.tracker.stats
+        return s["yolo_calls"], s["kcf_accepts"] + s["rejected_physics"] + s["rejected_apce"]
 
 
 def make_front_end(name: str, sensing: DetectorErrorModel, detector: DetectorConfig,
