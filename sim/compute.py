@@ -44,8 +44,9 @@ class HardwareProfile:
                 raise ValueError(f"hardware.{key}={getattr(self, key)} is invalid: allowed >= 0 seconds")
 
     @property
-    def zero(self) -> bool:
-        return not self.measured and self.yolo_s == self.kcf_s == self.check_s == 0.0
+    def bypass(self) -> bool:
+        """``none``: perception outside the compute model altogether (no bookkeeping)."""
+        return self.name == "none"
 
     def cost(self, yolo_calls: int, kcf_calls: int, wall_s: float) -> float:
         """The cost of one frame's perception: its calls at this profile's prices."""

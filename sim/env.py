@@ -189,7 +189,7 @@ class ActiveTrackingEnv(gym.Env):
         """This step's detection and range, and their age: through the compute model when perception
         has a cost (``sim.compute``), directly otherwise."""
         compute = self._compute
-        if compute.hardware.zero:
+        if compute.hardware.bypass:
             det = self._perception.perceive(view, self.frame)
             return det, self._range(det, view), 0.0
         if compute.accepts(self.t):

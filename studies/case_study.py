@@ -12,6 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from controllers.registry import BUILTINS, resolve
+from sim.compute import PROFILES
 from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
 from studies.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
@@ -37,6 +38,9 @@ def parser() -> OneLineParser:
     p.add_argument("--perception", default="yolo_kcf", choices=list(FRONT_ENDS),
                    help="perception front-end: yolo_kcf (the paper's system, on rendered frames; default), yolo, "
                         "kcf, or projected (no rendering: the detector error model, fast)")
+    p.add_argument("--hardware", default="none", choices=list(PROFILES),
+                   help="perception compute profile: results reach the controller after their cost in simulated "
+                        "time, busy frames are dropped (default: none = no latency, as the paper's simulation)")
     p.add_argument("--workers", type=int, default=0,
                    help="worker processes, or Ray CPUs for a local Ray (default: 0 = one per core)")
     p.add_argument("--executor", default="local", choices=list(EXECUTORS),
@@ -63,6 +67,8 @@ def main() -> int:
         resolve(name)
     overrides = collect_overrides(args.config, args.overrides)
     env_overrides = overrides.pop("env", {})
+    if args.hardware != "none":
+        env_overrides = {**env_overrides, "hardware": args.hardware}
     spec = StudySpec(
         controllers=controllers, distribution=args.dist, episodes=args.episodes, max_steps=args.max_steps,
         perception=args.perception, seed=args.seed, workers=args.workers, env=env_overrides,

@@ -9,7 +9,8 @@ import numpy as np
 
 METRICS = (
     "length", "avg_distance", "mean_range_error", "in_view_fraction", "detection_rate",
-    "mean_centering_error_px", "control_effort", "act_median_ms", "act_p95_ms",
+    "mean_centering_error_px", "control_effort", "perception_age_s", "frames_dropped", "act_median_ms",
+    "act_p95_ms",
 )
 TIMING_METRICS = ("act_median_ms", "act_p95_ms")
 
@@ -24,10 +25,12 @@ class StepLog:
     centering_px: list[float]  # true box centre to image centre; NaN when not in view
     effort: list[float]  # squared command in units of the limits, summed over axes
     act_ms: list[float]
+    age: list[float]  # age of the perception result the controller acted on (s): 0 without latency
+    frames: tuple[int, int] = (0, 0)  # frames processed and dropped by the compute model
 
     @classmethod
     def empty(cls) -> StepLog:
-        return cls([], [], [], [], [], [])
+        return cls([], [], [], [], [], [], [])
 
 
 def episode_metrics(log: StepLog, desired_distance: float) -> dict[str, float]:
@@ -46,6 +49,8 @@ def episode_metrics(log: StepLog, desired_distance: float) -> dict[str, float]:
         "detection_rate": float(np.mean(log.detected)),
         "mean_centering_error_px": float(seen.mean()) if len(seen) else math.nan,
         "control_effort": float(np.mean(log.effort)),
+        "perception_age_s": float(np.mean(log.age)) if log.age else 0.0,
+        "frames_dropped": float(log.frames[1] / max(1, sum(log.frames))),
         "act_median_ms": float(np.median(act)),
         "act_p95_ms": float(np.percentile(act, 95)),
     }

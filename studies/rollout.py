@@ -80,7 +80,7 @@ class _Trajectory:
     def __init__(self) -> None:
         self.rows: dict[str, list] = {k: [] for k in (
             "t", "chaser_position", "target_position", "distance", "box", "true_box",
-            "source", "command", "reward_terms", "in_view", "centering_px", "apce")}
+            "source", "command", "reward_terms", "in_view", "centering_px", "apce", "age")}
 
     def add(self, info: dict[str, Any], t: float, centering_px: float) -> None:
         m, truth = info["measurement"], info["truth"]
@@ -89,6 +89,7 @@ class _Trajectory:
         r["t"].append(t)
         r["centering_px"].append(centering_px)
         r["apce"].append(info.get("apce", math.nan))
+        r["age"].append(m.age)
         r["chaser_position"].append(truth["chaser_position"])
         r["target_position"].append(truth["target_position"])
         r["distance"].append(truth["distance"])
@@ -178,6 +179,10 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
             log.detected.append(m.box is not None)
             centering = _centering_px(truth, k)
             log.centering_px.append(centering)
+            log.age.append(m.age)
+            frames = info.get("frames")
+            if frames:
+                log.frames = (frames["processed"], frames["dropped"])
             applied = info["command"].as_array() / limits
             log.effort.append(float(applied @ applied))
             if traj:
