@@ -19,7 +19,8 @@ def test_help_explains_every_option():
     out = _run("--help")
     assert out.returncode == 0
     for opt in ("--dist", "--controllers", "--episodes", "--max-steps", "--perception", "--workers",
-                "--seed", "--out", "--set", "--config", "--save-episodes"):
+                "--seed", "--out", "--set", "--config", "--save-episodes", "--hardware", "--executor",
+                "--ray-address", "--step-budget"):
         assert opt in out.stdout
 
 

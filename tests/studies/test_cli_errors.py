@@ -44,6 +44,10 @@ CASES = [
     ("evaluate_detector.py", ["--weights", "{d}/bad.pt"], "not chasebench YOLO weights"),
     ("calibrate_sensing.py", ["--weights", "/nope.pt"], "detector weights /nope.pt do not exist"),
     ("snapshot.py", ["--step", "-1"], "--step=-1"),
+    ("case_study.py", ["--hardware", "gpu9000"], "invalid choice: 'gpu9000'"),
+    ("latency_study.py", ["--hardware", "none,gpu9000"], "--hardware 'none,gpu9000' is invalid"),
+    ("latency_study.py", ["--front-ends", "projected"], "--front-ends 'projected' is invalid"),
+    ("latency_study.py", ["--episodes", "0"], "episodes=0 is invalid"),
 ]
 
 
