@@ -14,8 +14,10 @@ class Hover(Controller):
         return VelocityCommand()
 
 
-class RaisesAtStep5(Controller):
-    name = "raiser"
+class _Faulty(Controller):
+    """Hovers, and does its fault at step ``at`` (1-based)."""
+
+    at = 0
 
     def reset(self, context):
         super().reset(context)
@@ -23,64 +25,48 @@ class RaisesAtStep5(Controller):
 
     def act(self, measurement):
         self.n += 1
-        if self.n == 5:
-            raise RuntimeError("sensor fusion diverged")
+        return self.fault() if self.n == self.at else VelocityCommand()
+
+    def fault(self) -> VelocityCommand:
+        raise NotImplementedError
+
+
+class RaisesAtStep5(_Faulty):
+    name, at = "raiser", 5
+
+    def fault(self):
+        raise RuntimeError("sensor fusion diverged")
+
+
+class NanAtStep3(_Faulty):
+    name, at = "nan", 3
+
+    def fault(self):
+        return VelocityCommand(vx=float("nan"))
+
+
+class HangsAtStep3(_Faulty):
+    name, at = "hang", 3
+
+    def fault(self):
+        time.sleep(60)  # far past any step budget: the harness must interrupt it
         return VelocityCommand()
 
 
-class NanAtStep3(Controller):
-    name = "nan"
+class SolverFailsAtStep4(_Faulty):
+    name, at = "solver_fails", 4
 
-    def reset(self, context):
-        super().reset(context)
-        self.n = 0
-
-    def act(self, measurement):
-        self.n += 1
-        return VelocityCommand(vx=float("nan")) if self.n == 3 else VelocityCommand()
+    def fault(self):
+        raise SolverFailureError("fatrop: restoration failed")
 
 
-class HangsAtStep3(Controller):
-    name = "hang"
-
-    def reset(self, context):
-        super().reset(context)
-        self.n = 0
-
-    def act(self, measurement):
-        self.n += 1
-        if self.n == 3:
-            time.sleep(60)  # far past any step budget: the harness must interrupt it
-        return VelocityCommand()
-
-
-class SolverFailsAtStep4(Controller):
-    name = "solver_fails"
-
-    def reset(self, context):
-        super().reset(context)
-        self.n = 0
-
-    def act(self, measurement):
-        self.n += 1
-        if self.n == 4:
-            raise SolverFailureError("fatrop: restoration failed")
-        return VelocityCommand()
-
-
-class LosesPhysicsAtStep5(Controller):
+class LosesPhysicsAtStep5(_Faulty):
     """Stands in for a crashed physics server: drops every PyBullet client of its process."""
 
-    name = "lose_physics"
+    name, at = "lose_physics", 5
 
-    def reset(self, context):
-        super().reset(context)
-        self.n = 0
-
-    def act(self, measurement):
-        self.n += 1
-        if self.n == 5:
-            for cid in range(64):
-                if pybullet.isConnected(physicsClientId=cid):
-                    pybullet.disconnect(physicsClientId=cid)
+    def fault(self):
+        for cid in range(64):
+            if pybullet.isConnected(physicsClientId=cid):
+                pybullet.disconnect(physicsClientId=cid)
         return VelocityCommand()
