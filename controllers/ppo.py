@@ -128,6 +128,9 @@ class PpoPolicy(Controller):
         super().__init__(config)
         import torch
 
+        # a 45-input MLP gains nothing from intra-op threads, and study workers (one per core) that each
+        # spin up a thread pool contend for the cores: measured 0.6-6.7 ms act() medians at 2 threads
+        torch.set_num_threads(1)
         self._torch = torch
         path = self.config.path()
         self.card = load_card(path)
