@@ -6,7 +6,7 @@ clipped to it: ``action = command / limits``; ``command_to_action`` converts. Ob
 paper's stack of the last 5 tuples ``[xmin, ymin, xmax, ymax, d, vx, vy, vz, yaw]``, flattened
 (``controllers.observation``). ``info`` holds the
 ``Measurement`` a controller would see, the ground truth, and the tracker's APCE (NaN when no
-correlation filter ran).
+correlation filter ran: None).
 
 Episode end: ``terminated`` after ``lost_steps`` consecutive steps without a valid detection
 ("lost") or on any contact of the chaser ("crash"); ``truncated`` at ``max_steps``.
@@ -102,7 +102,7 @@ class ActiveTrackingEnv(gym.Env):
         self._obs.reset()
         meas, truth = self._sense()
         obs = self._obs.push(meas)
-        return obs, {"measurement": meas, "truth": truth, "maneuver": self.maneuver, "apce": self._perception.apce}
+        return obs, {"measurement": meas, "truth": truth, "maneuver": self.maneuver, "apce": self._apce()}
 
     def step(self, action):
         a = np.asarray(action, dtype=np.float64).reshape(-1)
@@ -142,9 +142,15 @@ class ActiveTrackingEnv(gym.Env):
             reason = "max_steps"
         obs = self._obs.push(meas)
         info = {"measurement": meas, "truth": truth, "reward_terms": terms, "command": cmd,
-                "termination": reason, "apce": self._perception.apce,
+                "termination": reason, "apce": self._apce(),
                 "frames": {"processed": self._compute.processed, "dropped": self._compute.dropped}}
         return obs, float(terms.total), terminated, truncated, info
+
+    def _apce(self) -> float | None:
+        """The tracker's APCE on this frame, None when no correlation filter ran (NaN would make two
+        identical infos compare unequal)."""
+        apce = self._perception.apce
+        return None if math.isnan(apce) else apce
 
     def command_to_action(self, cmd: VelocityCommand) -> np.ndarray:
         """The action that applies ``cmd`` (saturated at the limits)."""

@@ -40,7 +40,7 @@ class EpisodeVideo:
                 raise OSError(f"OpenCV cannot write an MP4 video to {self._tmp}")
         truth, m = info["truth"], info["measurement"]
         self._trail.append((truth["chaser_position"][:2].copy(), truth["target_position"][:2].copy()))
-        draw_overlay(image, truth["box"], m.box, m.source, info.get("apce", math.nan), info.get("command"), m.t)
+        draw_overlay(image, truth["box"], m.box, m.source, info.get("apce") or math.nan, info.get("command"), m.t)
         draw_inset(image, self._trail, truth["chaser_position"][:2])
         self._writer.write(image)
         self.frames += 1

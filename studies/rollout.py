@@ -88,7 +88,8 @@ class _Trajectory:
         r = self.rows
         r["t"].append(t)
         r["centering_px"].append(centering_px)
-        r["apce"].append(info.get("apce", math.nan))
+        apce = info.get("apce")
+        r["apce"].append(math.nan if apce is None else apce)
         r["age"].append(m.age)
         r["chaser_position"].append(truth["chaser_position"])
         r["target_position"].append(truth["target_position"])
