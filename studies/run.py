@@ -19,6 +19,7 @@ from sim.frontends import check_front_end
 from studies import episode_log
 from studies.executors import execute
 from studies.journal import Journal
+from studies.metrics import METRICS
 from studies.plots import box_plot
 from studies.results import summarize, write_outputs
 from studies.rollout import EpisodeResult, EpisodeTask
@@ -65,8 +66,9 @@ def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = T
     check_front_end(env_config.perception, env_config.detector)
     config = {"study": to_dict(spec), "env": to_dict(env_config), "controllers": configs}
     todo = tasks(spec)
-    journal = Journal(Path(out), {"study": spec.fingerprint(), "env": config["env"], "controllers": configs}) \
-        if out is not None else None
+    # the metric names are part of it: a journal written with other metrics cannot be mixed in
+    fingerprint = {"study": spec.fingerprint(), "env": config["env"], "controllers": configs, "metrics": list(METRICS)}
+    journal = Journal(Path(out), fingerprint) if out is not None else None
     done = journal.open() if journal else {}
     results = [done[k] for k in ((t.controller, t.episode) for t in todo) if k in done]
     remaining = [t for t in todo if (t.controller, t.episode) not in done]
