@@ -14,6 +14,16 @@ class Hover(Controller):
         return VelocityCommand()
 
 
+class SlowHover(Hover):
+    """Hovers at 20 ms an act(): a study of it lasts long enough to be interrupted on any machine."""
+
+    name = "slow_hover"
+
+    def act(self, measurement):
+        time.sleep(0.02)
+        return VelocityCommand()
+
+
 class _Faulty(Controller):
     """Hovers, and does its fault at step ``at`` (1-based)."""
 

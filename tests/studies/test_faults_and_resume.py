@@ -77,7 +77,8 @@ def test_a_different_study_in_the_same_folder_is_refused(tmp_path):
 
 
 def _cli(out: Path, workers: int) -> list[str]:
-    return [sys.executable, str(SCRIPT), "--dist", "high_amp", "--controllers", "pid,sample_controllers:Hover",
+    # SlowHover (20 ms an act) keeps the run several seconds long, so the interrupt lands mid-study
+    return [sys.executable, str(SCRIPT), "--dist", "high_amp", "--controllers", "pid,sample_controllers:SlowHover",
             "--episodes", "4", "--max-steps", "60", "--perception", "projected", "--workers", str(workers),
             "--out", str(out), "--quiet", "--no-plots"]
 
