@@ -3,7 +3,7 @@
 It builds its observation from the measurement stream with ``controllers.observation`` (the
 code the environment uses) and maps the chosen index through ``controllers.actions`` (the table
 the environment's ``DiscreteActions`` uses), so a policy acts in evaluation exactly as it was
-trained. Deterministic: the most probable action.
+trained. By default it takes the most probable action; ``sample`` draws one instead (seeded).
 
 A policy is an SB3 ``.zip`` with a model card beside it (same name, ``.json``) that records
 the observation and action settings it was trained with, and how it was trained

@@ -5,8 +5,8 @@ in units of the scenario ``Limits`` (a Box of 4 in [-1, 1], as gymnasium and SB3
 clipped to it: ``action = command / limits``; ``command_to_action`` converts. Observation: the
 paper's stack of the last 5 tuples ``[xmin, ymin, xmax, ymax, d, vx, vy, vz, yaw]``, flattened
 (``controllers.observation``). ``info`` holds the
-``Measurement`` a controller would see, the ground truth, and the tracker's APCE (NaN when no
-correlation filter ran: None).
+``Measurement`` a controller would see, the ground truth, the tracker's APCE (None when no
+correlation filter ran) and, under a hardware profile, the frames processed and dropped.
 
 Episode end: ``terminated`` after ``lost_steps`` consecutive steps without a valid detection
 ("lost") or on any contact of the chaser ("crash"); ``truncated`` at ``max_steps``.
@@ -192,13 +192,16 @@ class ActiveTrackingEnv(gym.Env):
         return None
 
     def _perceive(self, view: TargetView) -> tuple[Detection | None, float | None, float]:
-        """This step's detection and range, and their age: through the compute model when perception
-        has a cost (``sim.compute``), directly otherwise."""
+        """This step's detection and range, and their age: through the compute model when a hardware
+        profile is set (``sim.compute``), directly otherwise. A dropped frame draws no sensing noise, so
+        with drops the noise sequence differs from the no-latency run's (each stays seeded)."""
         compute = self._compute
         if compute.hardware.bypass:
             det = self._perception.perceive(view, self.frame)
             return det, self._range(det, view), 0.0
         if compute.accepts(self.t):
+            if self._perception.needs_frame:
+                self.frame()  # rendering is the camera's time, not perception's: outside the timed call
             before = self._perception.calls()
             t0 = time.perf_counter()
             det = self._perception.perceive(view, self.frame)
@@ -206,8 +209,6 @@ class ActiveTrackingEnv(gym.Env):
             after = self._perception.calls()
             cost = compute.hardware.cost(after[0] - before[0], after[1] - before[1], wall)
             compute.submit(self.t, cost, (det, self._range(det, view)))
-        else:
-            self._range_rng.standard_normal()  # one draw per step either way: streams stay aligned
         res = compute.latest(self.t)
         if res is None:
             return None, None, 0.0

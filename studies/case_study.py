@@ -89,4 +89,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    run_cli("case_study.py", main)
+    run_cli("case_study.py", main, on_interrupt="finished episodes are kept: rerun with the same --out to resume")

@@ -29,14 +29,15 @@ def fail(prog: str, message: str) -> NoReturn:
     raise SystemExit(2)
 
 
-def run_cli(prog: str, main: Callable[[], int]) -> NoReturn:
-    """Run ``main``; bad input becomes one line on stderr and exit status 2."""
+def run_cli(prog: str, main: Callable[[], int], on_interrupt: str = "") -> NoReturn:
+    """Run ``main``; bad input becomes one line on stderr and exit status 2. ``on_interrupt`` is added
+    to the line printed on Ctrl-C (what survives, how to continue)."""
     try:
         code = main()
     except USER_ERRORS as exc:
         fail(prog, str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
     except KeyboardInterrupt:
-        sys.stderr.write(f"{prog}: interrupted; finished episodes are kept: rerun with the same --out to resume\n")
+        sys.stderr.write(f"{prog}: interrupted{'; ' + on_interrupt if on_interrupt else ''}\n")
         raise SystemExit(130) from None
     except StudyInterruptedError as exc:
         sys.stderr.write(f"{prog}: {exc}\n")

@@ -20,7 +20,8 @@ import cv2
 
 from controllers.config import write_text_atomic
 from controllers.registry import resolve
-from sim.frontends import FRONT_ENDS
+from sim.compute import PROFILES
+from sim.frontends import FRONT_ENDS, check_front_end
 from sim.maneuvers import DISTRIBUTIONS
 from studies import episode_log
 from studies.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
@@ -38,6 +39,10 @@ def parser() -> OneLineParser:
     p.add_argument("--perception", default="yolo_kcf", choices=list(FRONT_ENDS),
                    help="perception front-end (default: yolo_kcf, as case_study.py)")
     p.add_argument("--max-steps", type=int, default=1000, help="step limit (default: 1000, as case_study.py)")
+    p.add_argument("--hardware", default="none", choices=list(PROFILES),
+                   help="perception compute profile, as the study's --hardware (default: none)")
+    p.add_argument("--step-budget", type=float, default=1.0,
+                   help="seconds an act() may take, as the study's --step-budget (default: 1.0)")
     p.add_argument("--video", action="store_true", help="also write episode.mp4 of the FPV view with the overlay")
     p.add_argument("--stills", type=int, default=4, help="PNG stills taken from the video (default: 4)")
     p.add_argument("--from", dest="source", type=Path, default=None,
@@ -48,17 +53,25 @@ def parser() -> OneLineParser:
 
 
 def replay(controller: str, distribution: str, seed: int, perception: str, max_steps: int,
-           overrides: dict[str, Any] | None = None, video: Path | None = None) -> episode_log.EpisodeLog:
+           overrides: dict[str, Any] | None = None, video: Path | None = None,
+           step_budget_s: float = 1.0) -> episode_log.EpisodeLog:
     """Run one episode exactly as a study would, keeping its per-step log (and writing a video)."""
     overrides = dict(overrides or {})
     env_overrides = overrides.pop("env", {})
     spec = StudySpec(controllers=(controller,), distribution=distribution, episodes=1, max_steps=max_steps,
                      perception=perception, seed=seed, workers=1, env=env_overrides,
-                     controller_config=overrides)
+                     controller_config=overrides, step_budget_s=step_budget_s)
     env_config = spec.env_config()
-    task = EpisodeTask(controller, overrides.get(controller, {}), env_config, 0, seed, save_trajectory=True)
+    check_front_end(env_config.perception, env_config.detector)
+    task = EpisodeTask(controller, overrides.get(controller, {}), env_config, 0, seed, save_trajectory=True,
+                       step_budget_s=step_budget_s)
     writer = EpisodeVideo(video) if video else None
-    result = run_episode(task, observer=writer)
+    try:
+        result = run_episode(task, observer=writer)
+    except BaseException:
+        if writer:
+            writer.abort()
+        raise
     if writer:
         writer.close()
     return episode_log.from_result(result, env_config)
@@ -95,8 +108,10 @@ def main() -> int:
         name = f"{args.controller.replace(':', '_')}_{args.dist}_{args.perception}_s{args.seed}"
         out = output_folder(args.out or Path("runs") / "episode" / name)
         overrides = collect_overrides(args.config, args.overrides)
+        if args.hardware != "none":
+            overrides["env"] = {**overrides.get("env", {}), "hardware": args.hardware}
         log = replay(args.controller, args.dist, args.seed, args.perception, args.max_steps, overrides,
-                     video=out / "episode.mp4" if args.video else None)
+                     video=out / "episode.mp4" if args.video else None, step_budget_s=args.step_budget)
         episode_log.save(out / "episode.npz", log)
     out.mkdir(parents=True, exist_ok=True)
     written = [trajectory_figure(log, out / "trajectory.png"), timeseries_figure(log, out / "timeseries.png")]

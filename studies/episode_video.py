@@ -45,6 +45,12 @@ class EpisodeVideo:
         self._writer.write(image)
         self.frames += 1
 
+    def abort(self) -> None:
+        """Drop a video that will not be finished (the episode raised): nothing half-written stays."""
+        if self._writer is not None:
+            self._writer.release()
+        self._tmp.unlink(missing_ok=True)
+
     def close(self) -> Path:
         """Finish the file (renamed into place only when complete)."""
         if self._writer is None:

@@ -12,6 +12,7 @@ import sys
 from collections.abc import Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
+from typing import Any
 
 from controllers.config import ConfigError
 from studies.rollout import EpisodeResult, EpisodeTask, run_episode
@@ -29,31 +30,34 @@ def local(todo: Sequence[EpisodeTask], workers: int) -> Iterator[EpisodeResult]:
             yield run_episode(task)
         return
     ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx) as pool:
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx)
+    try:
         futures = [pool.submit(run_episode, t) for t in todo]
-        try:
-            for fut in as_completed(futures):
-                yield fut.result()
-        except BrokenProcessPool as exc:
-            for fut in futures:
-                fut.cancel()
-            raise StudyInterruptedError(f"a worker process died ({exc}); finished episodes are kept: "
-                                        f"rerun with the same --out to resume") from None
+        for fut in as_completed(futures):
+            yield fut.result()
+    except BrokenProcessPool as exc:
+        raise StudyInterruptedError(f"a worker process died ({exc}); finished episodes are kept: "
+                                    f"rerun with the same --out to resume") from None
+    finally:  # on any stop (error, Ctrl-C, the consumer giving up) queued episodes are not run
+        pool.shutdown(wait=False, cancel_futures=True)
 
 
 def ray(todo: Sequence[EpisodeTask], workers: int, address: str | None = None) -> Iterator[EpisodeResult]:
     """Tasks of one CPU each. Without ``address`` a local Ray of ``workers`` CPUs is started; with one,
     the cluster's nodes need chasebench (and any ``module:Class`` controller) importable."""
-    try:
-        import ray as ray_lib
-    except ImportError:
-        raise ConfigError("--executor ray needs Ray: pip install 'chasebench[ray]'") from None
+    ray_lib = require_ray()
+    if not todo:
+        return
     started = not ray_lib.is_initialized()
     if started:
-        # workers see the driver's import path, so module:Class controllers resolve on a local cluster
-        env = {"PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
-        kwargs = {"address": address} if address else {"num_cpus": workers}
-        ray_lib.init(**kwargs, include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": env})
+        if address:
+            ray_lib.init(address=address, include_dashboard=False, log_to_driver=False)
+        else:
+            # a local Ray's workers see the driver's import path, so module:Class controllers resolve
+            env = {"PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
+            ray_lib.init(num_cpus=workers, include_dashboard=False, log_to_driver=False,
+                         runtime_env={"env_vars": env})
+    pending: list[Any] = []
     try:
         remote = ray_lib.remote(num_cpus=1, max_retries=0)(run_episode)
         pending = [remote.remote(t) for t in todo]
@@ -61,14 +65,25 @@ def ray(todo: Sequence[EpisodeTask], workers: int, address: str | None = None) -
             done, pending = ray_lib.wait(pending, num_returns=1)
             try:
                 yield ray_lib.get(done[0])
-            except ray_lib.exceptions.RayError as exc:  # a worker killed or lost: keep what finished
-                for ref in pending:
-                    ray_lib.cancel(ref, force=True)
+            except ray_lib.exceptions.RayTaskError as exc:  # an error inside the episode code: the real one
+                raise exc.as_instanceof_cause() from None
+            except ray_lib.exceptions.RayError as exc:  # a worker killed or a node lost: keep what finished
                 raise StudyInterruptedError(f"a Ray worker failed ({type(exc).__name__}); finished episodes are "
                                             f"kept: rerun with the same --out to resume") from None
     finally:
+        for ref in pending:
+            ray_lib.cancel(ref, force=True)
         if started:
             ray_lib.shutdown()
+
+
+def require_ray() -> Any:
+    """The ``ray`` module, or a clear error naming the extra that installs it."""
+    try:
+        import ray as ray_lib
+    except ImportError:
+        raise ConfigError("--executor ray needs Ray: pip install 'chasebench[ray]'") from None
+    return ray_lib
 
 
 def execute(todo: Sequence[EpisodeTask], workers: int, executor: str = "local",

@@ -58,8 +58,12 @@ class Journal:
         if len(complete) != len(raw):  # a crash mid-line: drop the fragment so appends stay aligned
             with self.path.open("r+b") as f:
                 f.truncate(len(complete))
-        for line in complete.decode().splitlines():
-            r = _from_json(json.loads(line))
+        for n, line in enumerate(complete.split(b"\n")[:-1], start=1):
+            try:
+                r = _from_json(json.loads(line.decode()))
+            except (UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError) as exc:
+                raise ConfigError(f"{self.path} line {n} is corrupt ({type(exc).__name__}): remove that line "
+                                  f"to rerun its episode, or pick another --out") from None
             done[(r.controller, r.episode)] = r
         return done
 

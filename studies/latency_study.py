@@ -46,7 +46,7 @@ def cell(results: list[Any], controller: str, metric: str) -> dict[str, float]:
     vals = np.array([r.metrics[metric] for r in results if r.controller == controller and not r.failed])
     vals = vals[np.isfinite(vals)]
     if not len(vals):
-        return {"median": math.nan, "q1": math.nan, "q3": math.nan, "tracked": 0}
+        return {"median": math.nan, "q1": math.nan, "q3": math.nan}
     q1, med, q3 = np.percentile(vals, [25, 50, 75])
     return {"median": float(med), "q1": float(q1), "q3": float(q3)}
 
@@ -123,4 +123,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    run_cli("latency_study.py", main)
+    run_cli("latency_study.py", main, on_interrupt="finished episodes are kept: rerun with the same --out to resume")

@@ -42,7 +42,8 @@ class StepBudgetError(TimeoutError):
 @contextmanager
 def step_budget(seconds: float) -> Iterator[None]:
     """Interrupt the block after ``seconds`` (SIGALRM; main thread of a POSIX process only). Where
-    signals are not available the caller still checks the elapsed time afterwards."""
+    signals are not available, or the controller is stuck in C code that does not return to Python,
+    the caller still checks the elapsed time afterwards."""
     usable = hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
     if not usable or not math.isfinite(seconds):
         yield
@@ -52,12 +53,16 @@ def step_budget(seconds: float) -> Iterator[None]:
         raise StepBudgetError(f"act() ran past the {seconds:g} s step budget")
 
     previous = signal.signal(signal.SIGALRM, expire)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
     try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        outer = signal.setitimer(signal.ITIMER_REAL, seconds)
+        try:
+            yield
+        finally:
+            signal.setitimer(signal.ITIMER_REAL, 0.0)
+    finally:  # restored even if the alarm fired between the block's end and the timer's cancel
         signal.signal(signal.SIGALRM, previous)
+        if outer[0] > 0:  # someone else's timer was running: give it back what is left of it
+            signal.setitimer(signal.ITIMER_REAL, max(outer[0] - seconds, 1e-3), outer[1])
 
 
 @dataclass
@@ -193,7 +198,7 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
             if terminated or truncated:
                 termination = info["termination"]
                 break
-        stats = controller.stats()
+        stats = {str(k): float(v) for k, v in controller.stats().items()}  # numpy scalars -> JSON-ready
     except Exception as exc:  # a faulty controller fails its episode, not the study
         termination = "failed"
         error = f"{type(exc).__name__}: {exc}".replace("\n", " ")[:300]

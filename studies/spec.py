@@ -11,7 +11,7 @@ from controllers.config import ConfigError, merge, to_dict
 from sim.config import EnvConfig
 from sim.maneuvers import distribution
 from studies.episode_log import SAVE_CHOICES
-from studies.executors import EXECUTORS
+from studies.executors import EXECUTORS, require_ray
 
 
 @dataclass(frozen=True)
@@ -57,6 +57,8 @@ class StudySpec:
             raise ConfigError(f"executor={self.executor!r} is invalid: allowed {', '.join(EXECUTORS)}")
         if self.ray_address and self.executor != "ray":
             raise ConfigError("ray_address needs executor 'ray'")
+        if self.executor == "ray":
+            require_ray()
         if self.save_episodes not in SAVE_CHOICES:
             raise ConfigError(f"save_episodes={self.save_episodes!r} is invalid: allowed {', '.join(SAVE_CHOICES)}")
         unknown = sorted(set(self.controller_config) - set(self.controllers))

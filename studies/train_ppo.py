@@ -76,6 +76,14 @@ def _load_setup(out: Path) -> TrainingSetup:
     return from_dict(TrainingSetup, load_yaml(path), "setup")
 
 
+def _step_of(row: str) -> int | None:
+    """The timesteps column of a log row; None for a row cut short by a crash."""
+    try:
+        return int(float(row.split(",")[0])) if row.endswith("\n") else None
+    except ValueError:
+        return None
+
+
 class _Logs:
     """episodes.csv / evaluations.csv, appended as training goes (they survive a resume)."""
 
@@ -91,7 +99,7 @@ class _Logs:
         """Drop rows logged after ``timesteps`` (by a run stopped past the checkpoint resumed from)."""
         for path in (self.episodes, self.evaluations):
             lines = path.read_text().splitlines(keepends=True)
-            kept = [lines[0]] + [ln for ln in lines[1:] if int(float(ln.split(",")[0])) <= timesteps]
+            kept = [lines[0]] + [ln for ln in lines[1:] if _step_of(ln) is not None and _step_of(ln) <= timesteps]
             if len(kept) != len(lines):
                 write_text_atomic(path, "".join(kept))
 
@@ -154,8 +162,14 @@ def train(args: Any) -> dict[str, Any]:
         if (out / "setup.yaml").exists():
             raise ConfigError(f"--out {out} already holds a training run: add --resume or pick another folder")
         checkpoint = None
-    if args.steps < 1:
-        raise ConfigError(f"--steps {args.steps} is invalid: allowed >= 1")
+    for flag, value in (("--steps", args.steps), ("--checkpoint-every", args.checkpoint_every),
+                        ("--eval-episodes", args.eval_episodes)):
+        if value < 1:
+            raise ConfigError(f"{flag} {value} is invalid: allowed >= 1")
+    if args.eval_every < 0:
+        raise ConfigError(f"--eval-every {args.eval_every} is invalid: allowed >= 0 (0 = no evaluation)")
+    if args.resume and checkpoint is None:
+        print(f"--resume: no checkpoint in {out / 'checkpoints'} yet: starting over from step 0", flush=True)
     out.mkdir(parents=True, exist_ok=True)
     if not args.resume:
         dump_yaml(to_dict(setup), out / "setup.yaml")
@@ -207,7 +221,8 @@ class Segments:
 
 
 def _write_policy(model: Any, setup: TrainingSetup, out: Path, args: Any, segments: list[dict[str, Any]]) -> None:
-    """policy.zip and policy.json, written to temporary names first so a crash leaves no half pair."""
+    """policy.zip and policy.json, each written whole under a temporary name and then renamed (a crash
+    between the two renames leaves the new policy beside the previous card; rerun to rewrite both)."""
     command = "python studies/train_ppo.py " + " ".join(sys.argv[1:])
     card = setup.card({
         "command": command, "seed": setup.seed, "timesteps": model.num_timesteps, "setup": to_dict(setup),
@@ -230,4 +245,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    run_cli("train_ppo.py", main)
+    run_cli("train_ppo.py", main, on_interrupt="checkpoints are kept: add --resume to continue from the newest")

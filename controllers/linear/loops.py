@@ -6,7 +6,8 @@ yaw), the vertical one ``(z_T - z_C) / d``. The image error the controllers see 
 (``e_u = (u - c_x) / f_x``). The chaser's axes are the identified autopilot lags integrated to
 position, sampled with a zero-order hold at the control period; the measurement reaches the
 controller ``delay_steps`` periods late (0 in chasebench's env, which senses after the physics
-and acts at once; 1 for a camera pipeline that delivers frame k at k+1).
+and acts at once; 1 for a camera pipeline that delivers frame k at k+1, which is what any
+``--hardware`` profile with a per-frame cost under one step gives).
 
 The PID loop is SISO in the bearing: ``L = z^-n (C_psi P_r + C_y P_y)`` (the range in the lateral
 term cancels). The EKF-IBVS loop runs through a steady-state Kalman filter of the target's relative

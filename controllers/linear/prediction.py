@@ -15,8 +15,6 @@ import numpy as np
 
 from controllers.linear.loops import TrackingLoop
 
-LIMIT_OF = {"v_cmd": "lateral", "r_cmd": "yaw_rate"}
-
 
 @dataclass(frozen=True)
 class Boundary:
