@@ -193,8 +193,9 @@ class ActiveTrackingEnv(gym.Env):
 
     def _perceive(self, view: TargetView) -> tuple[Detection | None, float | None, float]:
         """This step's detection and range, and their age: through the compute model when a hardware
-        profile is set (``sim.compute``), directly otherwise. A dropped frame draws no sensing noise, so
-        with drops the noise sequence differs from the no-latency run's (each stays seeded)."""
+        profile is set (``sim.compute``), directly otherwise. The range noise is drawn every step either
+        way, so with a rendered front-end its sequence matches the no-latency run's; the projected
+        front-end's own draws (same generator) are skipped on a dropped frame, so there it does not."""
         compute = self._compute
         if compute.hardware.bypass:
             det = self._perception.perceive(view, self.frame)
@@ -209,6 +210,8 @@ class ActiveTrackingEnv(gym.Env):
             after = self._perception.calls()
             cost = compute.hardware.cost(after[0] - before[0], after[1] - before[1], wall)
             compute.submit(self.t, cost, (det, self._range(det, view)))
+        else:
+            self._range_rng.standard_normal()  # the rangefinder's draw happens every step, dropped or not
         res = compute.latest(self.t)
         if res is None:
             return None, None, 0.0
