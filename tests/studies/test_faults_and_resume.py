@@ -102,8 +102,11 @@ def test_an_interrupted_cli_study_leaves_a_consistent_folder_and_resumes(tmp_pat
     ref = tmp_path / "ref"
     assert subprocess.run(_cli(ref, 1), env=_env(), capture_output=True, timeout=300).returncode == 0
     out = tmp_path / "cut"
+    # a background job of a non-interactive shell (CI under nohup, say) inherits SIGINT ignored, and
+    # Python then installs no KeyboardInterrupt handler: give the child the default disposition back
     proc = subprocess.Popen(_cli(out, 1 if how == "ctrl-c" else 2), env=_env(), stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     _wait_for_lines(out / "episodes.jsonl", 2, proc)
     if how == "ctrl-c":
         proc.send_signal(signal.SIGINT)
