@@ -93,6 +93,7 @@ class ActiveTrackingEnv(gym.Env):
         self.wind = Wind(self.config.wind, rng_wind)
         self._perception.reset(rng_sense)
         self._compute.reset()
+        self._delivered_apce = math.nan
         self._range_rng = rng_sense
         self.t = 0.0
         self.steps = 0
@@ -147,9 +148,9 @@ class ActiveTrackingEnv(gym.Env):
         return obs, float(terms.total), terminated, truncated, info
 
     def _apce(self) -> float | None:
-        """The tracker's APCE on this frame, None when no correlation filter ran (NaN would make two
-        identical infos compare unequal)."""
-        apce = self._perception.apce
+        """The APCE behind the measurement the controller gets (under a hardware profile, the delivered
+        result's frame), None when no correlation filter ran (NaN would make equal infos unequal)."""
+        apce = self._perception.apce if self._compute.hardware.bypass else self._delivered_apce
         return None if math.isnan(apce) else apce
 
     def command_to_action(self, cmd: VelocityCommand) -> np.ndarray:
@@ -209,13 +210,14 @@ class ActiveTrackingEnv(gym.Env):
             wall = time.perf_counter() - t0
             after = self._perception.calls()
             cost = compute.hardware.cost(after[0] - before[0], after[1] - before[1], wall)
-            compute.submit(self.t, cost, (det, self._range(det, view)))
+            compute.submit(self.t, cost, (det, self._range(det, view), self._perception.apce))
         else:
             self._range_rng.standard_normal()  # the rangefinder's draw happens every step, dropped or not
         res = compute.latest(self.t)
         if res is None:
+            self._delivered_apce = math.nan
             return None, None, 0.0
-        det, rng_m = res.payload
+        det, rng_m, self._delivered_apce = res.payload
         return det, rng_m, self.t - res.frame_time
 
     def _measurement(self, det: Detection | None, rng_m: float | None, age: float,
