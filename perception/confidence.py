@@ -1,4 +1,5 @@
-"""Confidence of a correlation-filter response map: APCE (LMCF, Wang et al. 2017) and PSR (MOSSE).
+"""Confidence of a tracker's result: APCE (LMCF, Wang et al. 2017) and PSR (MOSSE) of a
+correlation-filter response map, and the appearance match of its box against the detector's.
 
 APCE = |R_max - R_min|^2 / mean_{w,h}((R(w,h) - R_min)^2). The denominator is the *mean* over the
 W x H map, as in the LMCF paper; the authors' released tracking code divides by the sum, which
@@ -9,7 +10,10 @@ small one.
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
+
+from perception.box import BoundingBox
 
 
 def apce(response: np.ndarray) -> float:
@@ -40,3 +44,25 @@ def psr(response: np.ndarray, exclude: int = 11) -> float:
     mean = s1 / n
     var = max(s2 / n - mean * mean, 0.0)
     return (float(response.flat[flat]) - mean) / np.sqrt(var) if var > 0 else 0.0
+
+
+def box_patch(frame: np.ndarray, box: BoundingBox, pad: int = 2) -> np.ndarray:
+    """The grayscale float32 pixels of ``box`` grown by ``pad`` px a side (sub-pixel centred)."""
+    size = (max(4, round(box.width) + 2 * pad), max(4, round(box.height) + 2 * pad))
+    patch = cv2.getRectSubPix(frame, size, box.center)
+    if patch.ndim == 3:
+        patch = cv2.cvtColor(patch, cv2.COLOR_RGB2GRAY)
+    return patch.astype(np.float32)
+
+
+def ncc(a: np.ndarray, b: np.ndarray) -> float:
+    """Zero-mean normalised cross-correlation of two same-size patches, in [-1, 1].
+
+    0 when the shapes differ or either patch is flat (no structure to compare).
+    """
+    if a.shape != b.shape:
+        return 0.0
+    da = a - a.mean()
+    db = b - b.mean()
+    denom = float(np.sqrt(np.vdot(da, da) * np.vdot(db, db)))
+    return float(np.vdot(da, db)) / denom if denom > 1e-6 else 0.0

@@ -18,6 +18,9 @@ Defaults and why:
   which bounds the cost (0.4 ms at 100 x 100, measured) without losing the peak.
 - Window sizes come from ``cv2.getOptimalDFTSize``; FFTs are ``scipy.fft.rfft2`` in float32.
 
+Frames are RGB uint8 or grayscale float32 (0-255). An RGB frame is cut to the search window before
+its conversion to gray, which saves converting the whole 400 x 300 frame (50 us) every frame.
+
 The box size is fixed between initialisations (no scale search): in the tracking pipeline YOLO
 re-detections refresh it.
 """
@@ -90,8 +93,8 @@ class Kcf:
         self.config = config or KcfConfig()
         self.box: BoundingBox | None = None
 
-    def init(self, gray: np.ndarray, box: BoundingBox) -> None:
-        """Train a fresh filter on ``box`` of a float32 grayscale frame (values 0-255)."""
+    def init(self, frame: np.ndarray, box: BoundingBox) -> None:
+        """Train a fresh filter on ``box`` of an RGB or grayscale frame."""
         c = self.config
         win_w = max(c.min_window, int(np.ceil(box.width * (1 + c.padding))))
         win_h = max(c.min_window, int(np.ceil(box.height * (1 + c.padding))))
@@ -103,21 +106,24 @@ class Kcf:
         sigma = np.sqrt(box.width * box.height) * self._scale * c.output_sigma_factor
         self._yf = sfft.rfft2(_gaussian_labels(self._th, self._tw, max(sigma, 0.5)))
         self.box = box
-        x = self._features(gray, box.center)
-        self._alphaf = self._solve(x)
-        self._set_model(x)
+        x = self._features(frame, box.center)
+        xf, xx = sfft.rfft2(x), float(np.vdot(x, x))
+        self._alphaf = self._solve(xf, xx)
+        self._x, self._xf, self._xx = x, xf, xx
 
     @property
     def template_size(self) -> tuple[int, int]:
         """(width, height) of the filter's template, in template pixels (the FFT size)."""
         return self._tw, self._th
 
-    def _features(self, gray: np.ndarray, center: tuple[float, float]) -> np.ndarray:
+    def _features(self, frame: np.ndarray, center: tuple[float, float]) -> np.ndarray:
         """The search window around ``center`` resampled to the template size, normalised and windowed."""
-        patch = cv2.getRectSubPix(gray, (round(self._win[0]), round(self._win[1])), center)
+        patch = cv2.getRectSubPix(frame, (round(self._win[0]), round(self._win[1])), center)
+        if patch.ndim == 3:
+            patch = cv2.cvtColor(patch, cv2.COLOR_RGB2GRAY)
         if patch.shape != (self._th, self._tw):
             patch = cv2.resize(patch, (self._tw, self._th), interpolation=cv2.INTER_AREA)
-        return (patch / 255.0 - 0.5).astype(np.float32) * self._cos
+        return (patch.astype(np.float32) * np.float32(1 / 255.0) - np.float32(0.5)) * self._cos
 
     def _kernel(self, xf: np.ndarray, yf: np.ndarray, xx: float, yy: float) -> np.ndarray:
         """Gaussian kernel correlation of two windows given their spectra (and squared norms)."""
@@ -126,26 +132,19 @@ class Kcf:
         d = np.maximum(0.0, (xx + yy - 2.0 * xy) / n)
         return np.exp(-d / self.config.kernel_sigma**2).astype(np.float32)
 
-    def _solve(self, x: np.ndarray) -> np.ndarray:
-        """Dual coefficients (Fourier domain) of the ridge regression on window ``x``."""
-        xf = sfft.rfft2(x)
-        xx = float(np.sum(x * x))
+    def _solve(self, xf: np.ndarray, xx: float) -> np.ndarray:
+        """Dual coefficients (Fourier domain) of the ridge regression on a window, from its spectrum."""
         return self._yf / (sfft.rfft2(self._kernel(xf, xf, xx, xx)) + self.config.lambda_)
 
-    def _set_model(self, x: np.ndarray) -> None:
-        self._x = x
-        self._xf = sfft.rfft2(x)
-        self._xx = float(np.sum(x * x))
-
-    def detect(self, gray: np.ndarray, center: tuple[float, float] | None = None) -> KcfResult:
+    def detect(self, frame: np.ndarray, center: tuple[float, float] | None = None) -> KcfResult:
         """Where the target moved: the response peak in the window around ``center`` (default:
         the last box's centre; a tracker with a motion model passes its prediction)."""
         if self.box is None:
             raise RuntimeError("Kcf.detect before init")
         cx, cy = self.box.center if center is None else (float(center[0]), float(center[1]))
-        z = self._features(gray, (cx, cy))
+        z = self._features(frame, (cx, cy))
         zf = sfft.rfft2(z)
-        kzf = sfft.rfft2(self._kernel(zf, self._xf, float(np.sum(z * z)), self._xx))
+        kzf = sfft.rfft2(self._kernel(zf, self._xf, float(np.vdot(z, z)), self._xx))
         response = sfft.irfft2(self._alphaf * kzf, s=(self._th, self._tw)).astype(np.float32)
         py, px = np.unravel_index(int(np.argmax(response)), response.shape)
         sy, sx = _subpixel(response, int(py), int(px))
@@ -158,11 +157,17 @@ class Kcf:
         box = BoundingBox(nx - w / 2, ny - h / 2, nx + w / 2, ny + h / 2)
         return KcfResult(box, response, float(response[py, px]), apce(response), psr(response))
 
-    def update(self, gray: np.ndarray, box: BoundingBox) -> None:
-        """Move to ``box``'s centre and blend the filter trained there into the model (``interp_factor``)."""
+    def update(self, frame: np.ndarray, box: BoundingBox) -> None:
+        """Move to ``box``'s centre and blend the filter trained there into the model (``interp_factor``).
+
+        The model's spectrum is blended too (the FFT is linear), which saves one FFT per frame.
+        """
         eta = self.config.interp_factor
         (cx, cy), w, h = box.center, self.box.width, self.box.height
         self.box = BoundingBox(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
-        x = self._features(gray, self.box.center)
-        self._alphaf = (1 - eta) * self._alphaf + eta * self._solve(x)
-        self._set_model((1 - eta) * self._x + eta * x)
+        x = self._features(frame, self.box.center)
+        xf = sfft.rfft2(x)
+        self._alphaf = (1 - eta) * self._alphaf + eta * self._solve(xf, float(np.vdot(x, x)))
+        self._x = (1 - eta) * self._x + eta * x
+        self._xf = (1 - eta) * self._xf + eta * xf
+        self._xx = float(np.vdot(self._x, self._x))

@@ -3,12 +3,16 @@
 1. Without an active filter, YOLO runs; a box at or above the confidence threshold is accepted and
    (re)trains KCF. Without one there is no detection: the last estimate is propagated with the
    velocity estimate (``predicted``), and YOLO runs again on the next frame.
-2. With an active filter, KCF gives ``u_KCF`` on each frame. Two checks validate it:
+2. With an active filter, KCF gives ``u_KCF`` on each frame. Checks validate it:
    - physics: ``||u_KCF - u_P|| < P_T``, ``u_P`` the position predicted from the velocity
      estimated from the last two accepted positions;
-   - confidence: the APCE of the response map ``> A_T``.
-3. Both hold: accept, update the velocity estimate and the filter, keep using KCF.
-4. Either fails: YOLO runs as in 1 (accept and retrain, or no detection and drop the filter).
+   - confidence: the APCE of the response map ``> A_T``;
+   - appearance (chasebench's addition, off in ``PipelineConfig.paper()``): the normalised
+     cross-correlation of KCF's box with the box YOLO last accepted ``>= appearance_min``.
+3. All hold: accept, update the velocity estimate and the filter, keep using KCF.
+4. Any fails: YOLO runs as in 1 (accept and retrain, or no detection and drop the filter). By
+   default it first looks in a region around ``u_P`` (chasebench's addition, ``redetect_side``;
+   full frame in ``paper()``), and over the whole frame only when the region holds no valid box.
 
 Thresholds (``PipelineConfig``), set on the development sequences (``data/detector/dev``, seed
 800000), never on the evaluation set:
@@ -23,6 +27,17 @@ Thresholds (``PipelineConfig``), set on the development sequences (``data/detect
   17 px drone in a 60 px window gave a median 13 on target (5 over ground texture at the 5th
   percentile), 5 once the filter had drifted off by 4 px or more. The first
   KCF frame after each (re)training is left out of the mean: its peak is artificially sharp.
+- Why the appearance check: on the development sequences the paper's two checks do not see KCF
+  sliding onto the background. A 8-12 px drone fills a few percent of KCF's 48 px window, so the
+  filter mostly models the background and follows it smoothly: the physics check passed 90 % of
+  KCF frames more than 4 px off (it rejected good and drifted frames alike, 9 % each) and their
+  APCE (median 6.3) was no lower than on target. The box's NCC against YOLO's last box separates
+  them: at ``appearance_min = 0.5`` it rejected 1.7 % of frames within 2 px of the truth and 80 %
+  of those more than 4 px off. With it the development RMSE fell from 5.7 to 1.9 px.
+- Why the region re-detection: a rejection means the target is near ``u_P``; a ``redetect_side``
+  square (at least ``redetect_factor * (P_T + box side)``, rounded up to 16 px) costs YOLO 0.8 ms
+  at 96 px against 4.5 ms for the 400 x 300 frame (torch, one thread). A box touching the region's
+  edge (where the frame goes on) is not trusted: the whole frame is searched instead.
 - The velocity is the displacement between the last two accepted positions over the frames
   between them (``velocity_smoothing`` 0, the paper's estimate; > 0 blends in the previous one).
 - ``search_at_prediction`` (off: the paper's flowchart searches where the target last was): KCF
@@ -35,19 +50,26 @@ A KCF result's confidence is ``min(1, APCE / running mean)``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from perception.box import BoundingBox, Detection
+from perception.confidence import box_patch, ncc
 from perception.detector import Detector
 from perception.kcf import Kcf, KcfConfig, KcfResult
-from perception.tracking import DEFAULT_THRESHOLD, Tracker, to_gray
+from perception.tracking import DEFAULT_THRESHOLD, Tracker
+
+ROI_ALIGN = 16  # the detector's input is padded to a multiple of its largest stride
 
 
 @dataclass(frozen=True)
 class PipelineConfig:
-    """``threshold``: YOLO's confidence threshold (in the env it is ``detector.threshold``)."""
+    """``threshold``: YOLO's confidence threshold (in the env it is ``detector.threshold``).
+
+    ``appearance_min = -1`` turns the appearance check off; ``redetect_side = 0`` makes every
+    re-detection search the whole frame. ``PipelineConfig.paper()`` does both.
+    """
 
     threshold: float = DEFAULT_THRESHOLD
     physics_px: float = 16.0
@@ -56,6 +78,10 @@ class PipelineConfig:
     apce_min: float = 5.0
     apce_warmup: int = 3
     apce_window: int = 10
+    appearance_min: float = 0.5
+    appearance_pad: int = 2
+    redetect_side: int = 96
+    redetect_factor: float = 3.0
     velocity_smoothing: float = 0.0
     search_at_prediction: bool = False
 
@@ -64,8 +90,20 @@ class PipelineConfig:
             raise ValueError(f"pipeline.threshold={self.threshold} is invalid: allowed (0, 1)")
         if self.physics_px <= 0 or self.apce_ratio <= 0 or self.apce_min < 0:
             raise ValueError("pipeline thresholds physics_px, apce_ratio must be > 0 and apce_min >= 0")
+        if not -1 <= self.appearance_min <= 1:
+            raise ValueError(f"pipeline.appearance_min={self.appearance_min} is invalid: allowed [-1, 1]")
+        if self.appearance_pad < 0:
+            raise ValueError(f"pipeline.appearance_pad={self.appearance_pad} is invalid: allowed >= 0")
+        if self.redetect_side < 0 or self.redetect_factor <= 0:
+            raise ValueError(f"pipeline.redetect_side={self.redetect_side}, redetect_factor="
+                             f"{self.redetect_factor}: allowed side >= 0 (0: whole frame) and factor > 0")
         if not 0 <= self.velocity_smoothing < 1:
             raise ValueError(f"pipeline.velocity_smoothing={self.velocity_smoothing}: allowed [0, 1)")
+
+    @classmethod
+    def paper(cls, **overrides: object) -> PipelineConfig:
+        """The paper's flowchart as published: physics and APCE checks, whole-frame re-detection."""
+        return replace(cls(appearance_min=-1.0, redetect_side=0), **overrides)
 
 
 class YoloKcfTracker(Tracker):
@@ -89,8 +127,10 @@ class YoloKcfTracker(Tracker):
         self._size = (0.0, 0.0)
         self._since_init = 0
         self._apce_mean, self._apce_n = 0.0, 0
+        self._template: np.ndarray | None = None
         self.predicted: BoundingBox | None = None
         self.last_result = None
+        self.last_appearance = math.nan
 
     # ------------------------------------------------------------------ checks
     def physics_threshold(self) -> float:
@@ -105,6 +145,12 @@ class YoloKcfTracker(Tracker):
     def prediction(self) -> np.ndarray | None:
         """``u_P``: the last accepted centre moved on by the velocity estimate."""
         return None if self._anchor is None else self._anchor + self._velocity * self._gap
+
+    def appearance(self, frame: np.ndarray, box: BoundingBox) -> float:
+        """NCC of ``box`` against the box YOLO last accepted (1 when the check is off)."""
+        if self.config.appearance_min <= -1 or self._template is None:
+            return 1.0
+        return ncc(box_patch(frame, box, self.config.appearance_pad), self._template)
 
     # ------------------------------------------------------------------ state updates
     def _accept(self, box: BoundingBox) -> None:
@@ -126,46 +172,82 @@ class YoloKcfTracker(Tracker):
 
     # ------------------------------------------------------------------ the flowchart
     def update(self, frame: np.ndarray) -> Detection | None:
-        gray = to_gray(frame)
         self._gap += 1
         self.last_result = None
-        self.last_apce = math.nan
-        if self._active:
-            u_p = self.prediction()
-            res = self.kcf.detect(gray, center=u_p if self.config.search_at_prediction else None)
-            self.last_result = res
-            self.last_apce = res.apce
-            u_kcf = np.array(res.box.center)
-            physics_ok = float(np.linalg.norm(u_kcf - u_p)) < self.physics_threshold()
-            apce_ok = res.apce > self.apce_threshold()
-            if physics_ok and apce_ok:
-                self.kcf.update(gray, res.box)
-                self._accept(res.box)
-                self._since_init += 1
-                if self._since_init > 1:
-                    self._apce_n += 1
-                    a = max(1.0 / self._apce_n, 1.0 / self.config.apce_window)
-                    self._apce_mean += a * (res.apce - self._apce_mean)
-                self.stats["kcf_accepts"] += 1
-                mean = self._apce_mean
-                return Detection(res.box, min(1.0, res.apce / mean) if mean > 0 else 1.0, "kcf")
-            self.stats["rejected_physics" if not physics_ok else "rejected_apce"] += 1
-            if not physics_ok and not apce_ok:
-                self.stats["rejected_both"] += 1
-        return self._detect(frame, gray)
+        self.last_apce = self.last_appearance = math.nan
+        if not self._active:
+            return self._detect(frame, None)
+        u_p = self.prediction()
+        res = self.kcf.detect(frame, center=u_p if self.config.search_at_prediction else None)
+        self.last_result = res
+        self.last_apce = res.apce
+        physics_ok = float(np.linalg.norm(np.array(res.box.center) - u_p)) < self.physics_threshold()
+        apce_ok = res.apce > self.apce_threshold()
+        self.last_appearance = self.appearance(frame, res.box)
+        appearance_ok = self.last_appearance >= self.config.appearance_min
+        if physics_ok and apce_ok and appearance_ok:
+            self.kcf.update(frame, res.box)
+            self._accept(res.box)
+            self._since_init += 1
+            if self._since_init > 1:
+                self._apce_n += 1
+                a = max(1.0 / self._apce_n, 1.0 / self.config.apce_window)
+                self._apce_mean += a * (res.apce - self._apce_mean)
+            self.stats["kcf_accepts"] += 1
+            mean = self._apce_mean
+            return Detection(res.box, min(1.0, res.apce / mean) if mean > 0 else 1.0, "kcf")
+        failed = [n for n, ok in (("physics", physics_ok), ("apce", apce_ok), ("appearance", appearance_ok))
+                  if not ok]
+        self.stats[f"rejected_{failed[0]}"] += 1
+        if len(failed) > 1:
+            self.stats["rejected_several"] += 1
+        return self._detect(frame, u_p)
 
-    def _detect(self, frame: np.ndarray, gray: np.ndarray) -> Detection | None:
+    def redetect_region(self, frame_shape: tuple[int, ...], center: np.ndarray) -> tuple[int, int, int] | None:
+        """(x0, y0, side) of the square YOLO searches first after a rejection, inside the frame;
+        None when it would not be smaller than the frame."""
+        c = self.config
+        side = max(c.redetect_side, c.redetect_factor * (self.physics_threshold() + max(self._size)))
+        side = int(ROI_ALIGN * math.ceil(side / ROI_ALIGN))
+        h, w = frame_shape[:2]
+        if c.redetect_side == 0 or side >= min(h, w):
+            return None
+        x0 = int(min(max(center[0] - side / 2, 0), w - side) + 0.5)
+        y0 = int(min(max(center[1] - side / 2, 0), h - side) + 0.5)
+        return x0, y0, side
+
+    def _best_in_region(self, frame: np.ndarray, region: tuple[int, int, int]) -> Detection | None:
+        """YOLO on the region; its box in frame pixels, None if absent or cut by the region's edge."""
+        x0, y0, side = region
+        self.stats["yolo_region_calls"] += 1
+        det = self.detector.best(np.ascontiguousarray(frame[y0:y0 + side, x0:x0 + side]), self.config.threshold)
+        if det is None:
+            return None
+        b = det.box
+        h, w = frame.shape[:2]
+        cut = ((b.xmin <= 1 and x0 > 0) or (b.ymin <= 1 and y0 > 0)
+               or (b.xmax >= side - 1 and x0 + side < w) or (b.ymax >= side - 1 and y0 + side < h))
+        if cut:
+            return None
+        return Detection(BoundingBox(b.xmin + x0, b.ymin + y0, b.xmax + x0, b.ymax + y0), det.confidence, det.source)
+
+    def _detect(self, frame: np.ndarray, near: np.ndarray | None) -> Detection | None:
         self.stats["yolo_calls"] += 1
-        det = self.detector.best(frame, self.config.threshold)
+        region = None if near is None else self.redetect_region(frame.shape, near)
+        det = None if region is None else self._best_in_region(frame, region)
+        if det is None:
+            self.stats["yolo_frame_calls"] += 1
+            det = self.detector.best(frame, self.config.threshold)
         if det is None:
             self.stats["misses"] += 1
             self._active = False
             self._propagate()
             return None
         self.stats["yolo_accepts"] += 1
-        self.kcf.init(gray, det.box)
+        self.kcf.init(frame, det.box)
         self._active = True
         self._since_init = 0
         self._apce_mean, self._apce_n = 0.0, 0
+        self._template = box_patch(frame, det.box, self.config.appearance_pad)
         self._accept(det.box)
         return det

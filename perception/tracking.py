@@ -1,7 +1,10 @@
 """The tracker interface and the two baselines of the paper's perception study.
 
 A ``Tracker`` turns a stream of frames into one valid target box per frame, or None. Every
-result carries its source ("yolo", "kcf") and confidence; ``stats`` counts what the tracker did.
+result carries its source ("yolo", "kcf") and confidence; ``stats`` counts what the tracker did:
+``yolo_calls`` frames on which the detector ran, of them ``yolo_frame_calls`` over the whole frame
+(``yolo_region_calls``: the pipeline's detector runs on a region), ``kcf_accepts`` KCF boxes
+used, ``misses`` frames on which the detector found no valid box.
 """
 
 from __future__ import annotations
@@ -10,7 +13,6 @@ import math
 from abc import ABC, abstractmethod
 from collections import Counter
 
-import cv2
 import numpy as np
 
 from perception.box import Detection
@@ -18,11 +20,6 @@ from perception.detector import Detector
 from perception.kcf import Kcf, KcfConfig
 
 DEFAULT_THRESHOLD = 0.75  # the paper's detector confidence threshold
-
-
-def to_gray(frame: np.ndarray) -> np.ndarray:
-    """RGB uint8 -> float32 grayscale 0-255, KCF's feature."""
-    return cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY).astype(np.float32)
 
 
 class Tracker(ABC):
@@ -53,6 +50,7 @@ class YoloTracker(Tracker):
 
     def update(self, frame: np.ndarray) -> Detection | None:
         self.stats["yolo_calls"] += 1
+        self.stats["yolo_frame_calls"] += 1
         det = self.detector.best(frame, self.threshold)
         self.stats["yolo_accepts" if det else "misses"] += 1
         return det
@@ -79,20 +77,20 @@ class KcfTracker(Tracker):
         self._active = False
 
     def update(self, frame: np.ndarray) -> Detection | None:
-        gray = to_gray(frame)
         self.last_apce = math.nan
         if not self._active:
             self.stats["yolo_calls"] += 1
+            self.stats["yolo_frame_calls"] += 1
             det = self.detector.best(frame, self.threshold)
             if det is None:
                 self.stats["misses"] += 1
                 return None
-            self.kcf.init(gray, det.box)
+            self.kcf.init(frame, det.box)
             self._active = True
             self.stats["yolo_accepts"] += 1
             return det
-        res = self.kcf.detect(gray)
+        res = self.kcf.detect(frame)
         self.last_apce = res.apce
-        self.kcf.update(gray, res.box)
+        self.kcf.update(frame, res.box)
         self.stats["kcf_accepts"] += 1
         return Detection(res.box, 1.0, "kcf")

@@ -11,14 +11,15 @@ Costs come from a ``HardwareProfile``: ``none`` (zero, the paper's simulation an
 profile of per-call costs (deterministic). The modelled figures and where they come from:
 
 - ``laptop``: this machine (2-core x86 VM), measured by ``benchmarks/detector_speed.py`` and
-  ``benchmarks/kcf_speed.py``: YOLO 4.1 ms (torch, one thread), KCF detect + update 0.44 ms,
-  APCE + physics check 0.02 ms.
+  ``benchmarks/kcf_speed.py``: YOLO 4.1 ms (torch, one thread) on the 400 x 300 frame and 0.8 ms on
+  the pipeline's 96 px re-detection region, KCF detect + update 0.44 ms, the checks 0.02 ms.
 - ``orin_nano`` (Jetson Orin Nano class, CPU inference): the laptop figures x 3. Assumption, not
   a measurement: a Cortex-A78AE core at 1.5 GHz against this x86 core at 2-3x slower on scalar and
   SIMD-bound code (vendor single-thread benchmark ratios); the GPU is not used.
 - ``rpi5`` (Raspberry Pi 5 class, Cortex-A76 at 2.4 GHz): the laptop figures x 4, same caveat.
 - ``slow_detector``: YOLO at 200 ms (5 FPS) with laptop KCF: the paper's "5 vs 20 FPS" argument
-  made concrete, a detector-bound embedded board.
+  made concrete, a detector-bound embedded board; a region call costs what it does on the laptop
+  relative to a frame (0.8 / 4.1).
 """
 
 from __future__ import annotations
@@ -34,12 +35,13 @@ class HardwareProfile:
 
     name: str
     yolo_s: float = 0.0
+    yolo_region_s: float = 0.0
     kcf_s: float = 0.0
     check_s: float = 0.0
     measured: bool = False
 
     def __post_init__(self) -> None:
-        for key in ("yolo_s", "kcf_s", "check_s"):
+        for key in ("yolo_s", "yolo_region_s", "kcf_s", "check_s"):
             if not getattr(self, key) >= 0:
                 raise ValueError(f"hardware.{key}={getattr(self, key)} is invalid: allowed >= 0 seconds")
 
@@ -48,21 +50,23 @@ class HardwareProfile:
         """``none``: perception outside the compute model altogether (no bookkeeping)."""
         return self.name == "none"
 
-    def cost(self, yolo_calls: int, kcf_calls: int, wall_s: float) -> float:
-        """The cost of one frame's perception: its calls at this profile's prices."""
+    def cost(self, calls: tuple[int, int, int], wall_s: float) -> float:
+        """The cost of one frame's perception: its (whole-frame detector, region detector, filter)
+        calls at this profile's prices."""
         if self.measured:
             return wall_s
-        return yolo_calls * self.yolo_s + kcf_calls * (self.kcf_s + self.check_s)
+        frame, region, kcf = calls
+        return frame * self.yolo_s + region * self.yolo_region_s + kcf * (self.kcf_s + self.check_s)
 
 
-_LAPTOP = (4.1e-3, 0.44e-3, 0.02e-3)
+_LAPTOP = (4.1e-3, 0.8e-3, 0.44e-3, 0.02e-3)
 PROFILES: dict[str, HardwareProfile] = {
     "none": HardwareProfile("none"),
     "measured": HardwareProfile("measured", measured=True),
     "laptop": HardwareProfile("laptop", *_LAPTOP),
     "orin_nano": HardwareProfile("orin_nano", *(3 * c for c in _LAPTOP)),
     "rpi5": HardwareProfile("rpi5", *(4 * c for c in _LAPTOP)),
-    "slow_detector": HardwareProfile("slow_detector", 0.2, *_LAPTOP[1:]),
+    "slow_detector": HardwareProfile("slow_detector", 0.2, 0.2 * _LAPTOP[1] / _LAPTOP[0], *_LAPTOP[2:]),
 }
 
 

@@ -209,7 +209,7 @@ class ActiveTrackingEnv(gym.Env):
             det = self._perception.perceive(view, self.frame)
             wall = time.perf_counter() - t0
             after = self._perception.calls()
-            cost = compute.hardware.cost(after[0] - before[0], after[1] - before[1], wall)
+            cost = compute.hardware.cost(tuple(a - b for a, b in zip(after, before, strict=True)), wall)
             compute.submit(self.t, cost, (det, self._range(det, view), self._perception.apce))
         else:
             self._range_rng.standard_normal()  # the rangefinder's draw happens every step, dropped or not

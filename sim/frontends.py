@@ -61,8 +61,9 @@ class FrontEnd:
     def perceive(self, view: TargetView, frame: Callable[[], Frame]) -> Detection | None:
         raise NotImplementedError
 
-    def calls(self) -> tuple[int, int]:
-        """Detector and correlation-filter calls so far this episode (what a compute model prices)."""
+    def calls(self) -> tuple[int, int, int]:
+        """Whole-frame detector, region detector and correlation-filter calls so far this episode
+        (what a compute model prices)."""
         raise NotImplementedError
 
 
@@ -80,8 +81,8 @@ class ProjectedFrontEnd(FrontEnd):
         self._calls += 1
         return self.model.detect(view)
 
-    def calls(self) -> tuple[int, int]:
-        return self._calls, 0  # it stands in for the detector on every frame
+    def calls(self) -> tuple[int, int, int]:
+        return self._calls, 0, 0  # it stands in for the detector on every frame
 
 
 class TrackerFrontEnd(FrontEnd):
@@ -101,9 +102,10 @@ class TrackerFrontEnd(FrontEnd):
     def apce(self) -> float:
         return self.tracker.last_apce
 
-    def calls(self) -> tuple[int, int]:
+    def calls(self) -> tuple[int, int, int]:
         s = self.tracker.stats
-        return s["yolo_calls"], s["kcf_accepts"] + s["rejected_physics"] + s["rejected_apce"]
+        kcf = s["kcf_accepts"] + s["rejected_physics"] + s["rejected_apce"] + s["rejected_appearance"]
+        return s["yolo_frame_calls"], s["yolo_region_calls"], kcf
 
 
 def make_front_end(name: str, sensing: DetectorErrorModel, detector: DetectorConfig,

@@ -33,13 +33,13 @@ from tqdm import tqdm
 
 from controllers.config import write_text_atomic
 from perception.box import BoundingBox, Detection
-from perception.pipeline import YoloKcfTracker
+from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.tracking import KcfTracker, Tracker, YoloTracker
 from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
 from studies.cli import OneLineParser, fail, run_cli
 from studies.detector_data import load_rgb, read_labels
 
-TRACKERS = ("yolo", "kcf", "yolo_kcf")
+TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf")
 PLOT_SEQUENCE = "random_complex_0"
 
 
@@ -51,6 +51,10 @@ def load_sequences(folder: Path) -> dict[str, list[tuple[Path, BoundingBox | Non
 
 
 def make_tracker(name: str, detector: YoloDetector) -> Tracker:
+    """``yolo_kcf_paper`` is the published flowchart (``PipelineConfig.paper()``), ``yolo_kcf``
+    chasebench's default with the appearance check and region re-detection."""
+    if name == "yolo_kcf_paper":
+        return YoloKcfTracker(detector, PipelineConfig.paper())
     return {"yolo": YoloTracker, "kcf": KcfTracker, "yolo_kcf": YoloKcfTracker}[name](detector)
 
 
@@ -107,7 +111,8 @@ def main() -> int:
                 "lost_frames": sum(b is None and t is not None for b, t in zip(boxes, truth, strict=True)),
                 "false_boxes": sum(b is not None and t is None for b, t in zip(boxes, truth, strict=True)),
                 "yolo_call_rate": stats.get("yolo_calls", 0) / len(frames),
-                "rejected_physics": stats.get("rejected_physics", 0), "rejected_apce": stats.get("rejected_apce", 0),
+                **{k: stats.get(k, 0) for k in ("rejected_physics", "rejected_apce", "rejected_appearance",
+                                                 "yolo_region_calls", "yolo_frame_calls")},
             })
             if name == PLOT_SEQUENCE or (PLOT_SEQUENCE not in seqs and name == next(iter(seqs))):
                 traces[tracker_name] = err_truth
@@ -133,8 +138,9 @@ def summarize(rows: list[dict]) -> dict:
         entry["false_boxes_pct"] = 100.0 * sum(r["false_boxes"] for r in mine) / frames
         entry["mean_ms_per_frame"] = 1e3 * sum(r["frames"] / r["fps"] for r in mine) / frames
         out[tracker] = entry
-    yolo_ms, yk_ms = out["yolo"]["mean_ms_per_frame"], out["yolo_kcf"]["mean_ms_per_frame"]
-    out["speedup_yolo_kcf_over_yolo"] = yolo_ms / yk_ms
+    yolo_ms = out["yolo"]["mean_ms_per_frame"]
+    out["speedup_yolo_kcf_over_yolo"] = yolo_ms / out["yolo_kcf"]["mean_ms_per_frame"]
+    out["speedup_yolo_kcf_paper_over_yolo"] = yolo_ms / out["yolo_kcf_paper"]["mean_ms_per_frame"]
     return out
 
 
@@ -152,7 +158,8 @@ def table_markdown(summary: dict) -> str:
                      f"{mmm(e, 'rmse_vs_yolo_px', '.2f')} | {e['yolo_call_rate']['mean']:.3f} | "
                      f"{e['lost_frames_pct']:.1f} % | {e['false_boxes_pct']:.1f} % |")
     lines.append(f"\nYOLO-KCF runs {summary['speedup_yolo_kcf_over_yolo']:.1f}x the frames per second of YOLO "
-                 "alone (total perception time over all frames).")
+                 f"alone, the paper's flowchart {summary['speedup_yolo_kcf_paper_over_yolo']:.1f}x (total "
+                 "perception time over all frames).")
     return "\n".join(lines)
 
 

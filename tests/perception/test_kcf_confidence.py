@@ -1,11 +1,11 @@
-"""KCF on a synthetic translating patch, and APCE / PSR on hand-computed maps."""
+"""KCF on a synthetic translating patch, and APCE / PSR / NCC on hand-computed maps and patches."""
 
 import cv2
 import numpy as np
 import pytest
 
 from perception.box import BoundingBox
-from perception.confidence import apce, psr
+from perception.confidence import apce, box_patch, ncc, psr
 from perception.kcf import Kcf, KcfConfig
 
 
@@ -65,3 +65,44 @@ def test_large_targets_are_resampled_to_the_max_window():
     assert max(kcf.template_size) <= 64
     res = kcf.detect(frame(100, 100))
     assert np.allclose(res.box.center, (100, 100), atol=1.0)
+
+
+def test_ncc_by_hand():
+    a = np.array([[0.0, 1.0], [2.0, 3.0]], np.float32)
+    assert ncc(a, 10 * a + 7) == pytest.approx(1.0)  # invariant to gain and offset (lighting)
+    assert ncc(a, -a) == pytest.approx(-1.0)
+    b = np.array([[1.0, 0.0], [3.0, 2.0]], np.float32)  # zero-mean a = [-1.5, -.5, .5, 1.5], b = [-.5, -1.5, 1.5, .5]
+    assert ncc(a, b) == pytest.approx((0.75 + 0.75 + 0.75 + 0.75) / 5.0)
+    assert ncc(a, np.ones_like(a)) == 0.0  # a flat patch has no structure to match
+    assert ncc(a, np.zeros((3, 3), np.float32)) == 0.0
+
+
+def test_box_patch_of_an_rgb_frame_is_its_gray_patch():
+    rng = np.random.default_rng(2)
+    rgb = rng.integers(0, 256, (60, 80, 3), dtype=np.uint8)
+    gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY).astype(np.float32)
+    box = BoundingBox(20.0, 10.0, 32.0, 20.0)
+    a, b = box_patch(rgb, box, pad=2), box_patch(gray, box, pad=2)
+    assert a.shape == b.shape == (14, 16)
+    assert np.abs(a - b).max() <= 1.0  # one gray level: RGB is converted after the cut, in uint8
+
+
+def test_kcf_on_rgb_frames_matches_grayscale():
+    """The RGB path cuts the window first and converts it; the position agrees with the gray
+    path to within the uint8 rounding of the converted window (0.05 px here)."""
+    frame = _scene(np.random.default_rng(0))
+
+    def to_rgb(f: np.ndarray) -> np.ndarray:
+        return cv2.cvtColor(np.clip(f, 0, 255).astype(np.uint8), cv2.COLOR_GRAY2RGB)
+
+    gray_kcf, rgb_kcf = Kcf(), Kcf()
+    start = BoundingBox(100, 100, 120, 120)
+    gray_kcf.init(np.clip(frame(100, 100), 0, 255).astype(np.uint8).astype(np.float32), start)
+    rgb_kcf.init(to_rgb(frame(100, 100)), start)
+    for t in range(1, 20):
+        f = frame(100 + 1.3 * t, 100 + 0.7 * t)
+        g = gray_kcf.detect(np.clip(f, 0, 255).astype(np.uint8).astype(np.float32))
+        c = rgb_kcf.detect(to_rgb(f))
+        assert np.allclose(g.box.center, c.box.center, atol=0.05)
+        gray_kcf.update(np.clip(f, 0, 255).astype(np.uint8).astype(np.float32), g.box)
+        rgb_kcf.update(to_rgb(f), c.box)

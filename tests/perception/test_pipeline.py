@@ -1,4 +1,7 @@
-"""The YOLO-KCF state machine on scripted detector and filter stubs: every branch of the flowchart."""
+"""The YOLO-KCF state machine on scripted detector and filter stubs: every branch of the flowchart,
+the appearance check and the region re-detection."""
+
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -20,9 +23,11 @@ class ScriptedDetector(Detector):
     def __init__(self, script):
         self.script = list(script)
         self.calls = 0
+        self.shapes = []
 
     def detect(self, image):
         self.calls += 1
+        self.shapes.append(image.shape[:2])
         item = self.script.pop(0)
         return [] if item is None else [Detection(item[0], item[1], "yolo")]
 
@@ -45,7 +50,7 @@ class ScriptedKcf:
 
 
 def test_every_branch_of_the_flowchart():
-    cfg = PipelineConfig(physics_px=12.0, physics_box_factor=0.0, apce_min=10.0, apce_warmup=100)
+    cfg = PipelineConfig.paper(physics_px=12.0, physics_box_factor=0.0, apce_min=10.0, apce_warmup=100)
     det = ScriptedDetector([(box_at(50, 50), 0.9),  # frame 0: YOLO initialises
                             (box_at(90, 50), 0.95),  # frame 3: after a physics rejection
                             None,  # frame 4: after an APCE rejection, YOLO misses
@@ -64,12 +69,13 @@ def test_every_branch_of_the_flowchart():
     assert tr.stats["rejected_physics"] == 1 and tr.stats["rejected_apce"] == 1
     assert tr.stats["yolo_calls"] == 5 and tr.stats["kcf_accepts"] == 2 and tr.stats["misses"] == 2
     assert all(o.confidence >= 0.75 for o in out if o and o.source == "yolo")
+    assert det.shapes == [FRAME.shape[:2]] * 5  # the paper's re-detections search the whole frame
 
 
 def test_no_detection_propagates_the_last_estimate_with_its_velocity():
     det = ScriptedDetector([(box_at(50, 50), 0.9), None, None])
     kcf = ScriptedKcf([(box_at(53, 51), 30.0), (box_at(90, 90), 1.0)])
-    tr = YoloKcfTracker(det, PipelineConfig(physics_box_factor=0.0), kcf)
+    tr = YoloKcfTracker(det, PipelineConfig.paper(physics_box_factor=0.0), kcf)
     tr.update(FRAME)
     tr.update(FRAME)  # accepted at (53, 51): velocity (3, 1) per frame
     assert tr.update(FRAME) is None  # KCF rejected, YOLO misses
@@ -94,3 +100,91 @@ def test_yolo_and_kcf_baselines():
     frame = (np.random.default_rng(0).uniform(0, 255, FRAME.shape)).astype(np.uint8)
     assert kcf_only.update(frame).source == "kcf"  # never checked, never re-detects
     assert kcf_only.stats["yolo_calls"] == 2
+
+
+def drone_frame(x: float, y: float) -> np.ndarray:
+    """Textured sky with a dark 10 px cross-shaped "drone" centred at (x, y)."""
+    rng = np.random.default_rng(3)
+    frame = rng.uniform(150, 200, FRAME.shape).astype(np.uint8)
+    xi, yi = round(x), round(y)
+    frame[yi - 5:yi + 5, xi - 1:xi + 2] = 20
+    frame[yi - 1:yi + 2, xi - 5:xi + 5] = 20
+    return frame
+
+
+def test_appearance_check_rejects_a_box_that_slid_off_the_target():
+    """KCF's box 6 px beside the drone holds sky texture: its NCC against YOLO's box is near 0,
+    far below 0.5; on the drone it is 1 (the same pixels), so only the off-target box is rejected."""
+    frame = drone_frame(60, 60)
+    cfg = replace(PipelineConfig(), redetect_side=0, physics_px=50.0)
+    det = ScriptedDetector([(box_at(60, 60), 0.9), (box_at(60, 60), 0.9)])
+    kcf = ScriptedKcf([(box_at(60, 60), 30.0), (box_at(66, 60), 30.0)])
+    tr = YoloKcfTracker(det, cfg, kcf)
+    assert tr.update(frame).source == "yolo"
+    assert tr.update(frame).source == "kcf" and tr.last_appearance == pytest.approx(1.0)
+    assert tr.update(frame).source == "yolo"
+    assert tr.last_appearance < 0.3
+    assert tr.stats["rejected_appearance"] == 1 and tr.stats["kcf_accepts"] == 1
+
+
+def test_paper_config_turns_the_appearance_check_off():
+    frame = drone_frame(60, 60)
+    det = ScriptedDetector([(box_at(60, 60), 0.9)])
+    kcf = ScriptedKcf([(box_at(66, 60), 30.0)])
+    tr = YoloKcfTracker(det, PipelineConfig.paper(physics_px=50.0), kcf)
+    tr.update(frame)
+    assert tr.update(frame).source == "kcf"  # the same off-target box passes the paper's two checks
+
+
+def test_region_redetection_searches_near_the_prediction_first():
+    """After a rejection YOLO gets a 96 px square around u_P (here clipped at the frame's left
+    edge); its box comes back in frame pixels. An empty region falls back to the whole frame on
+    the same frame."""
+    cfg = PipelineConfig(appearance_min=-1.0, physics_px=12.0, physics_box_factor=0.0, apce_min=10.0,
+                         apce_warmup=100)
+    det = ScriptedDetector([(box_at(30, 50), 0.9),  # frame 0: whole frame
+                            (box_at(40, 48), 0.9),  # frame 1: region x 0-96, y 2-98: (40, 50) in the frame
+                            None,  # frame 2: region empty...
+                            (box_at(120, 60), 0.9)])  # ...so the whole frame
+    kcf = ScriptedKcf([(box_at(80, 50), 30.0), (box_at(40, 50), 3.0)])
+    tr = YoloKcfTracker(det, cfg, kcf)
+    tr.update(FRAME)
+    assert tr.redetect_region(FRAME.shape, tr.prediction()) == (0, 2, 96)
+    out = tr.update(FRAME)  # physics rejects (80, 50): 50 px from u_P = (30, 50)
+    assert out.source == "yolo" and out.box.center == pytest.approx((40, 50))
+    out = tr.update(FRAME)  # APCE 3 < 10
+    assert out.box.center == pytest.approx((120, 60))
+    assert det.shapes == [(120, 160), (96, 96), (96, 96), (120, 160)]
+    assert tr.stats["yolo_calls"] == 3 and tr.stats["yolo_region_calls"] == 2
+    assert tr.stats["yolo_frame_calls"] == 2
+
+
+def test_a_box_cut_by_the_region_edge_is_not_trusted():
+    cfg = PipelineConfig(appearance_min=-1.0, physics_px=12.0, physics_box_factor=0.0)
+    big = np.zeros((300, 400, 3), np.uint8)
+    det = ScriptedDetector([(box_at(200, 150), 0.9),
+                            (BoundingBox(90.0, 40.0, 96.0, 50.0), 0.9),  # touches the region's right edge
+                            (box_at(250, 150), 0.9)])
+    kcf = ScriptedKcf([(box_at(260, 150), 30.0)])
+    tr = YoloKcfTracker(det, cfg, kcf)
+    tr.update(big)
+    assert tr.update(big).box.center == pytest.approx((250, 150))
+    assert det.shapes == [(300, 400), (96, 96), (300, 400)]
+
+
+def test_region_covers_the_physics_threshold_and_the_frame_bounds_it():
+    cfg = PipelineConfig()
+    tr = YoloKcfTracker(ScriptedDetector([(box_at(390, 290, 30.0), 0.9)]), cfg, ScriptedKcf([]))
+    tr.update(np.zeros((300, 400, 3), np.uint8))
+    x0, y0, side = tr.redetect_region((300, 400), tr.prediction())
+    # 3 x (1.5 x 42.4 px diagonal + 30 px) = 281 px, rounded up to 288; pushed inside the frame
+    assert side == 288 and (x0, y0) == (400 - 288, 300 - 288)
+    assert YoloKcfTracker(ScriptedDetector([]), PipelineConfig(redetect_side=0),
+                          ScriptedKcf([])).redetect_region((300, 400), np.array([50.0, 50.0])) is None
+
+
+@pytest.mark.parametrize("field,value", [("appearance_min", 1.5), ("appearance_pad", -1),
+                                         ("redetect_side", -8), ("redetect_factor", 0.0)])
+def test_pipeline_config_names_the_bad_value(field, value):
+    with pytest.raises(ValueError, match=field):
+        PipelineConfig(**{field: value})

@@ -25,6 +25,14 @@ def test_a_result_is_never_used_before_its_cost_has_elapsed_and_busy_frames_drop
     assert seen[6] == ("frame3", 0.3) and seen[8] == ("frame3", 0.5)
 
 
+def test_a_frame_is_priced_by_its_calls_and_a_region_costs_less_than_a_frame():
+    hw = HardwareProfile("t", yolo_s=4e-3, yolo_region_s=1e-3, kcf_s=0.5e-3, check_s=0.1e-3)
+    assert hw.cost((2, 3, 4), wall_s=9.0) == pytest.approx(8e-3 + 3e-3 + 2.4e-3)
+    assert HardwareProfile("m", measured=True).cost((2, 3, 4), wall_s=0.01) == 0.01
+    for name in ("laptop", "orin_nano", "rpi5", "slow_detector"):
+        assert 0 < PROFILES[name].yolo_region_s < PROFILES[name].yolo_s
+
+
 def test_unknown_profile_and_negative_cost_are_refused():
     with pytest.raises(ValueError, match="hardware='gpu9000' is invalid: allowed none, measured"):
         profile("gpu9000")
