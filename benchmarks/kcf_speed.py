@@ -1,9 +1,11 @@
-"""KCF and confidence costs on one core: detect and update per window size, APCE and PSR per map.
+"""KCF and confidence costs on one core: detect and update per window size, APCE, PSR and the
+appearance NCC per result.
 
     python benchmarks/kcf_speed.py [--repeats 500]
 
 The target box is sized so that the padded search window is the given size (max_window raised so
-no resampling happens). Prints median microseconds.
+no resampling happens). Frames are 400 x 300 RGB, what the pipeline gives KCF. Prints median
+microseconds.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np
 
 from perception.box import BoundingBox
-from perception.confidence import apce, psr
+from perception.confidence import apce, box_patch, ncc, psr
 from perception.kcf import Kcf, KcfConfig
 
 
@@ -35,21 +37,23 @@ def main() -> None:
     p.add_argument("--repeats", type=int, default=500)
     args = p.parse_args()
     rng = np.random.default_rng(0)
-    gray = (rng.uniform(0, 255, (300, 400))).astype(np.float32)
-    print("| window px | detect us | update us | APCE us | PSR us |")
-    print("| --- | --- | --- | --- | --- |")
+    frame = rng.integers(0, 256, (300, 400, 3), dtype=np.uint8)
+    print("| window px | detect us | update us | APCE us | PSR us | NCC us |")
+    print("| --- | --- | --- | --- | --- | --- |")
     for window in (48, 64, 100):
         cfg = KcfConfig(max_window=128)
         side = window / (1 + cfg.padding)
         kcf = Kcf(cfg)
-        kcf.init(gray, BoundingBox(200 - side / 2, 150 - side / 2, 200 + side / 2, 150 + side / 2))
-        res = kcf.detect(gray)
-        det = median_us(lambda k=kcf: k.detect(gray), args.repeats)
-        upd = median_us(lambda k=kcf, r=res: k.update(gray, r.box), args.repeats)
+        kcf.init(frame, BoundingBox(200 - side / 2, 150 - side / 2, 200 + side / 2, 150 + side / 2))
+        res = kcf.detect(frame)
+        template = box_patch(frame, res.box)
+        det = median_us(lambda k=kcf: k.detect(frame), args.repeats)
+        upd = median_us(lambda k=kcf, r=res: k.update(frame, r.box), args.repeats)
         a = median_us(lambda r=res: apce(r.response), args.repeats)
         s = median_us(lambda r=res: psr(r.response), args.repeats)
+        n = median_us(lambda r=res, t=template: ncc(box_patch(frame, r.box), t), args.repeats)
         tw, th = kcf.template_size
-        print(f"| {tw}x{th} | {det:.0f} | {upd:.0f} | {a:.0f} | {s:.0f} |")
+        print(f"| {tw}x{th} | {det:.0f} | {upd:.0f} | {a:.0f} | {s:.0f} | {n:.0f} |")
 
 
 if __name__ == "__main__":
