@@ -33,11 +33,13 @@ Thresholds (``PipelineConfig``), set on the development sequences (``data/detect
   KCF frames more than 4 px off (it rejected good and drifted frames alike, 9 % each) and their
   APCE (median 6.3) was no lower than on target. The box's NCC against YOLO's last box separates
   them: at ``appearance_min = 0.5`` it rejected 1.7 % of frames within 2 px of the truth and 80 %
-  of those more than 4 px off. With it the development RMSE fell from 5.7 to 1.9 px.
+  of those more than 4 px off. With it and the region re-detection the development RMSE fell from
+  6.6 to 2.0 px.
 - Why the region re-detection: a rejection means the target is near ``u_P``; a ``redetect_side``
-  square (at least ``redetect_factor * (P_T + box side)``, rounded up to 16 px) costs YOLO 0.8 ms
-  at 96 px against 4.5 ms for the 400 x 300 frame (torch, one thread). A box touching the region's
-  edge (where the frame goes on) is not trusted: the whole frame is searched instead.
+  square (at least ``redetect_factor * (P_T + box side)``, rounded up to 16 px) costs YOLO 0.85 ms
+  at 96 px against 4.1 ms for the 400 x 300 frame (torch, one thread, benchmarks/detector_speed.py).
+  A box touching the region's edge (where the frame goes on) is not trusted: the whole frame is
+  searched instead.
 - The velocity is the displacement between the last two accepted positions over the frames
   between them (``velocity_smoothing`` 0, the paper's estimate; > 0 blends in the previous one).
 - ``search_at_prediction`` (off: the paper's flowchart searches where the target last was): KCF
