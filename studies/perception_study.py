@@ -1,4 +1,5 @@
-"""The paper's perception study: YOLO, KCF and YOLO-KCF on the evaluation sequences.
+"""The paper's perception study: YOLO, KCF and YOLO-KCF (the paper's flowchart and chasebench's
+default) on the evaluation sequences.
 
     python studies/perception_study.py --data data/detector/eval --out runs/perception_study
 
