@@ -37,6 +37,11 @@ from sim.sensing import TargetProjector, TargetView
 from sim.wind import Wind
 from sim.world import World
 
+# how far below its centre a drone may reach within one control step: its size plus this speed
+# times dt, far beyond any speed the autopilot reaches; the scenery's collision mesh exists by then
+DRONE_SIZE_M = 0.5
+REACH_SPEED_M_S = 25.0
+
 TARGET_COLOR = (0.10, 0.10, 0.12, 1.0)
 CHASER_COLOR = (0.75, 0.2, 0.15, 1.0)
 
@@ -115,6 +120,8 @@ class ActiveTrackingEnv(gym.Env):
         wind = self.wind.velocity
         self.chaser.wind = self.target.wind = wind
         world, chaser, target, maneuver = self.world, self.chaser, self.target, self.maneuver
+        lowest = min(chaser.state()[0][2], target.state()[0][2])
+        world.ensure_collision(lowest - DRONE_SIZE_M - REACH_SPEED_M_S * sc.dt)
         substeps, dt_phys = sc.substeps, 1.0 / sc.physics_hz
         for i in range(substeps):
             if i % chaser.velocity_loop_every == 0:

@@ -2,6 +2,13 @@
 
 Each World owns a separate physics client, so several environments in one process never share
 bodies, textures or state.
+
+PyBullet frees neither a triangle mesh's collision shape on ``resetSimulation`` nor any visual
+shape, even on disconnect (measured: 2.7 MB per scenery, whichever of removeBody, removeCollisionShape
+or a reconnect is tried). So the world creates each scenery mesh only when something can touch it:
+the visual mesh before the first rendered frame, the collision mesh when a ray or a body comes
+within reach of the scenery's top. An episode at altitude then creates neither, and its results
+are exactly those of a world that created both (a segment above a mesh's top cannot hit it).
 """
 
 from __future__ import annotations
@@ -23,7 +30,6 @@ class SimulationError(RuntimeError):
 @dataclass(frozen=True)
 class SceneBodies:
     ground: int
-    scenery: int | None
 
 
 class World:
@@ -44,10 +50,19 @@ class World:
         p.setTimeStep(1.0 / self.physics_hz, physicsClientId=cid)
         ground = self._ground(scenery)
         mesh = savannah_mesh(scenery, rng)
-        body = None if mesh.empty else self._static_collision(mesh)
         self._unseen = None if mesh.empty else mesh
-        self.bodies = SceneBodies(ground, body)
+        self._untouched = None if mesh.empty else mesh
+        self.scenery_top = float(mesh.vertices[:, 2].max()) if not mesh.empty else GROUND_Z
+        self.scenery_body: int | None = None
+        self.bodies = SceneBodies(ground)
         return self.bodies
+
+    def ensure_collision(self, lowest_z: float) -> None:
+        """Create the scenery's collision mesh if anything reaches down to ``lowest_z``, which must
+        bound from below every point a ray test or contact may involve before the next call."""
+        if self._untouched is not None and lowest_z <= self.scenery_top:
+            mesh, self._untouched = self._untouched, None
+            self.scenery_body = self._static_collision(mesh)
 
     def ensure_visuals(self) -> None:
         """Give the scenery its visual mesh, once per episode, before the first rendered frame.
@@ -88,10 +103,13 @@ class World:
         p.stepSimulation(physicsClientId=self.client)
 
     def contacts(self, body: int) -> list[tuple]:
+        """Contacts of ``body`` from the last physics step (call ``ensure_collision`` before stepping
+        a body that may reach the scenery)."""
         return p.getContactPoints(bodyA=body, physicsClientId=self.client)
 
     def first_hits(self, starts: np.ndarray, ends: np.ndarray) -> list[int]:
         """Body id of the first hit along each segment (-1 for none)."""
+        self.ensure_collision(float(min(starts[:, 2].min(), ends[:, 2].min())))
         hits = p.rayTestBatch(starts.tolist(), ends.tolist(), physicsClientId=self.client)
         return [h[0] for h in hits]
 
