@@ -6,8 +6,10 @@ the environment's ``DiscreteActions`` uses), so a policy acts in evaluation exac
 trained. By default it takes the most probable action; ``sample`` draws one instead (seeded).
 
 A policy is an SB3 ``.zip`` with a model card beside it (same name, ``.json``) that records
-the observation and action settings it was trained with, and how it was trained
-(``studies/train_ppo.py`` writes both). The shipped policy is ``controllers/data/ppo_policy.zip``.
+the observation and action settings it was trained with, the frozen observation normalisation
+of its training env (SB3's ``VecNormalize`` statistics, as plain numbers) if it had one, and how
+it was trained (``studies/train_ppo.py`` writes both). The shipped policy is
+``controllers/data/ppo_policy.zip``.
 """
 
 from __future__ import annotations
@@ -26,11 +28,42 @@ from controllers.config import ConfigError
 from controllers.observation import ObservationBuilder, ObservationConfig
 
 SHIPPED_POLICY = Path(__file__).parent / "data" / "ppo_policy.zip"
-CARD_FORMAT = "chasebench-ppo/1"
+CARD_FORMAT = "chasebench-ppo/2"
+READABLE_FORMATS = ("chasebench-ppo/1", CARD_FORMAT)  # /1: cards without a normalisation entry
 
 
 class PolicyError(ConfigError):
     """A policy file that is missing, unreadable, or not compatible with this controller."""
+
+
+@dataclass(frozen=True)
+class ObservationNormalization:
+    """``clip((obs - mean) / sqrt(var + epsilon), -clip, clip)``: SB3's ``VecNormalize`` in evaluation
+    mode, with the statistics frozen when the policy was selected."""
+
+    mean: tuple[float, ...]
+    var: tuple[float, ...]
+    epsilon: float = 1e-8
+    clip: float = 10.0
+
+    def __post_init__(self) -> None:
+        if len(self.mean) != len(self.var) or min(self.var, default=0.0) < 0 or not self.clip > 0:
+            raise ValueError(f"normalization: need mean and var of one length, var >= 0 and clip > 0 "
+                             f"(got {len(self.mean)} means, {len(self.var)} variances, clip {self.clip})")
+        object.__setattr__(self, "_mean", np.asarray(self.mean, dtype=np.float32))
+        object.__setattr__(self, "_scale", 1.0 / np.sqrt(np.asarray(self.var, dtype=np.float32) + self.epsilon))
+
+    def apply(self, observation: np.ndarray) -> np.ndarray:
+        z = (observation - self._mean) * self._scale  # type: ignore[attr-defined]
+        return np.clip(z, -self.clip, self.clip).astype(np.float32)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"mean": list(self.mean), "var": list(self.var), "epsilon": self.epsilon, "clip": self.clip}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> ObservationNormalization:
+        return cls(tuple(float(v) for v in data["mean"]), tuple(float(v) for v in data["var"]),
+                   float(data["epsilon"]), float(data["clip"]))
 
 
 @dataclass(frozen=True)
@@ -41,25 +74,35 @@ class PolicyCard:
     linear_fraction: float
     yaw_fraction: float
     training: dict[str, Any]
+    normalization: ObservationNormalization | None = None
 
     def to_json(self) -> dict[str, Any]:
         o = self.observation
+        norm = self.normalization.to_json() if self.normalization else None
         return {"format": CARD_FORMAT,
                 "observation": {"history": o.history, "normalize": o.normalize, "range_scale": o.range_scale},
+                "normalization": norm,
                 "actions": {"table": [n for n, _ in ACTION_TABLE], "linear_fraction": self.linear_fraction,
                             "yaw_fraction": self.yaw_fraction},
                 "training": self.training}
 
     @classmethod
     def from_json(cls, data: dict[str, Any], where: str) -> PolicyCard:
-        if data.get("format") != CARD_FORMAT:
-            raise PolicyError(f"{where}: format {data.get('format')!r} is not supported: allowed {CARD_FORMAT!r}")
+        if data.get("format") not in READABLE_FORMATS:
+            raise PolicyError(f"{where}: format {data.get('format')!r} is not supported: "
+                              f"allowed {', '.join(map(repr, READABLE_FORMATS))}")
         try:
             actions = data["actions"]
             if list(actions["table"]) != [n for n, _ in ACTION_TABLE]:
                 raise PolicyError(f"{where}: the policy's action table differs from controllers.actions")
-            return cls(ObservationConfig(**data["observation"]), float(actions["linear_fraction"]),
-                       float(actions["yaw_fraction"]), dict(data.get("training", {})))
+            observation = ObservationConfig(**data["observation"])
+            norm = data.get("normalization")
+            normalization = ObservationNormalization.from_json(norm) if norm else None
+            if normalization is not None and len(normalization.mean) != observation.history * 9:
+                raise PolicyError(f"{where}: normalization has {len(normalization.mean)} entries; "
+                                  f"the observation has {observation.history * 9}")
+            return cls(observation, float(actions["linear_fraction"]), float(actions["yaw_fraction"]),
+                       dict(data.get("training", {})), normalization)
         except (KeyError, TypeError, ValueError) as exc:
             raise PolicyError(f"{where}: malformed model card ({type(exc).__name__}: {exc})") from None
 
@@ -146,9 +189,11 @@ class PpoPolicy(Controller):
         self._rng = np.random.default_rng(context.seed)
 
     def logits(self, observation: np.ndarray) -> np.ndarray:
-        """The policy's action logits for one observation (SB3's actor, without its batching and
-        distribution objects: 44 against 100 microseconds a call)."""
+        """The policy's action logits for one observation, normalised as in training (SB3's actor,
+        without its batching and distribution objects: 44 against 100 microseconds a call)."""
         torch, policy = self._torch, self._policy
+        if self.card.normalization is not None:
+            observation = self.card.normalization.apply(observation)
         with torch.inference_mode():
             obs = torch.as_tensor(observation, dtype=torch.float32).unsqueeze(0)
             latent = policy.mlp_extractor.forward_actor(policy.pi_features_extractor(obs))

@@ -1,21 +1,27 @@
-"""The training figure of the paper: mean episode reward and length over environment steps."""
+"""Learning curves of one or several PPO runs: training episodes and the selection evaluations.
+
+Three panels over environment steps: the training episodes' return under the paper's reward
+(binned means of the stochastic policy PPO optimises), and the deterministic policy's selection
+evaluations (``studies/ppo_selection.py``): episodes kept to the end and mean |d - d*|. The
+selected checkpoint of each run is circled.
+"""
 
 from __future__ import annotations
 
+import csv
+from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
 
-def _read(path: Path) -> np.ndarray:
-    if not path.exists() or path.stat().st_size == 0:
-        return np.empty((0, 3))
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return data[np.argsort(data[:, 0], kind="stable")] if data.size else np.empty((0, 3))
+def read_rows(path: Path) -> list[dict[str, float]]:
+    if not path.exists():
+        return []
+    with path.open() as f:
+        return sorted(({k: float(v) for k, v in r.items()} for r in csv.DictReader(f)),
+                      key=lambda r: r["timesteps"])
 
 
 def smoothed(steps: np.ndarray, values: np.ndarray, bins: int = 60) -> tuple[np.ndarray, np.ndarray]:
@@ -33,21 +39,37 @@ def smoothed(steps: np.ndarray, values: np.ndarray, bins: int = 60) -> tuple[np.
     return np.array(centres), np.array(means)
 
 
-def learning_curves(episodes_csv: Path, evaluations_csv: Path, out: Path) -> Path:
-    """Training episodes (binned means) and deterministic evaluations, reward and length panels."""
-    train, evals = _read(Path(episodes_csv)), _read(Path(evaluations_csv))
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
-    for ax, col, label in ((axes[0], 1, "episode reward"), (axes[1], 2, "episode length (steps)")):
-        if len(train):
-            ax.plot(train[:, 0], train[:, col], ".", ms=1.5, alpha=0.25, color="tab:blue")
-            x, y = smoothed(train[:, 0], train[:, col])
-            ax.plot(x, y, color="tab:blue", label="training (binned mean)")
-        if len(evals):
-            ax.plot(evals[:, 0], evals[:, col], "o-", color="tab:orange", ms=3, label="evaluation (deterministic)")
+def selected(evaluations: list[dict[str, float]]) -> dict[str, float] | None:
+    """The row ``train_ppo`` ships: most kept, then lowest mean |d - d*|, the earliest of ties."""
+    if not evaluations:
+        return None
+    return min(evaluations, key=lambda r: (-r["kept"], r["mean_abs_error"], r["timesteps"]))
+
+
+def learning_curves(runs: Sequence[tuple[str, Path]], out: Path) -> Path:
+    """One line per run (label, run folder) in each panel."""
+    fig, axes = plt.subplots(1, 3, figsize=(14, 3.8))
+    for i, (label, folder) in enumerate(runs):
+        color = f"C{i}"
+        train, evals = read_rows(Path(folder) / "episodes.csv"), read_rows(Path(folder) / "evaluations.csv")
+        if train:
+            x, y = smoothed(np.array([r["timesteps"] for r in train]), np.array([r["reward"] for r in train]))
+            axes[0].plot(x, y, color=color, label=label)
+        if evals:
+            steps = [r["timesteps"] for r in evals]
+            axes[1].plot(steps, [r["kept"] / r["episodes"] for r in evals], "o-", ms=3, color=color, label=label)
+            axes[2].plot(steps, [r["mean_abs_error"] for r in evals], "o-", ms=3, color=color, label=label)
+            best = selected(evals)
+            axes[1].plot(best["timesteps"], best["kept"] / best["episodes"], "o", ms=10, mfc="none", color=color)
+            axes[2].plot(best["timesteps"], best["mean_abs_error"], "o", ms=10, mfc="none", color=color)
+    titles = ("training episode return (paper's reward, binned mean)",
+              "evaluation: fraction kept to the end", "evaluation: mean |d - d*| (m)")
+    for ax, title in zip(axes, titles, strict=True):
+        ax.set_title(title, fontsize=9)
         ax.set_xlabel("environment steps")
-        ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    axes[1].legend(loc="lower right", fontsize=8)
+    axes[1].set_ylim(-0.03, 1.03)
+    axes[0].legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=120)

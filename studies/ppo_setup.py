@@ -1,14 +1,24 @@
-"""How the PPO policy is trained: hyperparameters, the training env, vectorisation, the model card.
+"""How the PPO policy is trained: recipes, hyperparameters, the training env, vectorisation, the card.
 
-The paper's settings where it gives them (learning rate 1e-4, batch size 256, GAE lambda 0.95,
-1.5e6 steps, nominal distribution, 500-step episodes); the authors' released code for the rest
-(MLP [128, 128] for actor and critic, n_steps 1024, gamma 0.99, entropy coefficient 0.05);
-SB3 defaults otherwise (10 epochs, clip 0.2).
+The task is the paper's and never changes with the recipe: its observation, 13 actions and
+reward ``R_a + R_t + R_c`` (the evaluation reward). A recipe says how to optimise it:
+
+- ``paper``: the paper's text (learning rate 1e-4, batch size 256, GAE lambda 0.95, nominal,
+  500-step episodes) and the authors' released code for the rest (MLP [128, 128], n_steps 1024,
+  gamma 0.99, entropy coefficient 0.05); SB3 defaults otherwise (10 epochs, clip 0.2).
+- ``authors``: what the authors' run actually used: their script logs the dict above but never
+  passes it to ``PPO()``, so SB3's defaults (lr 3e-4, n_steps 2048, batch 64, ent_coef 0).
+- ``chasebench``: ``authors`` plus training-only help, each measured as an ablation (README):
+  1000-step episodes (as long as the evaluation's), potential-based distance shaping
+  ``F = gamma Phi(s') - Phi(s)``, ``Phi = -shaping |d - d*|`` (Ng et al. 1999: the optimal policy
+  is unchanged), and SB3's ``VecNormalize`` on observations and rewards (the observation
+  statistics are frozen into the model card and applied by the controller).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 import platform
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -16,10 +26,10 @@ from typing import Any
 
 import gymnasium as gym
 from stable_baselines3.common.env_util import make_vec_env
-from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
 
 from controllers.config import ConfigError, merge
-from controllers.ppo import PolicyCard
+from controllers.ppo import ObservationNormalization, PolicyCard
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
 from sim.env import ActiveTrackingEnv
@@ -39,6 +49,7 @@ class PpoHyperparameters:
     n_epochs: int = 10
     clip_range: float = 0.2
     net_arch: tuple[int, ...] = (128, 128)
+    target_kl: float = 0.0  # 0: no early stop of an update on the KL divergence
 
     def __post_init__(self) -> None:
         for name in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
@@ -48,8 +59,9 @@ class PpoHyperparameters:
         for name in ("batch_size", "n_steps", "n_epochs"):
             if getattr(self, name) < 1:
                 raise ConfigError(f"ppo.{name}={getattr(self, name)} is invalid: allowed >= 1")
-        if self.ent_coef < 0:
-            raise ConfigError(f"ppo.ent_coef={self.ent_coef} is invalid: allowed >= 0")
+        for name in ("ent_coef", "target_kl"):
+            if getattr(self, name) < 0:
+                raise ConfigError(f"ppo.{name}={getattr(self, name)} is invalid: allowed >= 0")
         if not self.net_arch or min(self.net_arch) < 1:
             raise ConfigError(f"ppo.net_arch={list(self.net_arch)} is invalid: allowed a list of widths >= 1")
 
@@ -57,7 +69,49 @@ class PpoHyperparameters:
         arch = list(self.net_arch)
         return {"learning_rate": self.learning_rate, "batch_size": self.batch_size, "gae_lambda": self.gae_lambda,
                 "n_steps": self.n_steps, "gamma": self.gamma, "ent_coef": self.ent_coef, "n_epochs": self.n_epochs,
-                "clip_range": self.clip_range, "policy_kwargs": {"net_arch": {"pi": arch, "vf": arch}}}
+                "clip_range": self.clip_range, "target_kl": self.target_kl or None,
+                "policy_kwargs": {"net_arch": {"pi": arch, "vf": arch}}}
+
+
+@dataclass(frozen=True)
+class TrainingOptions:
+    """Training-only help; none of it changes the task or the evaluation reward.
+
+    ``max_steps``: training episode length (the paper 500, evaluation 1000). ``shaping``: the
+    potential-based distance shaping coefficient per metre (0: the paper's reward only).
+    ``normalize_observation`` / ``normalize_reward``: SB3's ``VecNormalize``."""
+
+    max_steps: int = 500
+    shaping: float = 0.0
+    normalize_observation: bool = False
+    normalize_reward: bool = False
+
+    def __post_init__(self) -> None:
+        if self.max_steps < 1:
+            raise ConfigError(f"training.max_steps={self.max_steps} is invalid: allowed >= 1")
+        if not (math.isfinite(self.shaping) and self.shaping >= 0):
+            raise ConfigError(f"training.shaping={self.shaping} is invalid: allowed a number >= 0")
+
+
+_SB3_DEFAULTS = {"learning_rate": 3e-4, "n_steps": 2048, "batch_size": 64, "ent_coef": 0.0}
+RECIPES: dict[str, dict[str, dict[str, Any]]] = {
+    "paper": {"ppo": {}, "training": {}},
+    "authors": {"ppo": _SB3_DEFAULTS, "training": {}},
+    "chasebench": {"ppo": _SB3_DEFAULTS,
+                   "training": {"max_steps": 1000, "shaping": 0.5, "normalize_observation": True,
+                                "normalize_reward": True}},
+}
+DEFAULT_RECIPE = "chasebench"
+
+
+def recipe(name: str, overrides: dict[str, Any]) -> tuple[PpoHyperparameters, TrainingOptions]:
+    """The named recipe with ``{"ppo": {...}, "training": {...}}`` overrides on top."""
+    if name not in RECIPES:
+        raise ConfigError(f"--recipe {name!r} is invalid: allowed {', '.join(RECIPES)}")
+    base = RECIPES[name]
+    ppo = merge(PpoHyperparameters(**base["ppo"]), overrides.get("ppo", {}), "ppo")
+    training = merge(TrainingOptions(**base["training"]), overrides.get("training", {}), "training")
+    return ppo, training
 
 
 @dataclass(frozen=True)
@@ -66,11 +120,12 @@ class TrainingSetup:
 
     perception: str = "projected"
     distribution: str = "nominal"
-    max_steps: int = 500
     seed: int = 0
     n_envs: int = 4
     vec_env: str = "subproc"
+    recipe: str = "paper"
     ppo: PpoHyperparameters = field(default_factory=PpoHyperparameters)
+    training: TrainingOptions = field(default_factory=TrainingOptions)
     env: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -90,18 +145,49 @@ class TrainingSetup:
     def env_config(self) -> EnvConfig:
         base = merge(EnvConfig(), self.env, "env") if self.env else EnvConfig()
         try:
-            scenario = dataclasses.replace(base.scenario, distribution=self.distribution, max_steps=self.max_steps)
+            scenario = dataclasses.replace(base.scenario, distribution=self.distribution,
+                                           max_steps=self.training.max_steps)
             return dataclasses.replace(base, scenario=scenario, perception=self.perception)
         except ValueError as exc:
             raise ConfigError(str(exc)) from exc
 
-    def card(self, training: dict[str, Any]) -> PolicyCard:
-        return PolicyCard(self.env_config().observation, 1.0, 0.5, training)
+    def card(self, training: dict[str, Any], normalization: ObservationNormalization | None) -> PolicyCard:
+        return PolicyCard(self.env_config().observation, 1.0, 0.5, training, normalization)
 
 
-def env_factory(config: EnvConfig) -> Callable[[], gym.Env]:
+def env_factory(config: EnvConfig, shaping: float = 0.0, gamma: float = 0.99) -> Callable[[], gym.Env]:
     """A picklable maker of one discrete-action training env (for SubprocVecEnv workers)."""
-    return _EnvMaker(config)
+    return _EnvMaker(config, shaping, gamma)
+
+
+class DistanceShaping(gym.Wrapper):
+    """Adds ``gamma Phi(s') - Phi(s)`` with ``Phi = -coef |d - d*|`` (true distance), and ``Phi = 0``
+    at a terminal state, so the shaped task has the paper's optimal policies (Ng et al. 1999); a
+    time-limit truncation is not terminal (SB3 bootstraps there). ``info["task_return"]`` at the
+    episode's end is its return under the paper's reward alone, for the learning curves."""
+
+    def __init__(self, env: gym.Env, coef: float, gamma: float) -> None:
+        super().__init__(env)
+        self.coef, self.gamma = coef, gamma
+        self.desired = env.unwrapped.config.scenario.desired_distance
+
+    def _potential(self, info: dict[str, Any]) -> float:
+        return -self.coef * abs(info["truth"]["distance"] - self.desired)
+
+    def reset(self, **kwargs: Any):
+        obs, info = self.env.reset(**kwargs)
+        self._phi, self._return = self._potential(info), 0.0
+        return obs, info
+
+    def step(self, action: Any):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        self._return += reward
+        phi = 0.0 if terminated else self._potential(info)
+        shaped = reward + self.gamma * phi - self._phi
+        self._phi = phi
+        if terminated or truncated:
+            info["task_return"] = self._return
+        return obs, shaped, terminated, truncated, info
 
 
 class LeanInfo(gym.Wrapper):
@@ -114,26 +200,70 @@ class LeanInfo(gym.Wrapper):
 
     def step(self, action: Any):
         obs, reward, terminated, truncated, info = self.env.step(action)
-        return obs, reward, terminated, truncated, {"termination": info["termination"]}
+        lean = {"termination": info["termination"]}
+        if "task_return" in info:
+            lean["task_return"] = info["task_return"]
+        return obs, reward, terminated, truncated, lean
 
 
 @dataclass(frozen=True)
 class _EnvMaker:
     config: EnvConfig
+    shaping: float = 0.0
+    gamma: float = 0.99
 
     def __call__(self) -> gym.Env:
-        return LeanInfo(DiscreteActions(ActiveTrackingEnv(self.config)))
+        env: gym.Env = DiscreteActions(ActiveTrackingEnv(self.config))
+        if self.shaping > 0:
+            env = DistanceShaping(env, self.shaping, self.gamma)
+        return LeanInfo(env)
 
 
 def make_vec(setup: TrainingSetup, seed: int, n_envs: int | None = None, monitor_dir: str | None = None,
              append_monitor: bool = False) -> VecEnv:
-    """``n_envs`` monitored envs, env ``i`` seeded ``seed + i`` (SB3's convention)."""
+    """``n_envs`` monitored training envs, env ``i`` seeded ``seed + i`` (SB3's convention), under
+    ``VecNormalize`` when the recipe asks for it."""
     n = n_envs or setup.n_envs
     cls = VEC_ENVS[setup.vec_env] if n > 1 else DummyVecEnv
     kwargs = {"start_method": "spawn"} if cls is SubprocVecEnv else None
-    return make_vec_env(env_factory(setup.env_config()), n_envs=n, seed=seed, vec_env_cls=cls,
-                        vec_env_kwargs=kwargs, monitor_dir=monitor_dir,
-                        monitor_kwargs={"override_existing": not append_monitor})
+    t = setup.training
+    maker = env_factory(setup.env_config(), t.shaping, setup.ppo.gamma)
+    venv = make_vec_env(maker, n_envs=n, seed=seed, vec_env_cls=cls, vec_env_kwargs=kwargs,
+                        monitor_dir=monitor_dir, monitor_kwargs={"override_existing": not append_monitor})
+    if t.normalize_observation or t.normalize_reward:
+        venv = VecNormalize(venv, norm_obs=t.normalize_observation, norm_reward=t.normalize_reward,
+                            gamma=setup.ppo.gamma)
+    return venv
+
+
+def frozen_normalization(venv: VecEnv) -> ObservationNormalization | None:
+    """The observation statistics of a ``VecNormalize`` as plain numbers (None without one)."""
+    if not isinstance(venv, VecNormalize) or not venv.norm_obs:
+        return None
+    rms = venv.obs_rms
+    return ObservationNormalization(tuple(float(v) for v in rms.mean), tuple(float(v) for v in rms.var),
+                                    float(venv.epsilon), float(venv.clip_obs))
+
+
+def normalization_state(venv: VecEnv) -> dict[str, Any] | None:
+    """Everything a resume needs of a ``VecNormalize``, as JSON (no pickle)."""
+    if not isinstance(venv, VecNormalize):
+        return None
+    state: dict[str, Any] = {name: {"mean": rms.mean.tolist(), "var": rms.var.tolist(), "count": float(rms.count)}
+                             for name, rms in (("obs", venv.obs_rms), ("ret", venv.ret_rms))}
+    return {**state, "normalize_observation": bool(venv.norm_obs), "epsilon": float(venv.epsilon),
+            "clip": float(venv.clip_obs)}
+
+
+def restore_normalization(venv: VecEnv, state: dict[str, Any] | None) -> None:
+    import numpy as np
+
+    if not isinstance(venv, VecNormalize) or state is None:
+        return
+    for name, rms in (("obs", venv.obs_rms), ("ret", venv.ret_rms)):
+        rms.mean = np.asarray(state[name]["mean"], dtype=np.float64).reshape(rms.mean.shape)
+        rms.var = np.asarray(state[name]["var"], dtype=np.float64).reshape(rms.var.shape)
+        rms.count = float(state[name]["count"])
 
 
 def versions() -> dict[str, str]:

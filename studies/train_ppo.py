@@ -1,14 +1,17 @@
 """Train the PPO neuro-controller on the active-tracking env with the paper's 13 discrete actions.
 
-    python studies/train_ppo.py --out runs/ppo --seed 0                   # 1.5e6 steps, projected perception
+    python studies/train_ppo.py --out runs/ppo --seed 0                   # the shipped recipe, 1e6 steps
+    python studies/train_ppo.py --out runs/ppo_paper --recipe paper       # the paper's text
     python studies/train_ppo.py --out runs/ppo --resume                   # continue from the newest checkpoint
-    python studies/train_ppo.py --out runs/ppo_yolo --perception yolo     # on rendered frames, as the paper
 
-Writes into --out: setup.yaml (everything the run depends on), checkpoints/ (every
---checkpoint-every steps), tb/ (TensorBoard), episodes.csv and evaluations.csv (the learning
-curves' data), learning_curves.png, and at the end policy.zip with its model card policy.json
-(the files ``controllers/ppo.py`` loads). Hyperparameters: ``studies/ppo_setup.py``; change
-them with --set ppo.ent_coef=0.01, the env with --set env.wind.enabled=false.
+Writes into --out: setup.yaml (everything the run depends on), checkpoints/ (at every
+evaluation and every --checkpoint-every steps: the SB3 zip and, beside it, the normalisation
+statistics as JSON), progress_*.csv (SB3's update log: entropy, approx_kl, clip fraction, ...),
+tb/ (TensorBoard), episodes.csv (training episodes) and evaluations.csv (the selection
+evaluations: ``studies/ppo_selection.py``), learning_curves.png, and at the end policy.zip with its
+model card policy.json: the **selected** checkpoint (most episodes kept, then closest to d*),
+not the last one. Recipes and hyperparameters: ``studies/ppo_setup.py``; change them with
+--set ppo.ent_coef=0.01, --set training.shaping=0, the env with --set env.wind.enabled=false.
 """
 
 from __future__ import annotations
@@ -20,34 +23,59 @@ import re
 import shutil
 import sys
 import time
-import warnings
 from pathlib import Path
 from typing import Any
 
 from controllers.config import ConfigError, dump_yaml, from_dict, load_yaml, to_dict, write_text_atomic
+from controllers.ppo import ObservationNormalization
 from sim.frontends import FRONT_ENDS
 from studies.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
-from studies.ppo_setup import VEC_ENVS, PpoHyperparameters, TrainingSetup, make_vec, versions
+from studies.ppo_selection import (
+    SCORE_HEADER,
+    SELECTION_EPISODES,
+    SELECTION_MAX_STEPS,
+    SelectionScore,
+    evaluate,
+    evaluation_config,
+    selection_seeds,
+)
+from studies.ppo_setup import (
+    DEFAULT_RECIPE,
+    RECIPES,
+    VEC_ENVS,
+    TrainingSetup,
+    make_vec,
+    normalization_state,
+    recipe,
+    restore_normalization,
+    versions,
+)
 
 CHECKPOINT = re.compile(r"ppo_(\d+)_steps\.zip$")
-EVAL_SEED_OFFSET = 10_000  # evaluation episodes use seeds apart from the training envs'
+TRAIN_SEED_BASE = 1_000_000  # training env i of seed s starts at 1e6 + 1000 s + i: apart from every study's seeds
 
 
 def parser() -> OneLineParser:
     p = OneLineParser(prog="train_ppo.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--out", type=Path, default=Path("runs") / "ppo", help="run folder (default: runs/ppo)")
-    p.add_argument("--steps", type=int, default=1_500_000, help="total environment steps (default: 1.5e6)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the policy and of env i (seed+i) (default: 0)")
+    p.add_argument("--steps", type=int, default=1_000_000, help="total environment steps (default: 1e6)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the policy and of the training envs (default: 0)")
+    p.add_argument("--recipe", default=DEFAULT_RECIPE, choices=list(RECIPES),
+                   help=f"training recipe, before --set (default: {DEFAULT_RECIPE}; see studies/ppo_setup.py)")
     p.add_argument("--perception", default="projected", choices=list(FRONT_ENDS),
                    help="front-end while training (default: projected; yolo trains on rendered frames)")
-    p.add_argument("--n-envs", type=int, default=4,
-                   help="parallel envs, each with n_steps per rollout (default: 4, the fastest measured here)")
-    p.add_argument("--vec-env", default="subproc", choices=list(VEC_ENVS),
-                   help="SB3 vectorisation (default: subproc, the faster here: benchmarks/ppo_throughput.py)")
+    p.add_argument("--n-envs", type=int, default=2,
+                   help="parallel envs, each with n_steps per rollout (default: 2)")
+    p.add_argument("--vec-env", default="dummy", choices=list(VEC_ENVS),
+                   help="SB3 vectorisation (default: dummy: one core per run; benchmarks/ppo_throughput.py)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its newest checkpoint")
     p.add_argument("--checkpoint-every", type=int, default=100_000, help="steps between checkpoints (default: 1e5)")
-    p.add_argument("--eval-every", type=int, default=50_000, help="steps between evaluations (default: 5e4; 0 = none)")
-    p.add_argument("--eval-episodes", type=int, default=5, help="episodes per evaluation (default: 5)")
+    p.add_argument("--eval-every", type=int, default=50_000,
+                   help="steps between selection evaluations (default: 5e4; 0 = only at the end)")
+    p.add_argument("--eval-episodes", type=int, default=SELECTION_EPISODES,
+                   help=f"episodes per evaluation, seeds from 10000 (default: {SELECTION_EPISODES})")
+    p.add_argument("--eval-max-steps", type=int, default=SELECTION_MAX_STEPS,
+                   help=f"steps per evaluation episode (default: {SELECTION_MAX_STEPS}, as the case studies)")
     p.add_argument("--no-tensorboard", action="store_true", help="skip the TensorBoard logs")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     add_override_args(p)
@@ -59,14 +87,18 @@ def newest_checkpoint(folder: Path) -> Path | None:
     return max(found)[1] if found else None
 
 
+def checkpoint_path(out: Path, timesteps: int) -> Path:
+    return out / "checkpoints" / f"ppo_{timesteps}_steps.zip"
+
+
 def _setup_from_args(args: Any) -> TrainingSetup:
     overrides = collect_overrides(args.config, args.overrides)
-    unknown = sorted(set(overrides) - {"ppo", "env"})
+    unknown = sorted(set(overrides) - {"ppo", "training", "env"})
     if unknown:
-        raise ConfigError(f"override section {unknown[0]!r} is unknown: allowed ppo, env")
-    ppo = from_dict(PpoHyperparameters, overrides.get("ppo", {}), "ppo")
+        raise ConfigError(f"override section {unknown[0]!r} is unknown: allowed ppo, training, env")
+    ppo, training = recipe(args.recipe, overrides)
     return TrainingSetup(perception=args.perception, seed=args.seed, n_envs=args.n_envs, vec_env=args.vec_env,
-                         ppo=ppo, env=overrides.get("env", {}))
+                         recipe=args.recipe, ppo=ppo, training=training, env=overrides.get("env", {}))
 
 
 def _load_setup(out: Path) -> TrainingSetup:
@@ -91,7 +123,7 @@ class _Logs:
         self.episodes = out / "episodes.csv"
         self.evaluations = out / "evaluations.csv"
         for path, header in ((self.episodes, ("timesteps", "reward", "length")),
-                             (self.evaluations, ("timesteps", "mean_reward", "mean_length"))):
+                             (self.evaluations, SCORE_HEADER)):
             if not path.exists():
                 path.write_text(",".join(header) + "\n")
 
@@ -108,52 +140,112 @@ class _Logs:
         with path.open("a", newline="") as f:
             csv.writer(f).writerow(row)
 
+    def scores(self) -> list[SelectionScore]:
+        with self.evaluations.open() as f:
+            rows = list(csv.DictReader(f))
+        return [SelectionScore(int(float(r["timesteps"])), int(r["episodes"]), int(r["kept"]),
+                               float(r["mean_abs_error"]), float(r["mean_length"]), float(r["mean_return"]))
+                for r in rows]
 
-def _callbacks(setup: TrainingSetup, out: Path, args: Any, logs: _Logs, segments: Segments) -> list[Any]:
-    import numpy as np
-    from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback, EveryNTimesteps
+
+class _Run:
+    """What the callbacks share: the folder, the env (for its normalisation) and the logs."""
+
+    def __init__(self, setup: TrainingSetup, out: Path, args: Any, env: Any, logs: _Logs) -> None:
+        self.setup, self.out, self.args, self.env, self.logs = setup, out, args, env, logs
+        self.eval_config = evaluation_config(setup.env_config(), args.eval_max_steps)
+        self.seeds = selection_seeds(args.eval_episodes)
+
+    def save_checkpoint(self, model: Any) -> Path:
+        path = checkpoint_path(self.out, model.num_timesteps)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        model.save(path)
+        state = normalization_state(self.env)
+        write_text_atomic(path.with_suffix(".json"), json.dumps({"normalization": state}) + "\n")
+        return path
+
+    def evaluate(self, model: Any) -> SelectionScore:
+        """Checkpoint the model, then score its deterministic policy with the frozen normalisation."""
+        import numpy as np
+
+        self.save_checkpoint(model)
+        norm = _normalization_of(checkpoint_path(self.out, model.num_timesteps))
+        policy = model.policy
+
+        def choose(obs: np.ndarray) -> int:
+            x = norm.apply(obs) if norm is not None else obs
+            return int(policy.predict(x, deterministic=True)[0])
+
+        score = evaluate(choose, self.eval_config, self.seeds, model.num_timesteps)
+        self.logs.append(self.logs.evaluations, score.row())
+        return score
+
+
+def _normalization_of(checkpoint: Path) -> ObservationNormalization | None:
+    """The frozen observation normalisation saved beside a checkpoint (None without one)."""
+    state = json.loads(checkpoint.with_suffix(".json").read_text())["normalization"]
+    if state is None or not state["normalize_observation"]:
+        return None
+    return ObservationNormalization(tuple(state["obs"]["mean"]), tuple(state["obs"]["var"]), state["epsilon"],
+                                    state["clip"])
+
+
+def _callbacks(run: _Run, segments: Segments) -> list[Any]:
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    logs, args = run.logs, run.args
 
     class EpisodeLog(BaseCallback):
         def _on_step(self) -> bool:
             for info in self.locals["infos"]:
                 if "episode" in info:
-                    logs.append(logs.episodes, (self.num_timesteps, round(info["episode"]["r"], 4),
-                                                info["episode"]["l"]))
+                    ret = info.get("task_return", info["episode"]["r"])
+                    logs.append(logs.episodes, (self.num_timesteps, round(ret, 4), info["episode"]["l"]))
             return True
 
-    class Progress(BaseCallback):
+    class Periodic(BaseCallback):
+        """Selection evaluations every --eval-every steps, checkpoints every --checkpoint-every."""
+
+        def _init_callback(self) -> None:
+            start = self.model.num_timesteps  # a resumed run starts past 0
+            self.next_eval = _next(start, args.eval_every)
+            self.next_checkpoint = _next(start, args.checkpoint_every)
+
         def _on_step(self) -> bool:
-            segments.update(self.num_timesteps)
+            n = self.num_timesteps
+            if n >= self.next_eval:
+                run.evaluate(self.model)
+                self.next_eval = _next(n, args.eval_every)
+            if n >= self.next_checkpoint:
+                run.save_checkpoint(self.model)
+                segments.update(n)
+                self.next_checkpoint = _next(n, args.checkpoint_every)
             return True
 
-    class EvalLog(BaseCallback):
-        def _on_step(self) -> bool:
-            parent = self.parent
-            logs.append(logs.evaluations, (parent.num_timesteps, round(float(parent.last_mean_reward), 4),
-                                           float(np.mean(parent.evaluations_length[-1]))))
-            return True
+    return [EpisodeLog(), Periodic()]
 
-    per_env = max(1, setup.n_envs)
-    callbacks: list[Any] = [EpisodeLog(),
-                            CheckpointCallback(max(1, args.checkpoint_every // per_env), str(out / "checkpoints"),
-                                               name_prefix="ppo"),
-                            EveryNTimesteps(args.checkpoint_every, Progress())]
-    if args.eval_every > 0:
-        eval_env = make_vec(setup, setup.seed + EVAL_SEED_OFFSET, n_envs=1)
-        callbacks.append(EvalCallback(eval_env, n_eval_episodes=args.eval_episodes,
-                                      eval_freq=max(1, args.eval_every // per_env), deterministic=True,
-                                      callback_after_eval=EvalLog(), log_path=str(out / "eval"), verbose=0))
-    return callbacks
+
+def _next(timesteps: int, every: int) -> float:
+    return (timesteps // every + 1) * every if every > 0 else float("inf")
+
+
+def _check_args(args: Any) -> None:
+    for flag, value in (("--steps", args.steps), ("--checkpoint-every", args.checkpoint_every),
+                        ("--eval-episodes", args.eval_episodes), ("--eval-max-steps", args.eval_max_steps)):
+        if value < 1:
+            raise ConfigError(f"{flag} {value} is invalid: allowed >= 1")
+    if args.eval_every < 0:
+        raise ConfigError(f"--eval-every {args.eval_every} is invalid: allowed >= 0 (0 = only at the end)")
 
 
 def train(args: Any) -> dict[str, Any]:
     import torch
     from stable_baselines3 import PPO
+    from stable_baselines3.common.logger import configure
 
-    # evaluation runs in-process (DummyVecEnv) while training may use SubprocVecEnv: same envs, so harmless
-    warnings.filterwarnings("ignore", message="Training and eval env are not of the same type")
     torch.set_num_threads(1)  # the MLP is too small to gain from threads; the env workers need the cores
     out = output_folder(args.out)
+    _check_args(args)
     if args.resume:
         setup = _load_setup(out)
         checkpoint = newest_checkpoint(out / "checkpoints")
@@ -162,41 +254,63 @@ def train(args: Any) -> dict[str, Any]:
         if (out / "setup.yaml").exists():
             raise ConfigError(f"--out {out} already holds a training run: add --resume or pick another folder")
         checkpoint = None
-    for flag, value in (("--steps", args.steps), ("--checkpoint-every", args.checkpoint_every),
-                        ("--eval-episodes", args.eval_episodes)):
-        if value < 1:
-            raise ConfigError(f"{flag} {value} is invalid: allowed >= 1")
-    if args.eval_every < 0:
-        raise ConfigError(f"--eval-every {args.eval_every} is invalid: allowed >= 0 (0 = no evaluation)")
     if args.resume and checkpoint is None:
         print(f"--resume: no checkpoint in {out / 'checkpoints'} yet: starting over from step 0", flush=True)
     out.mkdir(parents=True, exist_ok=True)
     if not args.resume:
         dump_yaml(to_dict(setup), out / "setup.yaml")
     logs = _Logs(out)
-    env = make_vec(setup, setup.seed)
-    tensorboard = None if args.no_tensorboard else str(out / "tb")
+    env = make_vec(setup, TRAIN_SEED_BASE + 1000 * setup.seed)
     if checkpoint is not None:
-        model = PPO.load(checkpoint, env=env, device="cpu", tensorboard_log=tensorboard)
+        model = PPO.load(checkpoint, env=env, device="cpu")
+        restore_normalization(env, json.loads(checkpoint.with_suffix(".json").read_text())["normalization"])
         print(f"resuming from {checkpoint} at {model.num_timesteps} steps", flush=True)
     else:
-        model = PPO("MlpPolicy", env, seed=setup.seed, device="cpu", tensorboard_log=tensorboard, verbose=0,
-                    **setup.ppo.sb3_kwargs())
+        model = PPO("MlpPolicy", env, seed=setup.seed, device="cpu", verbose=0, **setup.ppo.sb3_kwargs())
+    formats = ["csv"] if args.no_tensorboard else ["csv", "tensorboard"]
+    model.set_logger(configure(str(out / f"progress_{model.num_timesteps}"), formats))
     remaining = args.steps - model.num_timesteps
     logs.truncate(model.num_timesteps)
     segments = Segments(out, model.num_timesteps, checkpoint)
+    run = _Run(setup, out, args, env, logs)
     if remaining > 0:
-        model.learn(remaining, callback=_callbacks(setup, out, args, logs, segments), progress_bar=not args.quiet,
-                    reset_num_timesteps=checkpoint is None, tb_log_name="ppo")
+        model.learn(remaining, callback=_callbacks(run, segments), progress_bar=not args.quiet,
+                    reset_num_timesteps=checkpoint is None)
+    if not any(s.timesteps == model.num_timesteps for s in logs.scores()):
+        run.evaluate(model)
     env.close()
     every = segments.update(model.num_timesteps)
     wall = segments.current["wall_s"]
-    _write_policy(model, setup, out, args, every)
+    selected = _ship_selected(setup, out, logs, every)
     from studies.learning_curves import learning_curves
 
-    learning_curves(logs.episodes, logs.evaluations, out / "learning_curves.png")
-    return {"timesteps": model.num_timesteps, "segment_wall_s": wall,
+    learning_curves([(f"seed {setup.seed}", out)], out / "learning_curves.png")
+    return {"timesteps": model.num_timesteps, "segment_wall_s": wall, "selected": selected,
             "total_wall_s": sum(s["wall_s"] for s in every)}
+
+
+def _ship_selected(setup: TrainingSetup, out: Path, logs: _Logs, segments: list[dict[str, Any]]) -> SelectionScore:
+    """policy.zip and policy.json from the best-scoring evaluated checkpoint (the earliest of ties),
+    each written whole under a temporary name and then renamed."""
+    scores = logs.scores()
+    best = max(scores, key=lambda s: (s.key(), -s.timesteps))
+    source = checkpoint_path(out, best.timesteps)
+    command = "python studies/train_ppo.py " + " ".join(sys.argv[1:])
+    card = setup.card({
+        "command": command, "seed": setup.seed, "timesteps": scores[-1].timesteps, "setup": to_dict(setup),
+        "selection": {"protocol": "deterministic policy, nominal, seeds from 10000, most episodes kept to the "
+                                  "end, then lowest mean |d - d*|; the earliest of ties",
+                      "seeds": [selection_seeds(best.episodes)[0], selection_seeds(best.episodes)[-1]],
+                      "selected": dict(zip(SCORE_HEADER, best.row(), strict=True)), "evaluations": len(scores)},
+        "wall_s": round(sum(s["wall_s"] for s in segments), 1), "segments": segments, "versions": versions(),
+        "machine": f"{os.cpu_count()} CPU cores",
+    }, _normalization_of(source))
+    tmp_zip, tmp_card = out / "policy.tmp.zip", out / "policy.tmp.json"
+    shutil.copyfile(source, tmp_zip)
+    tmp_card.write_text(json.dumps(card.to_json(), indent=2) + "\n")
+    shutil.move(tmp_zip, out / "policy.zip")
+    shutil.move(tmp_card, out / "policy.json")
+    return best
 
 
 class Segments:
@@ -220,27 +334,13 @@ class Segments:
         return every
 
 
-def _write_policy(model: Any, setup: TrainingSetup, out: Path, args: Any, segments: list[dict[str, Any]]) -> None:
-    """policy.zip and policy.json, each written whole under a temporary name and then renamed (a crash
-    between the two renames leaves the new policy beside the previous card; rerun to rewrite both)."""
-    command = "python studies/train_ppo.py " + " ".join(sys.argv[1:])
-    card = setup.card({
-        "command": command, "seed": setup.seed, "timesteps": model.num_timesteps, "setup": to_dict(setup),
-        "wall_s": round(sum(s["wall_s"] for s in segments), 1), "segments": segments, "versions": versions(),
-        "machine": f"{os.cpu_count()} CPU cores",
-    })
-    tmp_zip, tmp_card = out / "policy.tmp.zip", out / "policy.tmp.json"
-    model.save(tmp_zip)
-    tmp_card.write_text(json.dumps(card.to_json(), indent=2) + "\n")
-    shutil.move(tmp_zip, out / "policy.zip")
-    shutil.move(tmp_card, out / "policy.json")
-
-
 def main() -> int:
     args = parser().parse_args()
     result = train(args)
+    best = result["selected"]
     print(f"trained {result['timesteps']} steps in {result['segment_wall_s'] / 60:.1f} min "
-          f"(run total {result['total_wall_s'] / 60:.1f} min); policy: {args.out / 'policy.zip'}")
+          f"(run total {result['total_wall_s'] / 60:.1f} min); policy: {args.out / 'policy.zip'}, selected at "
+          f"{best.timesteps} steps ({best.kept}/{best.episodes} kept, mean |d - d*| {best.mean_abs_error:.2f} m)")
     return 0
 
 

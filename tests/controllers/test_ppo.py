@@ -1,4 +1,4 @@
-"""PPO: training runs and resumes, the controller sees what the env sees, bad policy files fail clearly."""
+"""PPO: training runs, selects and resumes, the controller sees what the env sees, bad policy files fail clearly."""
 
 import json
 import shutil
@@ -12,25 +12,27 @@ import pytest
 
 from controllers.actions import action_commands
 from controllers.base import ControllerContext, VelocityCommand
-from controllers.ppo import SHIPPED_POLICY, PolicyError, PpoConfig, PpoPolicy
+from controllers.ppo import SHIPPED_POLICY, PolicyCard, PolicyError, PpoConfig, PpoPolicy, load_card
 from sim import ActiveTrackingEnv
-from studies.train_ppo import parser, train
+from studies.ppo_selection import CASE_STUDY_SEEDS, SELECTION_SEED, selection_seeds
+from studies.train_ppo import TRAIN_SEED_BASE, checkpoint_path, parser, train
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _args(out: Path, steps: int, resume: bool = False) -> Namespace:
+def _args(out: Path, steps: int, resume: bool = False, *extra: str) -> Namespace:
     args = parser().parse_args(["--out", str(out), "--steps", str(steps), "--n-envs", "2", "--vec-env", "dummy",
-                                "--eval-every", "1024", "--eval-episodes", "1", "--checkpoint-every", "1024",
-                                "--no-tensorboard", "--quiet", "--set", "ppo.n_steps=256",
-                                "--set", "ppo.batch_size=128", "--set", "ppo.n_epochs=2"])
+                                "--eval-every", "1024", "--eval-episodes", "2", "--eval-max-steps", "120",
+                                "--checkpoint-every", "1024", "--no-tensorboard", "--quiet",
+                                "--set", "ppo.n_steps=256", "--set", "ppo.batch_size=128", "--set", "ppo.n_epochs=2",
+                                *extra])
     args.resume = resume
     return args
 
 
 @pytest.fixture(scope="module")
 def trained(tmp_path_factory) -> Path:
-    """A 2048-step run (a few seconds), then resumed to 3072: the files a real run leaves."""
+    """A 2048-step run of the default recipe (a few seconds), then resumed to 3072: the files a real run leaves."""
     out = tmp_path_factory.mktemp("ppo") / "run"
     first = train(_args(out, 2048))
     assert first["timesteps"] == 2048
@@ -45,12 +47,45 @@ def test_training_resumes_from_its_newest_checkpoint_and_writes_its_logs(trained
     assert segments[1]["resumed_from"] == "ppo_2048_steps.zip"
     episodes = np.loadtxt(trained / "episodes.csv", delimiter=",", skiprows=1, ndmin=2)
     assert len(episodes) > 0 and np.all(np.diff(episodes[:, 0]) >= 0)  # logged in step order across the resume
-    assert np.all((episodes[:, 2] >= 1) & (episodes[:, 2] <= 500))  # 500-step training episodes
+    assert np.all((episodes[:, 2] >= 1) & (episodes[:, 2] <= 1000))  # the default recipe's 1000-step episodes
     evals = np.loadtxt(trained / "evaluations.csv", delimiter=",", skiprows=1, ndmin=2)
-    assert len(evals) >= 2
+    assert evals[:, 0].tolist() == [1024, 2048, 3072]  # one evaluation per --eval-every, none repeated on resume
+    assert np.all(evals[:, 2] == 2) and np.all(evals[:, 4] <= 120)
     card = json.loads((trained / "policy.json").read_text())
     assert card["training"]["timesteps"] == 3072 and card["training"]["seed"] == 0
+    assert card["training"]["selection"]["evaluations"] == 3
     assert (trained / "learning_curves.png").stat().st_size > 0
+    progress = (trained / "progress_0" / "progress.csv").read_text().splitlines()[0].split(",")
+    assert {"train/entropy_loss", "train/approx_kl", "train/clip_fraction"} <= set(progress)
+
+
+def test_the_shipped_file_is_the_best_evaluated_checkpoint(trained):
+    rows = np.loadtxt(trained / "evaluations.csv", delimiter=",", skiprows=1, ndmin=2)
+    # most episodes kept, then lowest mean |d - d*|, the earliest of ties
+    best = sorted(rows.tolist(), key=lambda r: (-r[1], r[3], r[0]))[0]
+    card = json.loads((trained / "policy.json").read_text())
+    assert card["training"]["selection"]["selected"]["timesteps"] == int(best[0])
+    shipped = (trained / "policy.zip").read_bytes()
+    assert shipped == checkpoint_path(trained, int(best[0])).read_bytes()
+
+
+def test_selection_and_training_seeds_never_touch_the_case_study_seeds():
+    """Seeds 0-24 fly the case studies; selecting a checkpoint on them would be peeking."""
+    from studies.case_study import parser as case_parser
+
+    defaults = case_parser().parse_args([])
+    case_seeds = set(range(defaults.seed, defaults.seed + defaults.episodes))
+    assert case_seeds == set(CASE_STUDY_SEEDS)
+    assert not case_seeds & set(selection_seeds())
+    assert selection_seeds()[0] == SELECTION_SEED
+    assert TRAIN_SEED_BASE > max(selection_seeds())  # training env i of seed s starts at 1e6 + 1000 s + i
+
+
+def test_the_card_round_trips_with_its_normalisation(trained):
+    card = load_card(trained / "policy.zip")
+    assert card.normalization is not None and len(card.normalization.mean) == 45
+    again = PolicyCard.from_json(json.loads(json.dumps(card.to_json())), "copy")
+    assert again == card
 
 
 def test_env_and_controller_build_identical_observations(trained):
@@ -65,7 +100,8 @@ def test_env_and_controller_build_identical_observations(trained):
         cmd = ctl.act(info["measurement"])
         np.testing.assert_array_equal(ctl.last_observation, obs)  # same code, same stream: bit-identical
         assert cmd == commands[ctl.last_action]
-        assert ctl.last_action == int(ctl._policy.predict(obs, deterministic=True)[0])  # SB3's own choice
+        normalised = ctl.card.normalization.apply(obs)
+        assert ctl.last_action == int(ctl._policy.predict(normalised, deterministic=True)[0])  # SB3's own choice
         obs, _, term, trunc, info = env.step(env.command_to_action(cmd))
         detections += info["measurement"].box is not None
         if term or trunc:
@@ -84,7 +120,7 @@ def test_the_shipped_policy_loads_and_acts_within_the_action_table():
     cmd = ctl.act(info["measurement"])
     env.close()
     assert isinstance(cmd, VelocityCommand) and cmd in action_commands(env.limits)
-    assert ctl.card.training["timesteps"] >= 1_500_000
+    assert ctl.card.training["selection"]["selected"]["timesteps"] > 0
 
 
 def test_missing_policy_file_names_the_path(tmp_path):

@@ -1,0 +1,77 @@
+"""Compare PPO training runs: every run's learning curves in one figure and one table row each.
+
+    python studies/ppo_runs.py runs/ppo_s0 runs/ppo_s1 runs/ppo_s2 --figure docs/ppo_learning_curves.png \\
+        --table docs/ppo_runs.md
+
+A row: recipe and what was changed from it, seed, steps, wall time, and the selected checkpoint
+(``studies/ppo_selection.py``: step, episodes kept of the held-out evaluation, mean |d - d*|).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+from controllers.config import ConfigError, from_dict, load_yaml, to_dict, write_text_atomic
+from studies.cli import OneLineParser, run_cli
+from studies.learning_curves import learning_curves, read_rows, selected
+from studies.ppo_setup import TrainingSetup, recipe
+
+
+def parser() -> OneLineParser:
+    p = OneLineParser(prog="ppo_runs.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("runs", nargs="+", type=Path, help="training run folders (studies/train_ppo.py --out)")
+    p.add_argument("--figure", type=Path, help="write the learning curves of every run here (PNG)")
+    p.add_argument("--table", type=Path, help="write the table here (Markdown); it is printed either way")
+    return p
+
+def changes(setup: TrainingSetup) -> str:
+    """What a run changed from its named recipe, as ``--set`` items."""
+    ppo, training = recipe(setup.recipe, {})
+    base = {"ppo": to_dict(ppo), "training": to_dict(training)}
+    mine = {"ppo": to_dict(setup.ppo), "training": to_dict(setup.training)}
+    diff = [f"{section}.{k}={v}" for section in ("ppo", "training") for k, v in mine[section].items()
+            if base[section][k] != v]
+    return ", ".join(diff) or "-"
+
+def run_row(folder: Path) -> dict[str, Any]:
+    if not (folder / "setup.yaml").is_file():
+        raise ConfigError(f"{folder} is not a training run folder: its setup.yaml is missing")
+    setup = from_dict(TrainingSetup, load_yaml(folder / "setup.yaml"), "setup")
+    evals = read_rows(folder / "evaluations.csv")
+    segments = json.loads((folder / "segments.json").read_text()) if (folder / "segments.json").exists() else []
+    best = selected(evals)
+    return {"run": folder.name, "recipe": setup.recipe, "changes": changes(setup), "seed": setup.seed,
+            "steps": int(evals[-1]["timesteps"]) if evals else 0, "evaluations": len(evals),
+            "wall_min": round(sum(s["wall_s"] for s in segments) / 60, 1),
+            "selected_step": int(best["timesteps"]) if best else None,
+            "kept": f"{int(best['kept'])}/{int(best['episodes'])}" if best else "-",
+            "mean_abs_error": round(best["mean_abs_error"], 2) if best else None,
+            "label": f"{setup.recipe} seed {setup.seed}" + ("" if changes(setup) == "-" else f" ({changes(setup)})")}
+
+COLUMNS = ("run", "recipe", "changes", "seed", "steps", "wall_min", "evaluations", "selected_step", "kept",
+           "mean_abs_error")
+
+def table(rows: list[dict[str, Any]]) -> str:
+    head = "| " + " | ".join(COLUMNS) + " |\n| " + " | ".join("---" for _ in COLUMNS) + " |\n"
+    return head + "".join("| " + " | ".join(str(r[c]) for c in COLUMNS) + " |\n" for r in rows)
+
+def main() -> int:
+    args = parser().parse_args()
+    rows = [run_row(folder) for folder in args.runs]
+    text = table(rows)
+    sys.stdout.write(text)
+    if args.table:
+        write_text_atomic(args.table, text)
+    if args.figure:
+        learning_curves([(r["label"], folder) for r, folder in zip(rows, args.runs, strict=True)], args.figure)
+    return 0
+
+if __name__ == "__main__":
+    run_cli("ppo_runs.py", main)

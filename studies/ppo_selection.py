@@ -1,0 +1,83 @@
+"""Model selection for PPO without peeking: the deterministic policy on held-out seeds.
+
+Every evaluation flies ``SELECTION_EPISODES`` nominal episodes of ``SELECTION_MAX_STEPS`` steps
+(the case studies' length) from seed ``SELECTION_SEED``, far from the case-study seeds 0-24,
+which never select or tune anything. A checkpoint scores by the episodes it keeps to the end,
+then by the mean over episodes of the average |d - d*| (lower is better): a 500-step evaluation
+by mean length saturates and cannot tell a policy at 8 m from one at 14 m.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim.config import EnvConfig
+from sim.discrete import DiscreteActions
+from sim.env import ActiveTrackingEnv
+
+SELECTION_SEED = 10_000
+SELECTION_EPISODES = 20
+SELECTION_MAX_STEPS = 1000
+CASE_STUDY_SEEDS = range(0, 25)  # studies/case_study.py's default seeds: never used to select
+
+
+def selection_seeds(episodes: int = SELECTION_EPISODES) -> list[int]:
+    return list(range(SELECTION_SEED, SELECTION_SEED + episodes))
+
+
+@dataclass(frozen=True)
+class SelectionScore:
+    timesteps: int
+    episodes: int
+    kept: int
+    mean_abs_error: float
+    mean_length: float
+    mean_return: float
+
+    def key(self) -> tuple[int, float]:
+        """Larger is better: episodes kept, then closeness to d*."""
+        return self.kept, -self.mean_abs_error
+
+    def row(self) -> tuple[float, ...]:
+        return (self.timesteps, self.kept, self.episodes, round(self.mean_abs_error, 4), round(self.mean_length, 1),
+                round(self.mean_return, 3))
+
+
+SCORE_HEADER = ("timesteps", "kept", "episodes", "mean_abs_error", "mean_length", "mean_return")
+
+
+def evaluation_config(config: EnvConfig, max_steps: int = SELECTION_MAX_STEPS) -> EnvConfig:
+    """The training env's config on the nominal distribution at the evaluation's episode length."""
+    scenario = dataclasses.replace(config.scenario, distribution="nominal", max_steps=max_steps)
+    return dataclasses.replace(config, scenario=scenario)
+
+
+def evaluate(choose: Callable[[np.ndarray], int], config: EnvConfig, seeds: Sequence[int],
+             timesteps: int = 0) -> SelectionScore:
+    """Fly ``choose`` (raw observation -> action index) on one episode per seed."""
+    env = DiscreteActions(ActiveTrackingEnv(config))
+    desired = config.scenario.desired_distance
+    kept, errors, lengths, returns = 0, [], [], []
+    try:
+        for seed in seeds:
+            obs, _ = env.reset(seed=int(seed))
+            err, total, steps = 0.0, 0.0, 0
+            while True:
+                obs, reward, terminated, truncated, info = env.step(choose(obs))
+                err += abs(info["truth"]["distance"] - desired)
+                total += reward
+                steps += 1
+                if terminated or truncated:
+                    break
+            kept += bool(truncated)
+            errors.append(err / steps)
+            lengths.append(steps)
+            returns.append(total)
+    finally:
+        env.close()
+    return SelectionScore(timesteps, len(seeds), kept, float(np.mean(errors)), float(np.mean(lengths)),
+                          float(np.mean(returns)))

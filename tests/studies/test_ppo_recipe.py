@@ -1,0 +1,97 @@
+"""The PPO training recipe's help keeps the task: shaping is potential-based, normalisation is frozen
+into the card and applied by the controller exactly as the training env applied it."""
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from controllers.config import ConfigError, from_dict, load_yaml
+from controllers.ppo import PpoConfig, PpoPolicy
+from sim import ActiveTrackingEnv
+from sim.config import EnvConfig
+from sim.discrete import DiscreteActions
+from studies.ppo_setup import (
+    RECIPES,
+    DistanceShaping,
+    TrainingSetup,
+    make_vec,
+    recipe,
+    restore_normalization,
+)
+from studies.train_ppo import parser, train
+
+HOVER = 12
+
+
+def test_distance_shaping_adds_gamma_phi_next_minus_phi_and_zero_potential_when_terminal():
+    gamma, coef = 0.9, 0.5
+    env = DistanceShaping(DiscreteActions(ActiveTrackingEnv(EnvConfig(perception="projected"))), coef, gamma)
+    _, info = env.reset(seed=4)
+    phi = -coef * abs(info["truth"]["distance"] - 8.0)
+    task = 0.0
+    for _ in range(1000):  # hovering, the target drifts out of view and the episode ends "lost"
+        _, shaped, terminated, truncated, info = env.step(HOVER)
+        task += info["reward_terms"].total
+        phi_next = 0.0 if terminated else -coef * abs(info["truth"]["distance"] - 8.0)
+        assert shaped - info["reward_terms"].total == pytest.approx(gamma * phi_next - phi, abs=1e-12)
+        phi = phi_next
+        if terminated or truncated:
+            break
+    env.close()
+    assert terminated and info["termination"] == "lost"
+    assert info["task_return"] == pytest.approx(task, abs=1e-9)  # the learning curves log the paper's return
+
+
+def test_recipes_differ_only_in_how_they_optimise():
+    paper, _ = recipe("paper", {})
+    assert (paper.learning_rate, paper.batch_size, paper.ent_coef, paper.n_steps) == (1e-4, 256, 0.05, 1024)
+    authors, training = recipe("authors", {})
+    assert (authors.learning_rate, authors.batch_size, authors.ent_coef, authors.n_steps) == (3e-4, 64, 0.0, 2048)
+    assert training.max_steps == 500 and training.shaping == 0
+    assert set(RECIPES) == {"paper", "authors", "chasebench"}
+    _, tuned = recipe("chasebench", {"training": {"shaping": 0.0}})
+    assert tuned.shaping == 0 and tuned.max_steps == 1000
+    with pytest.raises(ConfigError, match="--recipe 'fast' is invalid"):
+        recipe("fast", {})
+    with pytest.raises(ConfigError, match="training.shaping=-1"):
+        recipe("chasebench", {"training": {"shaping": -1.0}})
+
+
+@pytest.fixture(scope="module")
+def normalised_run(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("ppo_norm") / "run"
+    args = parser().parse_args(["--out", str(out), "--steps", "1024", "--eval-every", "0", "--eval-episodes", "1",
+                                "--eval-max-steps", "50", "--no-tensorboard", "--quiet", "--set", "ppo.n_steps=256",
+                                "--set", "ppo.n_epochs=1"])
+    train(args)
+    return out
+
+
+def test_controller_applies_the_frozen_normalisation_exactly_as_the_training_env(normalised_run):
+    """Same observation, same action: the card's statistics are VecNormalize's, in evaluation mode."""
+    from stable_baselines3 import PPO
+
+    setup = from_dict(TrainingSetup, load_yaml(normalised_run / "setup.yaml"), "setup")
+    card = json.loads((normalised_run / "policy.json").read_text())
+    selected = card["training"]["selection"]["selected"]["timesteps"]
+    state = json.loads((normalised_run / "checkpoints" / f"ppo_{selected}_steps.json").read_text())["normalization"]
+    venv = make_vec(dataclasses.replace(setup, n_envs=1), 0)
+    restore_normalization(venv, state)
+    venv.training = False
+    model = PPO.load(normalised_run / "policy.zip", device="cpu")
+    ctl = PpoPolicy(PpoConfig(policy=str(normalised_run / "policy.zip")))
+    env = ActiveTrackingEnv()
+    obs, _ = env.reset(seed=2)
+    rng = np.random.default_rng(0)
+    for _ in range(60):
+        x = venv.normalize_obs(obs)
+        np.testing.assert_allclose(ctl.card.normalization.apply(obs), x, rtol=0, atol=2e-6)  # float32 vs float64
+        assert ctl.action_index(obs) == int(model.predict(x, deterministic=True)[0])
+        obs, _, term, trunc, _ = env.step(rng.uniform(-1, 1, 4))
+        if term or trunc:
+            obs, _ = env.reset(seed=3)
+    env.close()
+    venv.close()
