@@ -5,7 +5,9 @@
 Runs SB3 PPO with the training setup of ``studies/ppo_setup.py`` for ``--steps`` after one
 warm-up rollout, for DummyVecEnv and SubprocVecEnv at several env counts, torch at one thread
 in the learner (the MLP is too small to gain from more). Prints a table and the projected time
-for 1.5e6 steps; ``studies/train_ppo.py`` defaults to the fastest row measured here.
+for 1.5e6 steps. ``studies/train_ppo.py`` defaults to DummyVecEnv with 2 envs, one core per run, so
+that two training seeds run side by side on a 2-core machine; a single run is about 6 % faster in a
+SubprocVecEnv of 4 (``--vec-env subproc --n-envs 4``).
 """
 
 from __future__ import annotations

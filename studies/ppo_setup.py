@@ -6,13 +6,15 @@ reward ``R_a + R_t + R_c`` (the evaluation reward). A recipe says how to optimis
 - ``paper``: the paper's text (learning rate 1e-4, batch size 256, GAE lambda 0.95, nominal,
   500-step episodes) and the authors' released code for the rest (MLP [128, 128], n_steps 1024,
   gamma 0.99, entropy coefficient 0.05); SB3 defaults otherwise (10 epochs, clip 0.2).
-- ``authors``: what the authors' run actually used: their script logs the dict above but never
-  passes it to ``PPO()``, so SB3's defaults (lr 3e-4, n_steps 2048, batch 64, ent_coef 0).
-- ``chasebench``: ``authors`` plus training-only help, each measured as an ablation (README):
+- ``authors`` (the default, and the shipped policy's): what the authors' run actually used: their
+  script logs the dict above but never passes it to ``PPO()``, so SB3's defaults (lr 3e-4,
+  n_steps 2048, batch 64, ent_coef 0). It learns; ``paper`` barely moves (README).
+- ``shaped``: ``authors`` plus training-only help, measured against it on the same seed (README):
   1000-step episodes (as long as the evaluation's), potential-based distance shaping
   ``F = gamma Phi(s') - Phi(s)``, ``Phi = -shaping |d - d*|`` (Ng et al. 1999: the optimal policy
   is unchanged), and SB3's ``VecNormalize`` on observations and rewards (the observation
-  statistics are frozen into the model card and applied by the controller).
+  statistics are frozen into the model card and applied by the controller). It did not track
+  closer, so it is not the default.
 """
 
 from __future__ import annotations
@@ -97,11 +99,11 @@ _SB3_DEFAULTS = {"learning_rate": 3e-4, "n_steps": 2048, "batch_size": 64, "ent_
 RECIPES: dict[str, dict[str, dict[str, Any]]] = {
     "paper": {"ppo": {}, "training": {}},
     "authors": {"ppo": _SB3_DEFAULTS, "training": {}},
-    "chasebench": {"ppo": _SB3_DEFAULTS,
+    "shaped": {"ppo": _SB3_DEFAULTS,
                    "training": {"max_steps": 1000, "shaping": 0.5, "normalize_observation": True,
                                 "normalize_reward": True}},
 }
-DEFAULT_RECIPE = "chasebench"
+DEFAULT_RECIPE = "authors"
 
 
 def recipe(name: str, overrides: dict[str, Any]) -> tuple[PpoHyperparameters, TrainingOptions]:

@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[2]
 def _args(out: Path, steps: int, resume: bool = False, *extra: str) -> Namespace:
     args = parser().parse_args(["--out", str(out), "--steps", str(steps), "--n-envs", "2", "--vec-env", "dummy",
                                 "--eval-every", "1024", "--eval-episodes", "2", "--eval-max-steps", "120",
-                                "--checkpoint-every", "1024", "--no-tensorboard", "--quiet",
+                                "--checkpoint-every", "1024", "--recipe", "shaped", "--no-tensorboard", "--quiet",
                                 "--set", "ppo.n_steps=256", "--set", "ppo.batch_size=128", "--set", "ppo.n_epochs=2",
                                 *extra])
     args.resume = resume
@@ -32,7 +32,7 @@ def _args(out: Path, steps: int, resume: bool = False, *extra: str) -> Namespace
 
 @pytest.fixture(scope="module")
 def trained(tmp_path_factory) -> Path:
-    """A 2048-step run of the default recipe (a few seconds), then resumed to 3072: the files a real run leaves."""
+    """A 2048-step run of the shaped recipe (a few seconds; VecNormalize, shaping), then resumed to 3072."""
     out = tmp_path_factory.mktemp("ppo") / "run"
     first = train(_args(out, 2048))
     assert first["timesteps"] == 2048
@@ -47,7 +47,7 @@ def test_training_resumes_from_its_newest_checkpoint_and_writes_its_logs(trained
     assert segments[1]["resumed_from"] == "ppo_2048_steps.zip"
     episodes = np.loadtxt(trained / "episodes.csv", delimiter=",", skiprows=1, ndmin=2)
     assert len(episodes) > 0 and np.all(np.diff(episodes[:, 0]) >= 0)  # logged in step order across the resume
-    assert np.all((episodes[:, 2] >= 1) & (episodes[:, 2] <= 1000))  # the default recipe's 1000-step episodes
+    assert np.all((episodes[:, 2] >= 1) & (episodes[:, 2] <= 1000))  # the shaped recipe's 1000-step episodes
     evals = np.loadtxt(trained / "evaluations.csv", delimiter=",", skiprows=1, ndmin=2)
     assert evals[:, 0].tolist() == [1024, 2048, 3072]  # one evaluation per --eval-every, none repeated on resume
     assert np.all(evals[:, 2] == 2) and np.all(evals[:, 4] <= 120)

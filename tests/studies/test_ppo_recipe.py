@@ -51,20 +51,20 @@ def test_recipes_differ_only_in_how_they_optimise():
     authors, training = recipe("authors", {})
     assert (authors.learning_rate, authors.batch_size, authors.ent_coef, authors.n_steps) == (3e-4, 64, 0.0, 2048)
     assert training.max_steps == 500 and training.shaping == 0
-    assert set(RECIPES) == {"paper", "authors", "chasebench"}
-    _, tuned = recipe("chasebench", {"training": {"shaping": 0.0}})
+    assert set(RECIPES) == {"paper", "authors", "shaped"}
+    _, tuned = recipe("shaped", {"training": {"shaping": 0.0}})
     assert tuned.shaping == 0 and tuned.max_steps == 1000
     with pytest.raises(ConfigError, match="--recipe 'fast' is invalid"):
         recipe("fast", {})
     with pytest.raises(ConfigError, match="training.shaping=-1"):
-        recipe("chasebench", {"training": {"shaping": -1.0}})
+        recipe("shaped", {"training": {"shaping": -1.0}})
 
 
 @pytest.fixture(scope="module")
 def normalised_run(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("ppo_norm") / "run"
     args = parser().parse_args(["--out", str(out), "--steps", "1024", "--eval-every", "0", "--eval-episodes", "1",
-                                "--eval-max-steps", "50", "--no-tensorboard", "--quiet", "--set", "ppo.n_steps=256",
+                                "--eval-max-steps", "50", "--recipe", "shaped", "--no-tensorboard", "--quiet", "--set", "ppo.n_steps=256",
                                 "--set", "ppo.n_epochs=1"])
     train(args)
     return out
