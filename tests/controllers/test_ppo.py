@@ -78,7 +78,7 @@ def test_selection_and_training_seeds_never_touch_the_case_study_seeds():
     assert case_seeds == set(CASE_STUDY_SEEDS)
     assert not case_seeds & set(selection_seeds())
     assert selection_seeds()[0] == SELECTION_SEED
-    assert TRAIN_SEED_BASE > max(selection_seeds())  # training env i of seed s starts at 1e6 + 1000 s + i
+    assert max(selection_seeds()) < TRAIN_SEED_BASE  # training env i of seed s starts at 1e6 + 1000 s + i
 
 
 def test_the_card_round_trips_with_its_normalisation(trained):

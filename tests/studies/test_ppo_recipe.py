@@ -64,8 +64,8 @@ def test_recipes_differ_only_in_how_they_optimise():
 def normalised_run(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("ppo_norm") / "run"
     args = parser().parse_args(["--out", str(out), "--steps", "1024", "--eval-every", "0", "--eval-episodes", "1",
-                                "--eval-max-steps", "50", "--recipe", "shaped", "--no-tensorboard", "--quiet", "--set", "ppo.n_steps=256",
-                                "--set", "ppo.n_epochs=1"])
+                                "--eval-max-steps", "50", "--recipe", "shaped", "--no-tensorboard", "--quiet",
+                                "--set", "ppo.n_steps=256", "--set", "ppo.n_epochs=1"])
     train(args)
     return out
 
