@@ -103,6 +103,8 @@ class PolicyCard:
                                   f"the observation has {observation.history * 9}")
             return cls(observation, float(actions["linear_fraction"]), float(actions["yaw_fraction"]),
                        dict(data.get("training", {})), normalization)
+        except PolicyError:
+            raise
         except (KeyError, TypeError, ValueError) as exc:
             raise PolicyError(f"{where}: malformed model card ({type(exc).__name__}: {exc})") from None
 

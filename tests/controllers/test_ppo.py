@@ -140,6 +140,10 @@ def test_incompatible_policy_is_refused(trained, tmp_path):
     card = json.loads((trained / "policy.json").read_text())
     card["observation"]["history"] = 3  # a card promising 27 features for a 45-feature network
     (tmp_path / "p.json").write_text(json.dumps(card))
+    with pytest.raises(PolicyError, match="normalization has 45 entries; the observation has 27"):
+        PpoPolicy(PpoConfig(policy=str(tmp_path / "p.zip")))
+    card["normalization"] = None
+    (tmp_path / "p.json").write_text(json.dumps(card))
     with pytest.raises(PolicyError, match=r"expects observations of shape \(45,\)"):
         PpoPolicy(PpoConfig(policy=str(tmp_path / "p.zip")))
     card["observation"]["history"] = 5
