@@ -1,14 +1,16 @@
 """Learning curves of one or several PPO runs: training episodes and the selection evaluations.
 
-Three panels over environment steps: the training episodes' return under the paper's reward
-(binned means of the stochastic policy PPO optimises), and the deterministic policy's selection
-evaluations (``studies/ppo_selection.py``): episodes kept to the end and mean |d - d*|. The
-selected checkpoint of each run is circled.
+Four panels over environment steps: the training episodes' return under the paper's reward
+(binned means of the stochastic policy PPO optimises), the policy's entropy as a fraction of the
+uniform policy's (SB3's update log: a policy near 1 is still choosing between near-ties), and the
+deterministic policy's selection evaluations (``studies/ppo_selection.py``): episodes kept to the
+end and mean |d - d*|. The selected checkpoint of each run is circled.
 """
 
 from __future__ import annotations
 
 import csv
+import math
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -39,6 +41,18 @@ def smoothed(steps: np.ndarray, values: np.ndarray, bins: int = 60) -> tuple[np.
     return np.array(centres), np.array(means)
 
 
+def entropy_fraction(folder: Path, actions: int = 13) -> tuple[list[float], list[float]]:
+    """(steps, entropy / log(actions)) from every ``progress_*/progress.csv`` of a run (one per segment)."""
+    points: dict[float, float] = {}
+    for path in sorted(Path(folder).glob("progress_*/progress.csv")):
+        with path.open() as f:
+            for r in csv.DictReader(f):
+                if r.get("train/entropy_loss"):
+                    points[float(r["time/total_timesteps"])] = -float(r["train/entropy_loss"]) / math.log(actions)
+    steps = sorted(points)
+    return steps, [points[s] for s in steps]
+
+
 def selected(evaluations: list[dict[str, float]]) -> dict[str, float] | None:
     """The row ``train_ppo`` ships: most kept, then lowest mean |d - d*|, the earliest of ties."""
     if not evaluations:
@@ -48,27 +62,30 @@ def selected(evaluations: list[dict[str, float]]) -> dict[str, float] | None:
 
 def learning_curves(runs: Sequence[tuple[str, Path]], out: Path) -> Path:
     """One line per run (label, run folder) in each panel."""
-    fig, axes = plt.subplots(1, 3, figsize=(14, 3.8))
+    fig, axes = plt.subplots(1, 4, figsize=(18, 3.8))
     for i, (label, folder) in enumerate(runs):
         color = f"C{i}"
         train, evals = read_rows(Path(folder) / "episodes.csv"), read_rows(Path(folder) / "evaluations.csv")
         if train:
             x, y = smoothed(np.array([r["timesteps"] for r in train]), np.array([r["reward"] for r in train]))
             axes[0].plot(x, y, color=color, label=label)
+        axes[1].plot(*entropy_fraction(Path(folder)), color=color, label=label)
         if evals:
             steps = [r["timesteps"] for r in evals]
-            axes[1].plot(steps, [r["kept"] / r["episodes"] for r in evals], "o-", ms=3, color=color, label=label)
-            axes[2].plot(steps, [r["mean_abs_error"] for r in evals], "o-", ms=3, color=color, label=label)
+            axes[2].plot(steps, [r["kept"] / r["episodes"] for r in evals], "o-", ms=3, color=color, label=label)
+            axes[3].plot(steps, [r["mean_abs_error"] for r in evals], "o-", ms=3, color=color, label=label)
             best = selected(evals)
-            axes[1].plot(best["timesteps"], best["kept"] / best["episodes"], "o", ms=10, mfc="none", color=color)
-            axes[2].plot(best["timesteps"], best["mean_abs_error"], "o", ms=10, mfc="none", color=color)
-    titles = ("training episode return (paper's reward, binned mean)",
+            axes[2].plot(best["timesteps"], best["kept"] / best["episodes"], "o", ms=10, mfc="none", color=color)
+            axes[3].plot(best["timesteps"], best["mean_abs_error"], "o", ms=10, mfc="none", color=color)
+    titles = ("training episode return (paper's reward, binned mean)", "policy entropy / log 13",
               "evaluation: fraction kept to the end", "evaluation: mean |d - d*| (m)")
     for ax, title in zip(axes, titles, strict=True):
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("environment steps")
+        ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
         ax.grid(alpha=0.3)
-    axes[1].set_ylim(-0.03, 1.03)
+    axes[1].set_ylim(0, 1.03)
+    axes[2].set_ylim(-0.03, 1.03)
     axes[0].legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
