@@ -1,19 +1,25 @@
 perception: projected
 distribution: nominal
-max_steps: 500
 seed: 0
-n_envs: 4
-vec_env: subproc
+n_envs: 2
+vec_env: dummy
+recipe: authors
 ppo:
-  learning_rate: 0.0001
-  batch_size: 256
+  learning_rate: 0.0003
+  batch_size: 64
   gae_lambda: 0.95
-  n_steps: 1024
+  n_steps: 2048
   gamma: 0.99
-  ent_coef: 0.05
+  ent_coef: 0.0
   n_epochs: 10
   clip_range: 0.2
   net_arch:
   - 128
   - 128
+  target_kl: 0.0
+training:
+  max_steps: 500
+  shaping: 0.0
+  normalize_observation: false
+  normalize_reward: false
 env: {}
