@@ -43,7 +43,7 @@ class VelocityCommand:
 class Limits:
     """Per-axis command limits, enforced by the environment on every controller alike.
 
-    Defaults are DESIGN.md's starting point: 3 m/s per axis, 60 deg/s yaw rate. Degrees only here,
+    Defaults are the project's starting point: 3 m/s per axis, 60 deg/s yaw rate. Degrees only here,
     at the config edge; ``yaw_rate`` gives rad/s.
     """
 

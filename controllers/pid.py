@@ -1,6 +1,6 @@
 """The paper's IBVS baseline ("PID"), each image error mapped to the axis that corrects it.
 
-Errors (paper-notes.md), in our frames: the horizontal bearing ``e_u = (u - c_x) / f_x`` drives
+Errors (the paper's IBVS law), in our frames: the horizontal bearing ``e_u = (u - c_x) / f_x`` drives
 the yaw rate (turn toward the target) and the lateral speed (``e_u * d`` metres of offset); the
 vertical bearing ``e_v = (v - c_y) / f_y`` drives the climb rate (``e_v * d`` metres); the range
 error ``e_d = d - d*`` drives the forward speed. Each axis is a PID with anti-windup.

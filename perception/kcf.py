@@ -11,7 +11,7 @@ Defaults and why:
   800000, not the evaluation set) the share of KCF frames within 3 px of the truth rose from 61 %
   to 87 % with 2.5 and ``min_window`` 48 px.
 - ``output_sigma_factor = 1/16``: measured here, it tracked every synthetic sequence at sub-pixel
-  error where the TPAMI 0.1 lost two of four (measurements.md).
+  error where the TPAMI 0.1 lost two of four (measured on this project's synthetic sequences).
 - ``kernel_sigma = 0.2``, ``lambda_ = 1e-4``: the TPAMI values for raw pixels.
 - ``interp_factor = 0.075``: the TPAMI value; the model adapts over about 13 frames.
 - ``max_window = 96``: a larger window (a close target) is resampled down to 96 px before the FFTs,

@@ -2,7 +2,7 @@
 
 Default: 400 x 300, 80 deg horizontal FOV (fx = 238 px, 64 deg vertical FOV). At the desired
 distance of 8 m the target (0.57 m rotor tip to rotor tip seen from behind) spans 17 px, above
-DESIGN.md's 16 px floor. The vertical FOV is what limits the YZ-plane maneuvers: at 320 x 240 and
+the project's 16 px floor. The vertical FOV is what limits the YZ-plane maneuvers: at 320 x 240 and
 60 deg (47 deg vertical) a nominal YZ target (5 m/s vertical peak against the chaser's 3 m/s)
 climbs out of the frame within 5 s whatever the controller does (measured with the PID), so the
 wider lens, closer to the paper's AirSim camera (90 deg), is the default. The camera is fixed to

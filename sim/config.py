@@ -1,4 +1,4 @@
-"""The environment's typed configuration, with the paper's scenario defaults (DESIGN.md)."""
+"""The environment's typed configuration, with the paper's scenario defaults."""
 
 from __future__ import annotations
 

@@ -120,8 +120,7 @@ class ActiveTrackingEnv(gym.Env):
         wind = self.wind.velocity
         self.chaser.wind = self.target.wind = wind
         world, chaser, target, maneuver = self.world, self.chaser, self.target, self.maneuver
-        lowest = min(chaser.state()[0][2], target.state()[0][2])
-        world.ensure_collision(lowest - DRONE_SIZE_M - REACH_SPEED_M_S * sc.dt)
+        world.ensure_collision(self._lowest_z - DRONE_SIZE_M - REACH_SPEED_M_S * sc.dt)
         substeps, dt_phys = sc.substeps, 1.0 / sc.physics_hz
         for i in range(substeps):
             if i % chaser.velocity_loop_every == 0:
@@ -178,6 +177,7 @@ class ActiveTrackingEnv(gym.Env):
         cam_pos, r_wc = self.camera.pose(c_pos, c_rot)
         view = self._projector.view(self.world, cam_pos, r_wc, t_pos, t_rot)
         self._cam = (cam_pos, r_wc)
+        self._lowest_z = float(min(c_pos[2], t_pos[2]))  # where the next step starts (scenery reach)
         det, rng_m, age = self._perceive(view)
         yaw = math.atan2(c_rot[1, 0], c_rot[0, 0])
         pitch = math.asin(max(-1.0, min(1.0, -c_rot[2, 0])))

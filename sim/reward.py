@@ -1,4 +1,4 @@
-"""The paper's reward R = R_a + R_t + R_c (paper-notes.md), zero on steps without a detection.
+"""The paper's reward R = R_a + R_t + R_c (Pothuri et al. 2025), zero on steps without a detection.
 
 - alignment ``R_a = exp(-alpha_1 * u_T / norm)``, ``u_T`` the box centre's pixel distance from
   the image centre and ``norm`` the image half-diagonal (the authors' released code) or the
