@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
+from pathlib import Path
 from typing import ClassVar
 
 import numpy as np
@@ -142,3 +143,8 @@ class Controller(ABC):
     def stats(self) -> dict[str, float]:
         """Controller-specific counters for the episode log (solver failures, ...)."""
         return {}
+
+    def files(self) -> tuple[Path, ...]:
+        """Files outside the code that this controller's behaviour depends on (a policy, its card):
+        studies fingerprint them by content, so a changed file is never mixed into old results."""
+        return ()

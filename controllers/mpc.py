@@ -19,8 +19,14 @@ hard by ``Limits``.
 Solver: fatrop on the stage-wise problem (variables declared x0, u0, x1, u1, ... and each stage's
 dynamics before its path constraints, as fatrop's structure detection needs), ipopt as the
 fallback option. Each solve is warm-started from the previous plan shifted by one step. When the
-solver fails or exceeds ``budget_ms``, the controller applies the next command of the previous
-plan (shifted) and counts it in ``stats()``.
+solver fails (no convergence within ``max_iter`` iterations, a deterministic limit), the controller
+applies the next command of the previous plan (shifted) and counts it in ``stats()``.
+
+Wall time never changes a result by default: each solve's wall time is measured (the slowest is
+``mpc_solve_ms_max`` in ``stats()``), and ``budget_ms`` acts only with ``realtime = True``, the
+mode for a real vehicle or a hardware-in-the-loop run, where a solve slower than the budget is
+discarded as it would be on board. That mode depends on the machine and its load: it is not
+reproducible.
 """
 
 from __future__ import annotations
@@ -54,6 +60,7 @@ class MpcConfig:
     tolerance: float = 1e-3
     mu_init: float = 1e-3
     budget_ms: float = 50.0
+    realtime: bool = False
     search_yaw_fraction: float = 0.5
     estimator: EstimatorConfig = field(default_factory=EstimatorConfig)
 
@@ -183,9 +190,12 @@ class Mpc(Controller):
         self._u_prev = np.zeros(4)
         self._side = 0.0
         self.counters = {"solves": 0, "failures": 0, "over_budget": 0, "fallbacks": 0}
+        self._solve_ms_max = 0.0
 
     def stats(self) -> dict[str, float]:
+        """Counters (``over_budget`` only counts in ``realtime`` mode) and the slowest solve's wall time."""
         return {f"mpc_{k}": float(v) for k, v in self.counters.items()} | {
+            "mpc_solve_ms_max": self._solve_ms_max} | {
             f"ekf_{k}": float(v) for k, v in self.estimator.stats.items()}
 
     def _fallback(self) -> VelocityCommand:
@@ -218,7 +228,9 @@ class Mpc(Controller):
             self.counters["failures"] += 1
             return self._fallback()
         self.counters["solves"] += 1
-        if (time.perf_counter() - t0) * 1e3 > c.budget_ms:
+        solve_ms = (time.perf_counter() - t0) * 1e3
+        self._solve_ms_max = max(self._solve_ms_max, solve_ms)
+        if c.realtime and solve_ms > c.budget_ms:
             self.counters["over_budget"] += 1
             return self._fallback()
         self._plan, self._plan_index = plan, 0

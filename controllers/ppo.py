@@ -5,17 +5,18 @@ code the environment uses) and maps the chosen index through ``controllers.actio
 the environment's ``DiscreteActions`` uses), so a policy acts in evaluation exactly as it was
 trained. By default it takes the most probable action; ``sample`` draws one instead (seeded).
 
-A policy is an SB3 ``.zip`` with a model card beside it (same name, ``.json``) that records
-the observation and action settings it was trained with, the frozen observation normalisation
-of its training env (SB3's ``VecNormalize`` statistics, as plain numbers) if it had one, and how
-it was trained (``studies/train_ppo.py`` writes both). The shipped policy is
-``controllers/data/ppo_policy.zip``.
+A policy is its network's weights as a tensors-only ``.pt`` state dict (``controllers.policy_file``:
+nothing in it can run code when it is read) with a model card beside it (same name, ``.json``) that
+records the network's activation, the observation and action settings it was trained with, the
+frozen observation normalisation of its training env (SB3's ``VecNormalize`` statistics, as plain
+numbers) if it had one, and how it was trained (``studies/train_ppo.py`` writes both). An SB3
+``.zip`` with a card is read too, for its weights only. The shipped policy is
+``controllers/data/ppo_policy.pt``.
 """
 
 from __future__ import annotations
 
 import json
-import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -24,16 +25,16 @@ import numpy as np
 
 from controllers.actions import ACTION_TABLE, action_commands
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
-from controllers.config import ConfigError
 from controllers.observation import ObservationBuilder, ObservationConfig
+from controllers.policy_file import PolicyError, build_policy, infer_network, read_state_dict
 
-SHIPPED_POLICY = Path(__file__).parent / "data" / "ppo_policy.zip"
-CARD_FORMAT = "chasebench-ppo/2"
-READABLE_FORMATS = ("chasebench-ppo/1", CARD_FORMAT)  # /1: cards without a normalisation entry
+__all__ = ["CARD_FORMAT", "SHIPPED_POLICY", "ObservationNormalization", "PolicyCard", "PolicyError", "PpoConfig",
+           "PpoPolicy", "load_card", "load_policy", "read_card"]
 
-
-class PolicyError(ConfigError):
-    """A policy file that is missing, unreadable, or not compatible with this controller."""
+SHIPPED_POLICY = Path(__file__).parent / "data" / "ppo_policy.pt"
+CARD_FORMAT = "chasebench-ppo/3"
+# /1: no normalisation entry; /1 and /2: no network entry (SB3's default tanh activation)
+READABLE_FORMATS = ("chasebench-ppo/1", "chasebench-ppo/2", CARD_FORMAT)
 
 
 @dataclass(frozen=True)
@@ -75,11 +76,14 @@ class PolicyCard:
     yaw_fraction: float
     training: dict[str, Any]
     normalization: ObservationNormalization | None = None
+    activation: str = "tanh"
+    hidden: dict[str, list[int]] | None = None  # the layer widths, for readers; the weights decide
 
     def to_json(self) -> dict[str, Any]:
         o = self.observation
         norm = self.normalization.to_json() if self.normalization else None
         return {"format": CARD_FORMAT,
+                "network": {"activation": self.activation, **(self.hidden or {})},
                 "observation": {"history": o.history, "normalize": o.normalize, "range_scale": o.range_scale},
                 "normalization": norm,
                 "actions": {"table": [n for n, _ in ACTION_TABLE], "linear_fraction": self.linear_fraction,
@@ -101,8 +105,10 @@ class PolicyCard:
             if normalization is not None and len(normalization.mean) != observation.history * 9:
                 raise PolicyError(f"{where}: normalization has {len(normalization.mean)} entries; "
                                   f"the observation has {observation.history * 9}")
+            network = data.get("network") or {}
             return cls(observation, float(actions["linear_fraction"]), float(actions["yaw_fraction"]),
-                       dict(data.get("training", {})), normalization)
+                       dict(data.get("training", {})), normalization, str(network.get("activation", "tanh")),
+                       {k: [int(w) for w in network[k]] for k in ("pi", "vf") if k in network} or None)
         except PolicyError:
             raise
         except (KeyError, TypeError, ValueError) as exc:
@@ -114,46 +120,45 @@ def card_path(policy: Path) -> Path:
 
 
 def load_card(policy: Path) -> PolicyCard:
-    path = card_path(policy)
+    """The card beside ``policy``."""
+    return read_card(card_path(policy))
+
+
+def read_card(path: Path) -> PolicyCard:
+    if not path.exists():
+        raise PolicyError(f"model card {path} is missing (each policy needs its .json card beside it)")
+    if not path.is_file():  # a FIFO or a device would block the read
+        raise PolicyError(f"model card {path} is not a regular file")
     try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise PolicyError(f"policy {policy}: its model card {path} is missing") from None
-    except (OSError, json.JSONDecodeError) as exc:
-        raise PolicyError(f"policy {policy}: model card {path} is unreadable ({exc})") from None
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise PolicyError(f"model card {path} is unreadable ({type(exc).__name__}: {exc})") from None
+    if not isinstance(data, dict):
+        raise PolicyError(f"model card {path} is not a JSON object")
     return PolicyCard.from_json(data, str(path))
 
 
 def load_policy(path: Path, card: PolicyCard) -> Any:
-    """The SB3 actor-critic policy in ``path``, checked against the card's observation and actions."""
-    from stable_baselines3 import PPO  # heavy import, only when a PPO controller is built
-
-    if not path.is_file():
-        raise PolicyError(f"policy {path} does not exist: train one with studies/train_ppo.py "
-                          f"or give policy=PATH to an SB3 .zip")
-    try:
-        # schedules are training-only; replacing them avoids unpickling closures from another version
-        model = PPO.load(path, device="cpu", custom_objects={"learning_rate": 0.0, "lr_schedule": lambda _: 0.0,
-                                                             "clip_range": lambda _: 0.0})
-    except (zipfile.BadZipFile, KeyError, ValueError, RuntimeError, EOFError) as exc:
-        raise PolicyError(f"policy {path} is not a readable stable-baselines3 PPO file "
-                          f"({type(exc).__name__}: {exc})") from None
+    """SB3's actor-critic network with the weights in ``path`` (tensors only), its input size checked
+    against the card's observation and its output against the 13 actions."""
+    state = read_state_dict(path)
+    spec = infer_network(state, card.activation)
     n_obs = card.observation.history * 9
-    obs_shape = tuple(model.observation_space.shape or ())
-    if obs_shape != (n_obs,):
-        raise PolicyError(f"policy {path} expects observations of shape {obs_shape}; its card's observation "
+    first = state.get("mlp_extractor.policy_net.0.weight")
+    if first is not None and first.ndim == 2 and first.shape[1] != n_obs:
+        raise PolicyError(f"policy {path} expects observations of shape ({first.shape[1]},); its card's observation "
                           f"(history {card.observation.history}) gives ({n_obs},)")
-    n_actions = getattr(model.action_space, "n", None)
-    if n_actions != len(ACTION_TABLE):
-        raise PolicyError(f"policy {path} has action space {model.action_space}: allowed Discrete({len(ACTION_TABLE)})")
-    policy = model.policy
-    policy.set_training_mode(False)
-    return policy
+    head = state.get("action_net.weight")
+    if head is not None and head.ndim == 2 and head.shape[0] != len(ACTION_TABLE):
+        raise PolicyError(f"policy {path} has {head.shape[0]} actions: allowed {len(ACTION_TABLE)} "
+                          f"(controllers.actions)")
+    return build_policy(state, spec, n_obs, len(ACTION_TABLE), str(path))
 
 
 @dataclass(frozen=True)
 class PpoConfig:
-    """``policy``: an SB3 PPO ``.zip`` with its ``.json`` card; empty means the shipped policy.
+    """``policy``: a ``.pt`` state dict (or an SB3 PPO ``.zip``) with its ``.json`` card; empty means the
+    shipped policy.
     ``sample``: draw the action from the policy's distribution (seeded by the episode) instead of
     taking the most probable one: PPO trains the stochastic policy, which is what its training curve
     measures; the paper's deterministic controller is the default."""
@@ -183,6 +188,10 @@ class PpoPolicy(Controller):
         self._builder: ObservationBuilder | None = None
         self.last_observation: np.ndarray | None = None
         self.last_action: int | None = None
+
+    def files(self) -> tuple[Path, ...]:
+        path = self.config.path()
+        return (path, card_path(path))
 
     def reset(self, context: ControllerContext) -> None:
         super().reset(context)

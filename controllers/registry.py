@@ -1,8 +1,16 @@
-"""Controllers by name: built-ins, the ``chasebench.controllers`` entry-point group, or ``module:Class``."""
+"""Controllers by name: built-ins, the ``chasebench.controllers`` entry-point group, or ``module:Class``.
+
+A ``module:Class`` name imports that module, which runs its code: name only modules you trust. The
+current folder is importable for it (as with ``python -m``), after the installed packages, so a
+``my_controllers.py`` beside you resolves as ``my_controllers:MyController`` and cannot shadow them;
+spawned study workers inherit the same import path.
+"""
 
 from __future__ import annotations
 
 import importlib
+import os
+import sys
 from importlib.metadata import entry_points
 from typing import Any
 
@@ -33,6 +41,9 @@ def available() -> list[str]:
 
 def _load_path(path: str) -> type:
     module_name, _, attr = path.partition(":")
+    cwd = os.getcwd()
+    if cwd not in sys.path and "" not in sys.path:
+        sys.path.append(cwd)
     try:
         module = importlib.import_module(module_name)
     except ImportError as exc:

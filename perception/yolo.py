@@ -112,7 +112,8 @@ def load_model(path: str | Path) -> tuple[YoloTiny, dict]:
     """A model and its metadata from a ``.pt`` checkpoint (``state_dict`` + ``config`` + ``meta``)."""
     path = Path(path)
     if not path.is_file():
-        raise WeightsError(f"detector weights {path} do not exist")
+        problem = "are not a regular file" if path.exists() else "do not exist"
+        raise WeightsError(f"detector weights {path} {problem}")
     try:
         ckpt = torch.load(path, map_location="cpu", weights_only=True)
         model = YoloTiny(YoloConfig(**{k: tuple(v) if isinstance(v, list) else v
@@ -121,8 +122,9 @@ def load_model(path: str | Path) -> tuple[YoloTiny, dict]:
     except WeightsError:
         raise
     except Exception as exc:
+        detail = next((line.strip() for line in str(exc).splitlines() if line.strip()), "no message")
         raise WeightsError(f"detector weights {path} are unreadable or not chasebench YOLO weights "
-                           f"({type(exc).__name__}: {str(exc).splitlines()[0][:120]})") from exc
+                           f"({type(exc).__name__}: {detail[:120]})") from None
     return model.eval(), ckpt.get("meta", {})
 
 

@@ -30,6 +30,9 @@ from sim.bullet import pybullet as p
 _R_BODY_FROM_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
 
 
+MAX_SIDE_PX = 4096  # a 4096 x 4096 RGBA frame is 64 MiB; a larger one is a typo, not a camera
+
+
 @dataclass(frozen=True)
 class CameraConfig:
     width: int = 400
@@ -44,8 +47,9 @@ class CameraConfig:
     def __post_init__(self) -> None:
         if not 0.0 < self.hfov_deg < 180.0:
             raise ValueError(f"camera.hfov_deg={self.hfov_deg} is invalid: allowed 0 < hfov_deg < 180")
-        if self.width <= 0 or self.height <= 0:
-            raise ValueError(f"camera size {self.width}x{self.height} is invalid: allowed positive integers")
+        if not (0 < self.width <= MAX_SIDE_PX and 0 < self.height <= MAX_SIDE_PX):
+            raise ValueError(f"camera size {self.width}x{self.height} is invalid: allowed 1 to {MAX_SIDE_PX} "
+                             f"pixels a side")
         if not 0.0 < self.near < self.far:
             raise ValueError(f"camera near={self.near}, far={self.far} are invalid: need 0 < near < far")
 

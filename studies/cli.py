@@ -3,18 +3,22 @@
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from controllers.config import ConfigError, load_yaml, parse_overrides
+from controllers.config import ConfigError, error_line, load_yaml, parse_overrides
 from controllers.registry import UnknownControllerError
 from sim.maneuvers import UnknownDistributionError
 from studies.executors import StudyInterruptedError
+from studies.journal import FolderInUseError
+from studies.stopping import StudyStopped, stop_on_signals
 
 # bad input, in files or values: one line and exit status 2 (configs raise ValueError subclasses)
-USER_ERRORS = (ConfigError, UnknownControllerError, UnknownDistributionError, ValueError, OSError, ImportError)
+USER_ERRORS = (ConfigError, UnknownControllerError, UnknownDistributionError, ValueError, OSError, ImportError,
+               FolderInUseError, MemoryError)
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -30,15 +34,18 @@ def fail(prog: str, message: str) -> NoReturn:
 
 
 def run_cli(prog: str, main: Callable[[], int], on_interrupt: str = "") -> NoReturn:
-    """Run ``main``; bad input becomes one line on stderr and exit status 2. ``on_interrupt`` is added
-    to the line printed on Ctrl-C (what survives, how to continue)."""
+    """Run ``main``; bad input becomes one line on stderr and exit status 2. Ctrl-C and SIGTERM stop it
+    alike, with one line (``on_interrupt`` is added to it: what survives, how to continue) and the
+    shell's status for the signal (130, 143)."""
     try:
-        code = main()
+        with stop_on_signals():
+            code = main()
     except USER_ERRORS as exc:
-        fail(prog, str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
-    except KeyboardInterrupt:
-        sys.stderr.write(f"{prog}: interrupted{'; ' + on_interrupt if on_interrupt else ''}\n")
-        raise SystemExit(130) from None
+        fail(prog, error_line(exc))
+    except (KeyboardInterrupt, StudyStopped) as exc:
+        what = "terminated (SIGTERM)" if getattr(exc, "signum", None) == signal.SIGTERM else "interrupted"
+        sys.stderr.write(f"{prog}: {what}{'; ' + on_interrupt if on_interrupt else ''}\n")
+        raise SystemExit(getattr(exc, "exit_code", 130)) from None
     except StudyInterruptedError as exc:
         sys.stderr.write(f"{prog}: {exc}\n")
         raise SystemExit(3) from None

@@ -19,6 +19,12 @@ from controllers.config import ConfigError
 
 SAVE_CHOICES = ("none", "worst", "best", "all")
 FORMAT = "chasebench-episode/1"
+# every per-step array, with the width of a row (() for a scalar per step)
+ARRAY_SHAPES: dict[str, tuple[int, ...]] = {
+    "t": (), "chaser_position": (3,), "target_position": (3,), "distance": (), "box": (4,), "true_box": (4,),
+    "source": (), "command": (4,), "reward_terms": (3,), "in_view": (), "centering_px": (), "apce": (), "age": ()}
+META_KEYS = ("controller", "episode", "seed", "termination", "metrics", "maneuver", "desired_distance", "dt",
+             "max_steps", "image_size")
 
 
 class EpisodeFileError(ConfigError):
@@ -66,9 +72,20 @@ def load(path: str | Path) -> EpisodeLog:
         meta = json.loads(str(arrays.pop("meta")))
     except (KeyError, json.JSONDecodeError):
         raise EpisodeFileError(f"episode file {path} has no readable metadata: not a chasebench episode") from None
+    if not isinstance(meta, dict):
+        raise EpisodeFileError(f"episode file {path}: its metadata is not a JSON object")
     if meta.get("format") != FORMAT:
         raise EpisodeFileError(f"episode file {path}: format {meta.get('format')!r} is not supported: "
                                f"allowed {FORMAT!r}")
+    missing = [k for k in META_KEYS if k not in meta] + [k for k in ARRAY_SHAPES if k not in arrays]
+    if missing:
+        raise EpisodeFileError(f"episode file {path} lacks {missing[0]!r}: not a whole chasebench episode")
+    rows = len(arrays["t"]) if arrays["t"].ndim == 1 else -1
+    for key, width in ARRAY_SHAPES.items():
+        if arrays[key].shape != (rows, *width) or rows < 1:
+            raise EpisodeFileError(f"episode file {path}: array {key!r} has shape {arrays[key].shape}; "
+                                   f"allowed (steps, {', '.join(map(str, width))}) with as many rows as 't'"
+                                   .replace(", )", ")"))
     return EpisodeLog(meta, arrays)
 
 

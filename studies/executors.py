@@ -16,6 +16,7 @@ from typing import Any
 
 from controllers.config import ConfigError
 from studies.rollout import EpisodeResult, EpisodeTask, run_episode
+from studies.stopping import init_worker
 
 EXECUTORS = ("local", "ray")
 
@@ -30,16 +31,31 @@ def local(todo: Sequence[EpisodeTask], workers: int) -> Iterator[EpisodeResult]:
             yield run_episode(task)
         return
     ctx = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx)
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx, initializer=init_worker)
+    finished = False
     try:
         futures = [pool.submit(run_episode, t) for t in todo]
         for fut in as_completed(futures):
             yield fut.result()
+        finished = True
     except BrokenProcessPool as exc:
         raise StudyInterruptedError(f"a worker process died ({exc}); finished episodes are kept: "
                                     f"rerun with the same --out to resume") from None
-    finally:  # on any stop (error, Ctrl-C, the consumer giving up) queued episodes are not run
+    finally:  # on any stop (error, Ctrl-C, SIGTERM, the consumer giving up) nothing more runs
+        # the pool has no public way to stop running work (terminate_workers arrives in Python 3.14)
+        processes = list((getattr(pool, "_processes", None) or {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
+        if not finished:
+            _terminate(processes)
+
+
+def _terminate(processes: Sequence[Any]) -> None:
+    """Stop the running episodes now instead of waiting for each to finish."""
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5)
 
 
 def ray(todo: Sequence[EpisodeTask], workers: int, address: str | None = None) -> Iterator[EpisodeResult]:

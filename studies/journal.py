@@ -1,22 +1,32 @@
 """A study folder's journal: finished episodes appended one JSON line each, so a study resumes.
 
-``study.json`` fingerprints what the results depend on (study, env and controller configs, not the
-worker count or executor); a rerun into the same folder must match it. ``episodes.jsonl`` gets one
-line per finished episode, flushed and fsynced before the next; a line cut short by a crash is
-dropped on reading. Trajectories are not journaled (their ``.npz`` logs are written on arrival).
+``study.json`` fingerprints what the results depend on (study, env and controller configs, the
+content hash of every file they read and of the code, not the worker count or executor); a rerun
+into the same folder must match it, and a journal without one is refused (its study is unknown).
+``episodes.jsonl`` gets one line per finished episode, flushed and fsynced before the next; a line
+cut short by a crash is dropped on reading. Trajectories are not journaled (their ``.npz`` logs are
+written on arrival). While a study runs it holds an exclusive lock on the folder's ``.lock``, so a
+second study into the same folder stops before it writes anything; the operating system drops the
+lock when the process dies, so a crash never leaves the folder locked.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
 from pathlib import Path
 from typing import Any
 
+try:
+    import fcntl
+except ImportError:  # not POSIX: no folder lock
+    fcntl = None  # type: ignore[assignment]
+
 from controllers.config import ConfigError, write_text_atomic
 from studies.rollout import EpisodeResult
 
-FINGERPRINT, JOURNAL = "study.json", "episodes.jsonl"
+FINGERPRINT, JOURNAL, LOCK = "study.json", "episodes.jsonl", ".lock"
 
 
 def _as_json(r: EpisodeResult) -> dict[str, Any]:
@@ -26,20 +36,75 @@ def _as_json(r: EpisodeResult) -> dict[str, Any]:
 
 
 def _from_json(d: dict[str, Any]) -> EpisodeResult:
+    if not isinstance(d, dict):
+        raise TypeError("not a JSON object")
+    metrics = d["metrics"]
+    if not (isinstance(metrics, dict) and metrics and all(
+            isinstance(v, int | float) and not isinstance(v, bool) for v in metrics.values())):
+        raise TypeError("metrics is not a mapping of numbers")
+    if not all(math.isfinite(v) or math.isnan(v) for v in metrics.values()):
+        raise TypeError("metrics holds an infinite value")
+    if not isinstance(d["episode"], int) or not isinstance(d["controller"], str):
+        raise TypeError("controller or episode has the wrong type")
     return EpisodeResult(d["controller"], d["episode"], d["seed"], d["maneuver"], d["metrics"], d["termination"],
                          failed=d["failed"], error=d["error"], stats=d["stats"])
 
 
+class FolderInUseError(RuntimeError):
+    """Another study holds the folder's lock."""
+
+
 class Journal:
+    """Use as a context manager: ``open()`` takes the folder's lock and ``close()`` (or leaving the
+    ``with`` block) releases it."""
+
     def __init__(self, out: Path, fingerprint: dict[str, Any]) -> None:
         self.out = Path(out)
         self.path = self.out / JOURNAL
         self.fingerprint = json.loads(json.dumps(fingerprint))  # normalised (tuples -> lists)
+        self._lock: int | None = None
+
+    def __enter__(self) -> Journal:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        if self._lock is not None:
+            os.close(self._lock)  # closing the descriptor releases the flock
+            self._lock = None
+
+    def _acquire(self) -> None:
+        fd = os.open(self.out / LOCK, os.O_RDWR | os.O_CREAT, 0o666)
+        if fcntl is not None:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                holder = os.read(fd, 32).decode(errors="replace").strip() or "unknown"
+                os.close(fd)
+                raise FolderInUseError(f"--out {self.out} is in use by another study (pid {holder}): wait for "
+                                       f"it to finish or pick another --out") from None
+        os.ftruncate(fd, 0)
+        os.write(fd, f"{os.getpid()}\n".encode())
+        self._lock = fd
 
     def open(self) -> dict[tuple[str, int], EpisodeResult]:
-        """The episodes already done here (none for a new folder); refuses a different study."""
+        """The episodes already done here (none for a new folder); refuses a different study, an
+        orphan journal, and a folder another study holds."""
         self.out.mkdir(parents=True, exist_ok=True)
+        self._acquire()
+        try:
+            return self._read()
+        except BaseException:
+            self.close()
+            raise
+
+    def _read(self) -> dict[tuple[str, int], EpisodeResult]:
         fp = self.out / FINGERPRINT
+        if not fp.exists() and self.path.exists():
+            raise ConfigError(f"--out {self.out} holds {JOURNAL} without {FINGERPRINT}: the study those "
+                              f"episodes belong to is unknown; remove the folder or pick another --out")
         if fp.exists():
             try:
                 previous = json.loads(fp.read_text())
@@ -62,7 +127,7 @@ class Journal:
             try:
                 r = _from_json(json.loads(line.decode()))
             except (UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError) as exc:
-                raise ConfigError(f"{self.path} line {n} is corrupt ({type(exc).__name__}): remove that line "
+                raise ConfigError(f"{self.path} line {n} is corrupt ({type(exc).__name__}: {exc}): remove that line "
                                   f"to rerun its episode, or pick another --out") from None
             done[(r.controller, r.episode)] = r
         return done

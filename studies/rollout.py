@@ -1,4 +1,9 @@
-"""One episode of one controller in the environment, with faults caught and recorded."""
+"""One episode of one controller in the environment, with faults caught and recorded.
+
+Controller code is plugin code: anything it raises while being built, reset or asked to act
+(``SystemExit`` and ``KeyboardInterrupt`` included) fails its episode with the reason, and the study
+goes on. Only ``StudyStopped`` (a real SIGINT/SIGTERM, ``studies.stopping``) stops it.
+"""
 
 from __future__ import annotations
 
@@ -21,6 +26,8 @@ from sim.config import EnvConfig
 from sim.env import ActiveTrackingEnv
 from sim.maneuvers import Maneuver
 from studies.metrics import StepLog, episode_metrics
+from studies.provenance import check_unchanged
+from studies.stopping import StudyStopped, interrupts_handled
 
 
 @dataclass(frozen=True)
@@ -33,6 +40,7 @@ class EpisodeTask:
     save_trajectory: bool = False
     maneuver: Maneuver | None = None  # fixed maneuver instead of a draw from the distribution
     step_budget_s: float = 1.0  # an act() running longer fails the episode ("hangs")
+    files: tuple[tuple[str, str], ...] = ()  # (path, sha256) the study started with: checked per episode
 
 
 class StepBudgetError(TimeoutError):
@@ -151,6 +159,7 @@ Observer = Callable[[ActiveTrackingEnv, dict[str, Any]], None]
 def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeResult:
     """One episode; ``observer(env, info)`` (optional, in-process only) sees every step, reset included,
     e.g. to grab the frame for a video."""
+    check_unchanged(dict(task.files))
     env, info = _reset(task)
     sc = task.env_config.scenario
     maneuver = {k: v for k, v in vars(env.maneuver).items() if isinstance(v, int | float | str)}
@@ -199,7 +208,11 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
                 termination = info["termination"]
                 break
         stats = {str(k): float(v) for k, v in controller.stats().items()}  # numpy scalars -> JSON-ready
-    except Exception as exc:  # a faulty controller fails its episode, not the study
+    except StudyStopped:
+        raise
+    except BaseException as exc:  # a faulty controller fails its episode, not the study
+        if isinstance(exc, KeyboardInterrupt) and not interrupts_handled():
+            raise  # a real Ctrl-C outside a study: nobody turned it into StudyStopped
         termination = "failed"
         error = f"{type(exc).__name__}: {exc}".replace("\n", " ")[:300]
         if not isinstance(exc, FloatingPointError | ValueError | StepBudgetError):

@@ -3,6 +3,8 @@
 With an output folder the study is resumable: finished episodes are journaled as they arrive
 (``studies.journal``), and a rerun with the same ``--out`` runs only the missing ones. The final
 files are written from all of them, sorted, so they do not depend on the order episodes finished in.
+Everything is validated, and every file the results depend on hashed (``studies.provenance``),
+before anything is written; the folder is locked while the study runs.
 """
 
 from __future__ import annotations
@@ -21,9 +23,11 @@ from studies.executors import execute
 from studies.journal import Journal
 from studies.metrics import METRICS
 from studies.plots import box_plot
+from studies.provenance import check_unchanged, code_version, dependency_files
 from studies.results import summarize, write_outputs
 from studies.rollout import EpisodeResult, EpisodeTask
 from studies.spec import StudySpec
+from studies.stopping import stop_on_signals
 
 
 @dataclass
@@ -38,38 +42,50 @@ class Results:
         return [r for r in self.episodes if r.controller == controller]
 
 
-def tasks(spec: StudySpec) -> list[EpisodeTask]:
+def tasks(spec: StudySpec, files: dict[str, str] | None = None) -> list[EpisodeTask]:
     env_config = spec.env_config()
+    checked = tuple(sorted((files or {}).items()))
     return [
         EpisodeTask(name, spec.controller_config.get(name, {}), env_config, i, spec.seed + i,
-                    spec.save_episodes != "none", step_budget_s=spec.step_budget_s)
+                    spec.save_episodes != "none", step_budget_s=spec.step_budget_s, files=checked)
         for i in range(spec.episodes) for name in spec.controllers
     ]
 
 
 def controller_configs(spec: StudySpec) -> dict[str, Any]:
-    """The full config of each controller, defaults with the study's overrides (validated here)."""
-    out = {}
+    """The full config of each controller, defaults with the study's overrides (validated here), and
+    the content hash of every file the controllers and the front-end read."""
+    out, built = {}, []
     for name in spec.controllers:
         cls = resolve(name)
         ctl = make(name, spec.controller_config.get(name) or None)
+        built.append(ctl)
         out[name] = {"class": f"{cls.__module__}:{cls.__qualname__}", "config": to_dict(ctl.config)}
-    return out
+    return {"controllers": out, "files": dependency_files(spec.env_config(), built)}
 
 
 def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = True,
               plots: bool = True) -> Results:
     """Run every (episode, controller) pair not already in ``out``; results do not depend on the
     worker count, the executor, or on being resumed."""
-    configs = controller_configs(spec)
     env_config = spec.env_config()
     check_front_end(env_config.perception, env_config.detector)
+    built = controller_configs(spec)
+    configs, files = built["controllers"], built["files"]
     config = {"study": to_dict(spec), "env": to_dict(env_config), "controllers": configs}
-    todo = tasks(spec)
+    todo = tasks(spec, files)
     # the metric names are part of it: a journal written with other metrics cannot be mixed in
-    fingerprint = {"study": spec.fingerprint(), "env": config["env"], "controllers": configs, "metrics": list(METRICS)}
-    journal = Journal(Path(out), fingerprint) if out is not None else None
-    done = journal.open() if journal else {}
+    fingerprint = {"study": spec.fingerprint(), "env": config["env"], "controllers": configs, "metrics": list(METRICS),
+                   "files": files, "code": code_version()}
+    journal = Journal(Path(out), fingerprint) if out is not None else _NoJournal()
+    with stop_on_signals(), journal:
+        return _run(spec, out, todo, journal, config, files, progress, plots)
+
+
+def _run(spec: StudySpec, out: str | Path | None, todo: list[EpisodeTask], journal: Journal | _NoJournal,
+         config: dict[str, Any], files: dict[str, str], progress: bool, plots: bool) -> Results:
+    env_config = spec.env_config()
+    done = journal.open()
     results = [done[k] for k in ((t.controller, t.episode) for t in todo) if k in done]
     remaining = [t for t in todo if (t.controller, t.episode) not in done]
     logs_dir = Path(out) / "episodes" if out is not None else None
@@ -80,12 +96,12 @@ def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = T
             log = episode_log.from_result(res, env_config)
             episode_log.save(logs_dir / episode_log.file_name(res.controller, res.episode), log)
             res = replace(res, trajectory=None)
-        if journal:
-            journal.append(res)
+        journal.append(res)
         results.append(res)
         bar.update()
         bar.set_postfix_str(f"{res.controller} ep{res.episode}: {res.termination} @ {int(res.metrics['length'])}")
     bar.close()
+    check_unchanged(files)  # a file swapped during the last episodes would mix two versions
     order = {name: i for i, name in enumerate(spec.controllers)}
     results.sort(key=lambda r: (order[r.controller], r.episode))
     summary = summarize(results, spec.controllers)
@@ -107,3 +123,19 @@ def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = T
             paths["plot_distance"] = box_plot(results, spec.controllers, "avg_distance", title,
                                               out / "box_distance", reference=dstar)[0]
     return Results(spec, results, summary, paths, resumed=len(done))
+
+
+class _NoJournal:
+    """A study without an output folder: nothing is journaled, locked or resumed."""
+
+    def __enter__(self) -> _NoJournal:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def open(self) -> dict[tuple[str, int], EpisodeResult]:
+        return {}
+
+    def append(self, result: EpisodeResult) -> None:
+        return None

@@ -13,6 +13,8 @@ from sim.maneuvers import distribution
 from studies.episode_log import SAVE_CHOICES
 from studies.executors import EXECUTORS, require_ray
 
+MAX_EPISODES = 100_000  # per controller: 1e5 x 100 s of flight is already weeks of compute
+
 
 @dataclass(frozen=True)
 class StudySpec:
@@ -42,8 +44,8 @@ class StudySpec:
             raise ConfigError("controllers is empty: name at least one, e.g. pid")
         if len(set(self.controllers)) != len(self.controllers):
             raise ConfigError(f"controllers {list(self.controllers)} repeat a name")
-        if self.episodes < 1:
-            raise ConfigError(f"episodes={self.episodes} is invalid: allowed >= 1")
+        if not 1 <= self.episodes <= MAX_EPISODES:
+            raise ConfigError(f"episodes={self.episodes} is invalid: allowed 1 to {MAX_EPISODES}")
         if self.max_steps < 1:
             raise ConfigError(f"max_steps={self.max_steps} is invalid: allowed >= 1")
         if self.workers < 0:

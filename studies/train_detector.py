@@ -18,6 +18,7 @@ seed, config, metrics) beside it.
 from __future__ import annotations
 
 import math
+import pickle
 import queue
 import shlex
 import sys
@@ -260,7 +261,10 @@ def main() -> int:
     if args.resume:
         if not last.is_file():
             fail("train_detector.py", f"--resume: {last} does not exist")
-        ckpt = torch.load(last, map_location="cpu", weights_only=False)
+        try:  # tensors and plain containers only: a checkpoint cannot run code when it is read
+            ckpt = torch.load(last, map_location="cpu", weights_only=True)
+        except (pickle.UnpicklingError, RuntimeError, EOFError, OSError) as exc:
+            fail("train_detector.py", f"--resume: {last} is not a readable checkpoint ({type(exc).__name__})")
         model.load_state_dict(ckpt["model"])
         opt.load_state_dict(ckpt["opt"])
         sched.load_state_dict(ckpt["sched"])

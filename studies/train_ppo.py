@@ -6,10 +6,12 @@
 
 Writes into --out: setup.yaml (everything the run depends on), checkpoints/ (at every
 evaluation and every --checkpoint-every steps: the SB3 zip and, beside it, the normalisation
-statistics as JSON), progress_*.csv (SB3's update log: entropy, approx_kl, clip fraction, ...),
-tb/ (TensorBoard), episodes.csv (training episodes) and evaluations.csv (the selection
-evaluations: ``studies/ppo_selection.py``), learning_curves.png, and at the end policy.zip with its
-model card policy.json: the **selected** checkpoint (most episodes kept, then closest to d*),
+statistics as JSON; ledger.json holds their sha256, and --resume loads only a checkpoint that
+matches it, since loading an SB3 zip unpickles it), progress_*.csv (SB3's update log: entropy,
+approx_kl, clip fraction, ...), tb/ (TensorBoard), episodes.csv (training episodes) and
+evaluations.csv (the selection evaluations: ``studies/ppo_selection.py``), learning_curves.png,
+and at the end policy.pt (the network's tensors only, ``controllers.policy_file``) with its model
+card policy.json: the **selected** checkpoint (most episodes kept, then closest to d*),
 not the last one. Recipes and hyperparameters: ``studies/ppo_setup.py``; change them with
 --set ppo.ent_coef=0.01, --set training.shaping=0, the env with --set env.wind.enabled=false.
 """
@@ -20,7 +22,6 @@ import csv
 import json
 import os
 import re
-import shutil
 import sys
 import time
 from pathlib import Path
@@ -30,6 +31,8 @@ from controllers.config import ConfigError, dump_yaml, from_dict, load_yaml, to_
 from controllers.ppo import ObservationNormalization
 from sim.frontends import FRONT_ENDS
 from studies.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
+from studies.content_hash import CheckpointLedger
+from studies.export_policy import export_policy
 from studies.ppo_selection import (
     SCORE_HEADER,
     SELECTION_EPISODES,
@@ -162,6 +165,7 @@ class _Run:
         model.save(path)
         state = normalization_state(self.env)
         write_text_atomic(path.with_suffix(".json"), json.dumps({"normalization": state}) + "\n")
+        CheckpointLedger(path.parent).record(path, path.with_suffix(".json"))
         return path
 
     def evaluate(self, model: Any) -> SelectionScore:
@@ -262,6 +266,7 @@ def train(args: Any) -> dict[str, Any]:
     logs = _Logs(out)
     env = make_vec(setup, TRAIN_SEED_BASE + 1000 * setup.seed)
     if checkpoint is not None:
+        CheckpointLedger(checkpoint.parent).verify(checkpoint, checkpoint.with_suffix(".json"))
         model = PPO.load(checkpoint, env=env, device="cpu")
         restore_normalization(env, json.loads(checkpoint.with_suffix(".json").read_text())["normalization"])
         print(f"resuming from {checkpoint} at {model.num_timesteps} steps", flush=True)
@@ -290,7 +295,7 @@ def train(args: Any) -> dict[str, Any]:
 
 
 def _ship_selected(setup: TrainingSetup, out: Path, logs: _Logs, segments: list[dict[str, Any]]) -> SelectionScore:
-    """policy.zip and policy.json from the best-scoring evaluated checkpoint (the earliest of ties),
+    """policy.pt and policy.json from the best-scoring evaluated checkpoint (the earliest of ties),
     each written whole under a temporary name and then renamed."""
     scores = logs.scores()
     best = max(scores, key=lambda s: (s.key(), -s.timesteps))
@@ -305,11 +310,7 @@ def _ship_selected(setup: TrainingSetup, out: Path, logs: _Logs, segments: list[
         "wall_s": round(sum(s["wall_s"] for s in segments), 1), "segments": segments, "versions": versions(),
         "machine": f"{os.cpu_count()} CPU cores",
     }, _normalization_of(source))
-    tmp_zip, tmp_card = out / "policy.tmp.zip", out / "policy.tmp.json"
-    shutil.copyfile(source, tmp_zip)
-    tmp_card.write_text(json.dumps(card.to_json(), indent=2) + "\n")
-    shutil.move(tmp_zip, out / "policy.zip")
-    shutil.move(tmp_card, out / "policy.json")
+    export_policy(source, out / "policy.pt", card)
     return best
 
 
@@ -339,7 +340,7 @@ def main() -> int:
     result = train(args)
     best = result["selected"]
     print(f"trained {result['timesteps']} steps in {result['segment_wall_s'] / 60:.1f} min "
-          f"(run total {result['total_wall_s'] / 60:.1f} min); policy: {args.out / 'policy.zip'}, selected at "
+          f"(run total {result['total_wall_s'] / 60:.1f} min); policy: {args.out / 'policy.pt'}, selected at "
           f"{best.timesteps} steps ({best.kept}/{best.episodes} kept, mean |d - d*| {best.mean_abs_error:.2f} m)")
     return 0
 

@@ -9,9 +9,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 
 from controllers.actions import action_commands
 from controllers.base import ControllerContext, VelocityCommand
+from controllers.policy_file import read_state_dict
 from controllers.ppo import SHIPPED_POLICY, PolicyCard, PolicyError, PpoConfig, PpoPolicy, load_card
 from sim import ActiveTrackingEnv
 from studies.ppo_selection import CASE_STUDY_SEEDS, SELECTION_SEED, selection_seeds
@@ -65,8 +67,10 @@ def test_the_shipped_file_is_the_best_evaluated_checkpoint(trained):
     best = sorted(rows.tolist(), key=lambda r: (-r[1], r[3], r[0]))[0]
     card = json.loads((trained / "policy.json").read_text())
     assert card["training"]["selection"]["selected"]["timesteps"] == int(best[0])
-    shipped = (trained / "policy.zip").read_bytes()
-    assert shipped == checkpoint_path(trained, int(best[0])).read_bytes()
+    shipped = read_state_dict(trained / "policy.pt")
+    selected = read_state_dict(checkpoint_path(trained, int(best[0])))
+    assert shipped.keys() == selected.keys()
+    assert all(torch.equal(shipped[k], selected[k]) for k in shipped)  # the very weights, as tensors only
 
 
 def test_selection_and_training_seeds_never_touch_the_case_study_seeds():
@@ -82,7 +86,7 @@ def test_selection_and_training_seeds_never_touch_the_case_study_seeds():
 
 
 def test_the_card_round_trips_with_its_normalisation(trained):
-    card = load_card(trained / "policy.zip")
+    card = load_card(trained / "policy.pt")
     assert card.normalization is not None and len(card.normalization.mean) == 45
     again = PolicyCard.from_json(json.loads(json.dumps(card.to_json())), "copy")
     assert again == card
@@ -91,7 +95,7 @@ def test_the_card_round_trips_with_its_normalisation(trained):
 def test_env_and_controller_build_identical_observations(trained):
     env = ActiveTrackingEnv()
     sc = env.config.scenario
-    ctl = PpoPolicy(PpoConfig(policy=str(trained / "policy.zip")))
+    ctl = PpoPolicy(PpoConfig(policy=str(trained / "policy.pt")))
     ctl.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits))
     obs, info = env.reset(seed=3)
     commands = action_commands(env.limits, 1.0, 0.5)
@@ -124,33 +128,33 @@ def test_the_shipped_policy_loads_and_acts_within_the_action_table():
 
 
 def test_missing_policy_file_names_the_path(tmp_path):
-    with pytest.raises(PolicyError, match="missing"):
-        PpoPolicy(PpoConfig(policy=str(tmp_path / "nope.zip")))
+    with pytest.raises(PolicyError, match="nope.json is missing"):
+        PpoPolicy(PpoConfig(policy=str(tmp_path / "nope.pt")))
 
 
 def test_corrupt_policy_file_is_a_clear_error(trained, tmp_path):
     shutil.copy(trained / "policy.json", tmp_path / "bad.json")
     (tmp_path / "bad.zip").write_bytes(b"not a zip at all")
-    with pytest.raises(PolicyError, match="not a readable stable-baselines3 PPO file"):
+    with pytest.raises(PolicyError, match="holds no readable weights"):
         PpoPolicy(PpoConfig(policy=str(tmp_path / "bad.zip")))
 
 
 def test_incompatible_policy_is_refused(trained, tmp_path):
-    shutil.copy(trained / "policy.zip", tmp_path / "p.zip")
+    shutil.copy(trained / "policy.pt", tmp_path / "p.pt")
     card = json.loads((trained / "policy.json").read_text())
     card["observation"]["history"] = 3  # a card promising 27 features for a 45-feature network
     (tmp_path / "p.json").write_text(json.dumps(card))
     with pytest.raises(PolicyError, match="normalization has 45 entries; the observation has 27"):
-        PpoPolicy(PpoConfig(policy=str(tmp_path / "p.zip")))
+        PpoPolicy(PpoConfig(policy=str(tmp_path / "p.pt")))
     card["normalization"] = None
     (tmp_path / "p.json").write_text(json.dumps(card))
     with pytest.raises(PolicyError, match=r"expects observations of shape \(45,\)"):
-        PpoPolicy(PpoConfig(policy=str(tmp_path / "p.zip")))
+        PpoPolicy(PpoConfig(policy=str(tmp_path / "p.pt")))
     card["observation"]["history"] = 5
     card["actions"]["table"] = card["actions"]["table"][:-1]
     (tmp_path / "p.json").write_text(json.dumps(card))
     with pytest.raises(PolicyError, match="action table"):
-        PpoPolicy(PpoConfig(policy=str(tmp_path / "p.zip")))
+        PpoPolicy(PpoConfig(policy=str(tmp_path / "p.pt")))
 
 
 @pytest.mark.parametrize("argv, needle", [

@@ -1,13 +1,20 @@
 """Bad input to every command line: one line on stderr naming the value and what is allowed, exit
 status 2, no traceback, and no output folder left behind."""
 
+import json
+import os
+import shutil
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from controllers.ppo import SHIPPED_POLICY
 from sim.maneuvers import SineManeuver
+from studies.episode_log import ARRAY_SHAPES
 
 STUDIES = Path(__file__).resolve().parents[2] / "studies"
 
@@ -18,11 +25,50 @@ def files(tmp_path_factory):
     (d / "bad.yaml").write_text("env: [unclosed\n")
     (d / "bad.pt").write_bytes(b"not torch weights")
     (d / "bad.npz").write_bytes(b"not an archive")
+    (d / "empty.pt").write_bytes(b"")
+    (d / "latin1.yaml").write_bytes("env:\n  wind: {enabled: false}  # r\xe9glage\n".encode("latin-1"))
+    (d / "bad_line.yaml").write_text("env:\n  wind:\n    enabled: false\n   bad: [\n")
+    os.mkfifo(d / "fifo.yaml")
+    np.savez(d / "meta_only.npz", meta=np.array(json.dumps({"format": "chasebench-episode/1"})))
+    meta = {"format": "chasebench-episode/1", "controller": "pid", "episode": 0, "seed": 0, "termination": "lost",
+            "metrics": {}, "maneuver": {}, "desired_distance": 8.0, "dt": 0.1, "max_steps": 10, "image_size": [4, 3]}
+    arrays = {k: np.zeros((5, *w)) for k, w in ARRAY_SHAPES.items()}
+    arrays["box"] = np.zeros((4, 4))  # one row short
+    np.savez(d / "short.npz", meta=np.array(json.dumps(meta)), **arrays)
+    policy_files(d)
     return d
 
 
+def policy_files(d: Path) -> None:
+    """Broken PPO policies, each with a valid card: SB3 zips with a corrupt or missing ``policy.pth``,
+    and a policy whose card is a FIFO (reading it would block forever)."""
+    card = SHIPPED_POLICY.with_suffix(".json").read_text()
+    with zipfile.ZipFile(d / "corrupt_pth.zip", "w") as z:
+        z.writestr("data", "{}")
+        z.writestr("policy.pth", b"PK\x03\x04 not a torch file")
+    with zipfile.ZipFile(d / "no_pth.zip", "w") as z:
+        z.writestr("data", "{}")
+    for name in ("corrupt_pth", "no_pth"):
+        (d / f"{name}.json").write_text(card)
+    shutil.copy(SHIPPED_POLICY, d / "fifo_card.pt")
+    os.mkfifo(d / "fifo_card.json")
+
+
 CASES = [
-    ("case_study.py", ["--episodes", "-3"], "episodes=-3 is invalid: allowed >= 1"),
+    ("case_study.py", ["--episodes", "-3"], "episodes=-3 is invalid: allowed 1 to 100000"),
+    ("case_study.py", ["--episodes", "200000000"], "episodes=200000000 is invalid: allowed 1 to 100000"),
+    ("case_study.py", ["--set", "env.camera.width=99999999999"], "camera size 99999999999x300 is invalid: allowed 1"),
+    ("case_study.py", ["--set", "env.detector.weights={d}/empty.pt"], "{d}/empty.pt are unreadable"),
+    ("case_study.py", ["--config", "{d}/latin1.yaml"], "latin1.yaml is not UTF-8 text"),
+    ("case_study.py", ["--config", "{d}/bad_line.yaml"], "bad_line.yaml is not valid YAML at line 4"),
+    ("case_study.py", ["--config", "{d}/fifo.yaml"], "fifo.yaml is not a regular file"),
+    ("case_study.py", ["--controllers", "ppo", "--set", "ppo.policy={d}/corrupt_pth.zip"],
+     "corrupt_pth.zip holds no readable weights"),
+    ("case_study.py", ["--controllers", "ppo", "--set", "ppo.policy={d}/no_pth.zip"], "has no policy.pth entry"),
+    ("case_study.py", ["--controllers", "ppo", "--set", "ppo.policy={d}/fifo_card.pt"],
+     "fifo_card.json is not a regular file"),
+    ("episode.py", ["--from", "{d}/meta_only.npz"], "lacks 'controller'"),
+    ("episode.py", ["--from", "{d}/short.npz"], "array 'box' has shape (4, 4)"),
     ("case_study.py", ["--controllers", "pid,nosuch"], "unknown controller 'nosuch'"),
     ("case_study.py", ["--dist", "wild"], "invalid choice: 'wild'"),
     ("case_study.py", ["--set", "env.camera.hfov_deg=200"], "hfov_deg=200.0 is invalid: allowed 0 < hfov_deg < 180"),

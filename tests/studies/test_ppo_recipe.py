@@ -81,8 +81,8 @@ def test_controller_applies_the_frozen_normalisation_exactly_as_the_training_env
     venv = make_vec(dataclasses.replace(setup, n_envs=1), 0)
     restore_normalization(venv, state)
     venv.training = False
-    model = PPO.load(normalised_run / "policy.zip", device="cpu")
-    ctl = PpoPolicy(PpoConfig(policy=str(normalised_run / "policy.zip")))
+    model = PPO.load(normalised_run / "checkpoints" / f"ppo_{selected}_steps.zip", device="cpu")  # SB3's own
+    ctl = PpoPolicy(PpoConfig(policy=str(normalised_run / "policy.pt")))
     env = ActiveTrackingEnv()
     obs, _ = env.reset(seed=2)
     rng = np.random.default_rng(0)

@@ -1,0 +1,68 @@
+"""What a study's results depend on besides its configs: file contents and the code's version.
+
+A study's fingerprint (``study.json``) holds the sha256 of every file its controllers and front-end
+read (a policy and its card, detector weights) and of the installed chasebench sources and data, so
+that resuming after a change, or swapping a file under a running study, cannot mix two versions into
+one table. Each episode checks the files again before it builds its controller.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+from controllers.base import Controller
+from controllers.config import ConfigError
+from sim.config import EnvConfig
+from studies.content_hash import sha256_file
+
+PACKAGES = ("controllers", "perception", "sim", "studies")
+SOURCE_SUFFIXES = (".py", ".yaml", ".json", ".pt", ".onnx", ".npz")
+
+
+class DependencyChangedError(ConfigError):
+    """A file the study's results depend on changed while the study ran."""
+
+
+def code_version() -> dict[str, str]:
+    """The distribution's version and one sha256 over the packages' sources and data files."""
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for package in PACKAGES:
+        for path in sorted((root / package).rglob("*")):
+            if path.suffix in SOURCE_SUFFIXES and "__pycache__" not in path.parts and path.is_file():
+                digest.update(path.relative_to(root).as_posix().encode() + b"\0")
+                digest.update(sha256_file(path).encode())
+    try:
+        dist = version("chasebench")
+    except PackageNotFoundError:
+        dist = "not installed"
+    return {"version": dist, "sources_sha256": digest.hexdigest()}
+
+
+def dependency_files(env: EnvConfig, controllers: list[Controller]) -> dict[str, str]:
+    """Resolved path -> sha256 of every file the episodes will read (beyond the code)."""
+    paths = [p for ctl in controllers for p in ctl.files()]
+    if env.perception != "projected":
+        paths.append(Path(env.detector.path))
+    out = {}
+    for p in paths:
+        resolved = Path(p).expanduser().resolve()
+        if not resolved.is_file():
+            raise ConfigError(f"{p} is not a file, and the study depends on it")
+        out[str(resolved)] = sha256_file(resolved)
+    return out
+
+
+def check_unchanged(files: dict[str, str]) -> None:
+    """Raises if any file's content differs from the hash the study started with."""
+    for path, expected in files.items():
+        try:
+            now = sha256_file(Path(path))
+        except OSError as exc:
+            raise DependencyChangedError(f"{path} is gone ({exc.strerror}) since the study started: its results "
+                                         f"would mix two versions; restore it, or start a new study") from None
+        if now != expected:
+            raise DependencyChangedError(f"{path} changed since the study started: its results would mix two "
+                                         f"versions; restore it, or start a new study into another --out")
