@@ -20,3 +20,29 @@ def test_readme_controller_example_runs(tmp_path, monkeypatch):
     mine = res.of("my_controllers:TurnToTarget")[0]
     assert not mine.failed, mine.error
     assert mine.metrics["length"] > 10
+
+
+def test_readme_plugin_command_runs_from_the_plugin_s_folder(tmp_path):
+    """The command as the README writes it, run beside my_controllers.py with no PYTHONPATH (the
+    current folder is importable, as with python -m), with two spawned workers that must see it too."""
+    import os
+    import shlex
+    import subprocess
+    import sys
+
+    text = README.read_text()
+    example = re.search(r"<!-- example: add-controller -->\s*```python\n(.*?)```", text, re.S).group(1)
+    (tmp_path / "my_controllers.py").write_text(example)
+    command = re.search(r"```bash\n(python studies/case_study.py --controllers pid,my_controllers:\S+.*?)\n```",
+                        text, re.S).group(1)
+    argv = shlex.split(command)
+    argv[:2] = [sys.executable, str(README.parent / "studies" / "case_study.py")]
+    small = ["--episodes", "2", "--max-steps", "30", "--perception", "projected", "--workers", "2", "--quiet",
+             "--no-plots", "--out", str(tmp_path / "out")]
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    proc = subprocess.run(argv + small, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    rows = (tmp_path / "out" / "episodes.csv").read_text().splitlines()
+    mine = [r for r in rows if r.startswith("my_controllers:TurnToTarget,")]
+    assert len(mine) == 2 and all(r.split(",")[-2] == "0" for r in mine)  # failed = 0: found and flown
+    assert all(float(r.split(",")[6]) == 30 for r in mine)  # length: every step flown

@@ -1,5 +1,6 @@
 """Controllers a user might write, loaded by the harness tests as ``sample_controllers:Class``."""
 
+import sys
 import time
 
 from controllers.base import Controller, VelocityCommand
@@ -80,3 +81,21 @@ class LosesPhysicsAtStep5(_Faulty):
             if pybullet.isConnected(physicsClientId=cid):
                 pybullet.disconnect(physicsClientId=cid)
         return VelocityCommand()
+
+
+class ExitsAtStep3(_Faulty):
+    """Plugin code that calls ``sys.exit(0)``: it must fail its episode, not end the study."""
+
+    name, at = "exits", 3
+
+    def fault(self):
+        sys.exit(0)
+
+
+class InterruptsAtStep3(_Faulty):
+    """Plugin code that raises ``KeyboardInterrupt`` itself: not a user's Ctrl-C."""
+
+    name, at = "interrupts", 3
+
+    def fault(self):
+        raise KeyboardInterrupt

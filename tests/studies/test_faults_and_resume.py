@@ -1,7 +1,5 @@
 """Faults inside episodes, resuming an interrupted study, and the same numbers on every executor."""
 
-import csv
-import io
 import json
 import os
 import shutil
@@ -12,26 +10,13 @@ import time
 from pathlib import Path
 
 import pytest
+from study_files import csv_without_timing
 
 from controllers.config import ConfigError
 from studies import StudySpec, run_study
-from studies.metrics import TIMING_METRICS
 
 HERE = Path(__file__).resolve().parent
 SCRIPT = HERE.parents[1] / "studies" / "case_study.py"
-
-
-def _csv_without_timing(path: Path) -> str:
-    rows = list(csv.DictReader(path.read_text().splitlines()))
-    for r in rows:
-        for k in TIMING_METRICS:
-            r.pop(k)
-    buf = io.StringIO()
-    if rows:
-        w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
-    return buf.getvalue()
 
 
 def test_hang_solver_failure_and_lost_physics_fail_their_episodes_only(tmp_path):
@@ -67,7 +52,7 @@ def test_a_study_resumes_from_its_journal_with_the_same_numbers(tmp_path):
     res = run_study(StudySpec(**SMALL, workers=1), part, progress=False, plots=False)
     assert res.resumed == 3
     assert len((part / "episodes.jsonl").read_text().splitlines()) == 6  # the fragment was dropped
-    assert _csv_without_timing(part / "episodes.csv") == _csv_without_timing(full / "episodes.csv")
+    assert csv_without_timing(part / "episodes.csv") == csv_without_timing(full / "episodes.csv")
 
 
 def test_a_different_study_in_the_same_folder_is_refused(tmp_path):
@@ -123,7 +108,7 @@ def test_an_interrupted_cli_study_leaves_a_consistent_folder_and_resumes(tmp_pat
     again = subprocess.run(_cli(out, 2), env=_env(), capture_output=True, text=True, timeout=300)
     assert again.returncode == 0, again.stderr
     assert f"resumed: {done} episodes" in again.stdout
-    assert _csv_without_timing(out / "episodes.csv") == _csv_without_timing(ref / "episodes.csv")
+    assert csv_without_timing(out / "episodes.csv") == csv_without_timing(ref / "episodes.csv")
 
 
 def test_ray_executor_gives_the_local_pool_s_numbers(tmp_path):
@@ -131,5 +116,5 @@ def test_ray_executor_gives_the_local_pool_s_numbers(tmp_path):
     spec = dict(SMALL, episodes=2)
     run_study(StudySpec(**spec, workers=2), tmp_path / "local", progress=False, plots=False)
     run_study(StudySpec(**spec, workers=2, executor="ray"), tmp_path / "ray", progress=False, plots=False)
-    assert _csv_without_timing(tmp_path / "ray" / "episodes.csv") == \
-        _csv_without_timing(tmp_path / "local" / "episodes.csv")
+    assert csv_without_timing(tmp_path / "ray" / "episodes.csv") == \
+        csv_without_timing(tmp_path / "local" / "episodes.csv")
