@@ -13,6 +13,7 @@ import torch
 
 from controllers.actions import action_commands
 from controllers.base import ControllerContext, VelocityCommand
+from controllers.config import ConfigError
 from controllers.policy_file import read_state_dict
 from controllers.ppo import SHIPPED_POLICY, PolicyCard, PolicyError, PpoConfig, PpoPolicy, load_card
 from sim import ActiveTrackingEnv
@@ -171,3 +172,20 @@ def test_train_cli_bad_input_is_one_line_and_exit_2(tmp_path, argv, needle):
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.count("\n") == 1 and needle in proc.stderr
     assert not out.exists() or not any(out.iterdir())  # nothing half-written
+
+
+@pytest.mark.parametrize("tamper", ["changed", "foreign"])
+def test_resume_refuses_a_checkpoint_the_run_did_not_write(trained, tmp_path, tamper):
+    """Resuming unpickles the newest checkpoint: only a file whose sha256 the run recorded is loaded."""
+    run = tmp_path / "run"
+    shutil.copytree(trained, run)
+    newest = checkpoint_path(run, 3072)
+    if tamper == "changed":
+        newest.write_bytes(newest.read_bytes() + b"\0")
+        needle = "changed since this run wrote it"
+    else:
+        shutil.copy(newest, checkpoint_path(run, 9999))  # dropped in: newer than anything the run saved
+        shutil.copy(newest.with_suffix(".json"), checkpoint_path(run, 9999).with_suffix(".json"))
+        needle = "was not written by this run"
+    with pytest.raises(ConfigError, match=needle):
+        train(_args(run, 12000, resume=True))
