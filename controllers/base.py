@@ -100,10 +100,6 @@ class Measurement:
     roll: float = 0.0
     pitch: float = 0.0
 
-    @property
-    def detected(self) -> bool:
-        return self.box is not None
-
 
 @dataclass(frozen=True, slots=True)
 class ControllerContext:

@@ -159,19 +159,17 @@ def parse_overrides(items: Sequence[str]) -> dict[str, Any]:
     return out
 
 
+def deep_merge(base: Mapping[str, Any], updates: Mapping[str, Any]) -> dict[str, Any]:
+    """``base`` with ``updates`` laid over it, mapping by mapping (neither is modified)."""
+    out = dict(base)
+    for k, v in updates.items():
+        out[k] = deep_merge(out[k], v) if isinstance(v, Mapping) and isinstance(out.get(k), Mapping) else v
+    return out
+
+
 def merge(base: Any, updates: Mapping[str, Any], where: str = "") -> Any:
     """A copy of dataclass ``base`` with nested ``updates`` applied and validated."""
-    data = to_dict(base)
-
-    def deep(into: dict, new: Mapping, path: str) -> None:
-        for k, v in new.items():
-            if isinstance(v, Mapping) and isinstance(into.get(k), dict):
-                deep(into[k], v, f"{path}.{k}" if path else k)
-            else:
-                into[k] = v
-
-    deep(data, updates, where)
-    return from_dict(type(base), data, where)
+    return from_dict(type(base), deep_merge(to_dict(base), updates), where)
 
 
 def load_yaml(path: str | os.PathLike[str]) -> dict[str, Any]:

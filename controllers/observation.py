@@ -57,10 +57,6 @@ class ObservationBuilder:
         self._empty = True
 
     @property
-    def shape(self) -> tuple[int]:
-        return (self._stack.size,)
-
-    @property
     def low_flat(self) -> np.ndarray:
         return np.tile(self.low, self.config.history)
 

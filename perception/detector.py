@@ -13,11 +13,14 @@ class WeightsError(FileNotFoundError):
     """A weights file is missing, unreadable or of the wrong kind; the message names the path."""
 
 
+DETECTION_THRESHOLD = 0.75  # the paper's detector confidence threshold: the one default of every user
+
+
 class Detector(ABC):
     """Finds the target in a frame. Implementations: ``YoloDetector`` and adapters.
 
     ``detect`` returns every detection above the detector's own floor, sorted by confidence
-    (highest first); callers apply their confidence threshold (0.75 by default in chasebench).
+    (highest first); callers apply their confidence threshold (``DETECTION_THRESHOLD`` by default).
     """
 
     source: str = "detector"

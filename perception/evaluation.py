@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.box import BoundingBox, Detection
+from perception.detector import DETECTION_THRESHOLD
 
 
 def iou(a: BoundingBox, b: BoundingBox) -> float:
@@ -45,7 +46,7 @@ class DetectionReport:
 
 
 def evaluate(detections: Sequence[Sequence[Detection]], truths: Sequence[BoundingBox | None],
-             threshold: float = 0.75, iou_threshold: float = 0.5,
+             threshold: float = DETECTION_THRESHOLD, iou_threshold: float = 0.5,
              truth_mask: Sequence[bool] | None = None) -> DetectionReport:
     """Per-frame detections (any confidence) against one true box or None per frame.
 

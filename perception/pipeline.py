@@ -58,9 +58,9 @@ import numpy as np
 
 from perception.box import BoundingBox, Detection
 from perception.confidence import box_patch, ncc
-from perception.detector import Detector
+from perception.detector import DETECTION_THRESHOLD, Detector
 from perception.kcf import Kcf, KcfConfig, KcfResult
-from perception.tracking import DEFAULT_THRESHOLD, Tracker
+from perception.tracking import Tracker
 
 ROI_ALIGN = 16  # the detector's input is padded to a multiple of its largest stride
 
@@ -73,7 +73,7 @@ class PipelineConfig:
     re-detection search the whole frame. ``PipelineConfig.paper()`` does both.
     """
 
-    threshold: float = DEFAULT_THRESHOLD
+    threshold: float = DETECTION_THRESHOLD
     physics_px: float = 16.0
     physics_box_factor: float = 1.5
     apce_ratio: float = 0.4

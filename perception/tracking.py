@@ -16,10 +16,8 @@ from collections import Counter
 import numpy as np
 
 from perception.box import Detection
-from perception.detector import Detector
+from perception.detector import DETECTION_THRESHOLD, Detector
 from perception.kcf import Kcf, KcfConfig
-
-DEFAULT_THRESHOLD = 0.75  # the paper's detector confidence threshold
 
 
 class Tracker(ABC):
@@ -44,7 +42,7 @@ class YoloTracker(Tracker):
 
     name = "yolo"
 
-    def __init__(self, detector: Detector, threshold: float = DEFAULT_THRESHOLD) -> None:
+    def __init__(self, detector: Detector, threshold: float = DETECTION_THRESHOLD) -> None:
         super().__init__()
         self.detector, self.threshold = detector, threshold
 
@@ -65,7 +63,7 @@ class KcfTracker(Tracker):
 
     name = "kcf"
 
-    def __init__(self, detector: Detector, threshold: float = DEFAULT_THRESHOLD,
+    def __init__(self, detector: Detector, threshold: float = DETECTION_THRESHOLD,
                  config: KcfConfig | None = None) -> None:
         super().__init__()
         self.detector, self.threshold = detector, threshold

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 from controllers.base import Limits
 from controllers.observation import ObservationConfig
+from perception.detector import DETECTION_THRESHOLD
 from perception.pipeline import PipelineConfig
 from sim.camera import CameraConfig
 from sim.compute import profile as compute_profile
@@ -89,3 +90,6 @@ class EnvConfig:
         compute_profile(self.hardware)
         if self.perception not in FRONT_ENDS:
             raise ValueError(f"perception={self.perception!r} is invalid: allowed {', '.join(FRONT_ENDS)}")
+        if self.pipeline.threshold != DETECTION_THRESHOLD:  # the front-end takes detector.threshold
+            raise ValueError(f"pipeline.threshold={self.pipeline.threshold} is not used in the env: set "
+                             f"detector.threshold instead (the one threshold every rendered front-end applies)")

@@ -15,6 +15,7 @@ from typing import Literal
 import numpy as np
 
 from perception.box import Detection
+from perception.detector import DETECTION_THRESHOLD
 from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.tracking import KcfTracker, Tracker, YoloTracker
 from perception.yolo import DEFAULT_WEIGHTS, YoloDetector, load_model
@@ -32,7 +33,7 @@ class DetectorConfig:
     weights: str = ""
     backend: Literal["torch", "onnx"] = "torch"
     threads: int = 1
-    threshold: float = 0.75
+    threshold: float = DETECTION_THRESHOLD
 
     def __post_init__(self) -> None:
         if not 0 < self.threshold < 1:

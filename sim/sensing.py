@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.box import BoundingBox, Detection
+from perception.detector import DETECTION_THRESHOLD
 from sim.camera import FpvCamera
 from sim.world import World
 
@@ -106,7 +107,7 @@ class DetectorErrorModel:
     jitter_frac: float = 0.018
     false_positive_rate: float = 0.0089
     false_positive_size_px: tuple[float, float] = (6.0, 30.0)
-    confidence_threshold: float = 0.75
+    confidence_threshold: float = DETECTION_THRESHOLD
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.p_max <= 1.0:

@@ -31,12 +31,13 @@ from scipy.special import expit
 from tqdm import tqdm
 
 from controllers.config import write_text_atomic
+from perception.detector import DETECTION_THRESHOLD
 from perception.evaluation import iou
 from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
 from studies.cli import OneLineParser, run_cli
 from studies.detector_data import load_rgb, read_labels
 
-THRESHOLD = 0.75
+THRESHOLD = DETECTION_THRESHOLD
 
 
 def fit_detection(size: np.ndarray, visible: np.ndarray, hit: np.ndarray) -> dict[str, float]:

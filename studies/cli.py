@@ -9,7 +9,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from controllers.config import ConfigError, error_line, load_yaml, parse_overrides
+from controllers.config import ConfigError, deep_merge, error_line, load_yaml, parse_overrides
 from controllers.registry import UnknownControllerError
 from sim.maneuvers import UnknownDistributionError
 from studies.executors import StudyInterruptedError
@@ -70,19 +70,8 @@ def add_override_args(parser: argparse.ArgumentParser) -> None:
 def collect_overrides(config_file: str | None, items: Sequence[str]) -> dict[str, Any]:
     """Merge a YAML file's sections and --set items into {section: nested overrides}."""
     merged: dict[str, Any] = load_yaml(config_file) if config_file else {}
-    for key, value in parse_overrides(items).items():
-        if isinstance(value, dict) and isinstance(merged.get(key), dict):
-            merged[key] = _deep_merge(merged[key], value)
-        else:
-            merged[key] = value
+    merged = deep_merge(merged, parse_overrides(items))
     for key, value in merged.items():
         if not isinstance(value, dict):
             raise ConfigError(f"override section {key!r} must be a mapping, e.g. {key}.some_key=value")
     return merged
-
-
-def _deep_merge(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
-    out = dict(a)
-    for k, v in b.items():
-        out[k] = _deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
-    return out

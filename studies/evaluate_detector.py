@@ -27,13 +27,14 @@ import numpy as np
 from tqdm import tqdm
 
 from controllers.config import write_text_atomic
+from perception.detector import DETECTION_THRESHOLD
 from perception.evaluation import evaluate, iou
 from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
 from studies.cli import OneLineParser, run_cli
 from studies.detector_data import load_rgb, read_labels
 
 SIZE_BINS = (0, 4, 6, 8, 10, 12, 16, 24, 48, 1000)
-THRESHOLD = 0.75
+THRESHOLD = DETECTION_THRESHOLD
 
 
 def main() -> int:

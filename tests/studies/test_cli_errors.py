@@ -73,6 +73,7 @@ CASES = [
     ("case_study.py", ["--dist", "wild"], "invalid choice: 'wild'"),
     ("case_study.py", ["--set", "env.camera.hfov_deg=200"], "hfov_deg=200.0 is invalid: allowed 0 < hfov_deg < 180"),
     ("case_study.py", ["--set", "env.scenario.dt=-0.1"], "scenario.dt=-0.1 is invalid"),
+    ("case_study.py", ["--set", "env.pipeline.threshold=0.6"], "set detector.threshold instead"),
     ("case_study.py", ["--config", "{d}/bad.yaml"], "not valid YAML"),
     ("case_study.py", ["--set", "env.detector.weights=/nope.pt"], "detector weights /nope.pt do not exist"),
     ("case_study.py", ["--set", "env.detector.weights={d}/bad.pt"], "not chasebench YOLO weights"),
