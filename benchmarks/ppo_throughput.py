@@ -2,7 +2,7 @@
 
     python benchmarks/ppo_throughput.py [--steps 16384] [--perception projected]
 
-Runs SB3 PPO with the training setup of ``studies/ppo_setup.py`` for ``--steps`` after one
+Runs SB3 PPO with the training setup of ``studies/training/ppo_setup.py`` for ``--steps`` after one
 warm-up rollout, for DummyVecEnv and SubprocVecEnv at several env counts, torch at one thread
 in the learner (the MLP is too small to gain from more). Prints a table and the projected time
 for 1.5e6 steps. ``studies/train_ppo.py`` defaults to DummyVecEnv with 2 envs, one core per run, so
@@ -19,7 +19,7 @@ import time
 import torch
 from stable_baselines3 import PPO
 
-from studies.ppo_setup import TrainingSetup, make_vec
+from studies.training.ppo_setup import TrainingSetup, make_vec
 
 
 def measure(setup: TrainingSetup, steps: int) -> float:

@@ -34,8 +34,8 @@ from controllers.config import write_text_atomic
 from perception.detector import DETECTION_THRESHOLD
 from perception.evaluation import iou
 from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
-from studies.cli import OneLineParser, run_cli
-from studies.detector_data import load_rgb, read_labels
+from studies.harness.cli import OneLineParser, run_cli
+from studies.training.detector_data import load_rgb, read_labels
 
 THRESHOLD = DETECTION_THRESHOLD
 

@@ -15,12 +15,13 @@ from controllers.registry import BUILTINS, resolve
 from sim.compute import PROFILES
 from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
-from studies.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
-from studies.episode_log import SAVE_CHOICES
-from studies.executors import EXECUTORS
-from studies.results import summary_table
-from studies.run import run_study
-from studies.spec import StudySpec
+from studies.figures.box_plots import study_box_plots
+from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
+from studies.harness.episode_log import SAVE_CHOICES
+from studies.harness.executors import EXECUTORS
+from studies.harness.results import summary_table
+from studies.harness.run import run_study
+from studies.harness.spec import StudySpec
 
 TABLE_METRICS = ("length", "avg_distance", "mean_range_error", "in_view_fraction", "act_median_ms")
 
@@ -76,7 +77,11 @@ def main() -> int:
         executor=args.executor, ray_address=args.ray_address,
     )
     out = output_folder(args.out or Path("runs") / "case_study" / args.dist)
-    results = run_study(spec, out, progress=not args.quiet, plots=not args.no_plots)
+    results = run_study(spec, out, progress=not args.quiet)
+    if not args.no_plots:
+        title = f"{spec.distribution}, {spec.episodes} episodes, {spec.perception} perception"
+        results.paths.update(study_box_plots(results.episodes, spec.controllers, title, out,
+                                             spec.env_config().scenario.desired_distance))
     if results.resumed:
         print(f"resumed: {results.resumed} episodes were already in {out}")
     print(f"\n{args.dist}: {args.episodes} episodes x {len(controllers)} controllers, "

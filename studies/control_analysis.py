@@ -30,11 +30,11 @@ from controllers.linear.prediction import Boundary, boundary
 from controllers.pid import PidConfig
 from sim.camera import FpvCamera
 from sim.maneuvers import SineManeuver
-from studies import control_plots
-from studies.cli import OneLineParser, output_folder, run_cli
-from studies.executors import local
-from studies.rollout import EpisodeTask
-from studies.spec import StudySpec
+from studies.figures import control_plots
+from studies.harness.cli import OneLineParser, output_folder, run_cli
+from studies.harness.executors import local
+from studies.harness.rollout import EpisodeTask
+from studies.harness.spec import StudySpec
 
 AMPLITUDES = np.arange(1.0, 13.0, 1.0)
 FREQUENCIES = np.array([0.05, 0.1, 0.15, 0.2, 0.25, 0.3])

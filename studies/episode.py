@@ -4,7 +4,8 @@
     python studies/episode.py --from runs/case_study/high_amp/episodes/pid_ep003.npz
 
 A study's episode i ran with seed SEED+i (episodes.csv has the seed column); replaying that
-seed with the study's controller, distribution, perception and step limit gives the same episode.
+seed with the study's controller, distribution, perception and step limit gives the same episode
+(``studies.harness.replay``).
 ``--from`` plots a log a study kept (``case_study.py --save-episodes``) without re-running.
 Writes into --out: episode.npz (the per-step log), trajectory.png, timeseries.png, metrics.json,
 and with --video episode.mp4 (plus a few PNG stills of it).
@@ -16,19 +17,16 @@ import json
 from pathlib import Path
 from typing import Any
 
-import cv2
-
 from controllers.config import write_text_atomic
 from controllers.registry import resolve
 from sim.compute import PROFILES
-from sim.frontends import FRONT_ENDS, check_front_end
+from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
-from studies import episode_log
-from studies.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
-from studies.episode_plots import timeseries_figure, trajectory_figure
-from studies.episode_video import EpisodeVideo
-from studies.rollout import EpisodeTask, run_episode
-from studies.spec import StudySpec
+from studies.figures.episode_plots import timeseries_figure, trajectory_figure
+from studies.figures.episode_video import EpisodeVideo, stills
+from studies.harness import episode_log
+from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
+from studies.harness.replay import replay
 
 
 def parser() -> OneLineParser:
@@ -52,46 +50,19 @@ def parser() -> OneLineParser:
     return p
 
 
-def replay(controller: str, distribution: str, seed: int, perception: str, max_steps: int,
-           overrides: dict[str, Any] | None = None, video: Path | None = None,
-           step_budget_s: float = 1.0) -> episode_log.EpisodeLog:
-    """Run one episode exactly as a study would, keeping its per-step log (and writing a video)."""
-    overrides = dict(overrides or {})
-    env_overrides = overrides.pop("env", {})
-    spec = StudySpec(controllers=(controller,), distribution=distribution, episodes=1, max_steps=max_steps,
-                     perception=perception, seed=seed, workers=1, env=env_overrides,
-                     controller_config=overrides, step_budget_s=step_budget_s)
-    env_config = spec.env_config()
-    check_front_end(env_config.perception, env_config.detector)
-    task = EpisodeTask(controller, overrides.get(controller, {}), env_config, 0, seed, save_trajectory=True,
-                       step_budget_s=step_budget_s)
+def _replay_with_video(args: Any, overrides: dict[str, Any], video: Path | None) -> episode_log.EpisodeLog:
+    """The episode, with its FPV video written on the way when asked (removed again on a failure)."""
     writer = EpisodeVideo(video) if video else None
     try:
-        result = run_episode(task, observer=writer)
+        log = replay(args.controller, args.dist, args.seed, args.perception, args.max_steps, overrides,
+                     observer=writer, step_budget_s=args.step_budget)
     except BaseException:
         if writer:
             writer.abort()
         raise
     if writer:
         writer.close()
-    return episode_log.from_result(result, env_config)
-
-
-def stills(video: Path, count: int, out: Path) -> list[Path]:
-    """Evenly spaced frames of the video as PNGs (for pages that cannot play MP4)."""
-    cap = cv2.VideoCapture(str(video))
-    n = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))
-    paths = []
-    for k in range(count):
-        idx = min(n - 1, round((k + 0.5) * n / count))
-        cap.set(cv2.CAP_PROP_POS_FRAMES, idx)
-        ok, frame = cap.read()
-        if ok:
-            path = out / f"still_{idx:04d}.png"
-            cv2.imwrite(str(path), frame)
-            paths.append(path)
-    cap.release()
-    return paths
+    return log
 
 
 def main() -> int:
@@ -110,8 +81,7 @@ def main() -> int:
         overrides = collect_overrides(args.config, args.overrides)
         if args.hardware != "none":
             overrides["env"] = {**overrides.get("env", {}), "hardware": args.hardware}
-        log = replay(args.controller, args.dist, args.seed, args.perception, args.max_steps, overrides,
-                     video=out / "episode.mp4" if args.video else None, step_budget_s=args.step_budget)
+        log = _replay_with_video(args, overrides, out / "episode.mp4" if args.video else None)
         episode_log.save(out / "episode.npz", log)
     out.mkdir(parents=True, exist_ok=True)
     written = [trajectory_figure(log, out / "trajectory.png"), timeseries_figure(log, out / "timeseries.png")]

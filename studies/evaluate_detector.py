@@ -19,10 +19,6 @@ from pathlib import Path
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 from tqdm import tqdm
 
@@ -30,8 +26,9 @@ from controllers.config import write_text_atomic
 from perception.detector import DETECTION_THRESHOLD
 from perception.evaluation import evaluate, iou
 from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
-from studies.cli import OneLineParser, run_cli
-from studies.detector_data import load_rgb, read_labels
+from studies.figures import pyplot as plt
+from studies.harness.cli import OneLineParser, run_cli
+from studies.training.detector_data import load_rgb, read_labels
 
 SIZE_BINS = (0, 4, 6, 8, 10, 12, 16, 24, 48, 1000)
 THRESHOLD = DETECTION_THRESHOLD

@@ -3,35 +3,17 @@
     python studies/export_policy.py runs/ppo/checkpoints/ppo_950000_steps.zip my_policy.pt --card runs/ppo/policy.json
 
 Writes ``DEST.pt`` (the network's tensors only, read back without unpickling) and ``DEST.json`` (the
-card in the current format). The source's weights are read as tensors too: exporting a file runs none
-of its code. ``train_ppo.py`` ships its selected checkpoint through the same function.
+card in the current format). Reading the source runs none of its code (``studies.training.policy_export``).
 """
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 from controllers.actions import ACTION_TABLE
-from controllers.config import ConfigError, write_text_atomic
-from controllers.policy_file import infer_network, read_state_dict, write_state_dict
-from controllers.ppo import PolicyCard, load_card, load_policy, read_card
-from studies.cli import OneLineParser, run_cli
-
-
-def export_policy(source: Path, dest: Path, card: PolicyCard) -> Path:
-    """``dest`` (``.pt``) and its card from the weights in ``source``, checked by loading them back."""
-    if dest.suffix != ".pt":
-        raise ConfigError(f"destination {dest} is invalid: allowed a name ending in .pt")
-    state = read_state_dict(source)
-    spec = infer_network(state, card.activation)
-    load_policy(source, card)  # the weights fit the card's observation and the 13 actions
-    exported = PolicyCard(card.observation, card.linear_fraction, card.yaw_fraction, card.training,
-                          card.normalization, spec.activation, {"pi": list(spec.pi), "vf": list(spec.vf)})
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    write_state_dict(state, dest)
-    write_text_atomic(dest.with_suffix(".json"), json.dumps(exported.to_json(), indent=2) + "\n")
-    return dest
+from controllers.ppo import load_card, read_card
+from studies.harness.cli import OneLineParser, run_cli
+from studies.training.policy_export import export_policy
 
 
 def main() -> int:

@@ -12,14 +12,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-
 from controllers.linear.autopilot import AXES, MODEL_FILE, AutopilotModel, fit_step, response_error
 from sim.step_response import step_response
-from studies.cli import OneLineParser, output_folder, run_cli
+from studies.figures import pyplot as plt
+from studies.harness.cli import OneLineParser, output_folder, run_cli
 
 STEPS = {"vx": 2.0, "vy": 2.0, "vz": 2.0, "yaw_rate": 1.0}
 

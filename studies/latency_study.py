@@ -16,10 +16,6 @@ import math
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 from controllers.config import write_text_atomic
@@ -27,9 +23,10 @@ from controllers.registry import resolve
 from sim.compute import PROFILES
 from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
-from studies.cli import OneLineParser, output_folder, run_cli
-from studies.run import run_study
-from studies.spec import StudySpec
+from studies.figures import pyplot as plt
+from studies.harness.cli import OneLineParser, output_folder, run_cli
+from studies.harness.run import run_study
+from studies.harness.spec import StudySpec
 
 CELL_METRICS = ("length", "avg_distance", "perception_age_s", "frames_dropped")
 
@@ -96,7 +93,7 @@ def main() -> int:
     base = output_folder(args.out) / args.dist
     table: dict[str, Any] = {}
     for key, spec in specs.items():
-        res = run_study(spec, base / key, progress=not args.quiet, plots=False)
+        res = run_study(spec, base / key, progress=not args.quiet)
         table[key] = {"cells": {c: {m: cell(res.episodes, c, m) for m in CELL_METRICS} for c in controllers},
                       "lengths": {c: [r.metrics["length"] for r in res.of(c) if not r.failed] for c in controllers},
                       "tracked": {c: sum(r.termination == "max_steps" for r in res.of(c)) for c in controllers}}

@@ -24,7 +24,7 @@ from sim.datasets import (
     generate_evaluation_set,
     generate_training_set,
 )
-from studies.cli import OneLineParser, fail, run_cli
+from studies.harness.cli import OneLineParser, fail, run_cli
 
 
 def main() -> int:

@@ -25,10 +25,6 @@ from pathlib import Path
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 from tqdm import tqdm
 
@@ -37,8 +33,9 @@ from perception.box import BoundingBox, Detection
 from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.tracking import KcfTracker, Tracker, YoloTracker
 from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
-from studies.cli import OneLineParser, fail, run_cli
-from studies.detector_data import load_rgb, read_labels
+from studies.figures import pyplot as plt
+from studies.harness.cli import OneLineParser, fail, run_cli
+from studies.training.detector_data import load_rgb, read_labels
 
 TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf")
 PLOT_SEQUENCE = "random_complex_0"

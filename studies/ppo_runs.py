@@ -4,7 +4,7 @@
         --table docs/ppo_runs.md
 
 A row: recipe and what was changed from it, seed, steps, wall time, and the selected checkpoint
-(``studies/ppo_selection.py``: step, episodes kept of the held-out evaluation, mean |d - d*|).
+(``studies/training/ppo_selection.py``: step, episodes kept of the held-out evaluation, mean |d - d*|).
 """
 
 from __future__ import annotations
@@ -14,14 +14,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-
 from controllers.config import ConfigError, from_dict, load_yaml, to_dict, write_text_atomic
-from studies.cli import OneLineParser, run_cli
-from studies.learning_curves import learning_curves, read_rows, selected
-from studies.ppo_setup import TrainingSetup, recipe
+from studies.figures.learning_curves import learning_curves, read_rows, selected
+from studies.harness.cli import OneLineParser, run_cli
+from studies.training.ppo_setup import TrainingSetup, recipe
 
 
 def parser() -> OneLineParser:

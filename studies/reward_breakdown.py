@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 
 from controllers.registry import resolve
-from studies import episode_log
-from studies.cli import OneLineParser, add_override_args, collect_overrides, run_cli
-from studies.run import run_study
-from studies.spec import StudySpec
+from studies.harness import episode_log
+from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, run_cli
+from studies.harness.run import run_study
+from studies.harness.spec import StudySpec
 
 
 def main() -> int:
@@ -39,7 +39,7 @@ def main() -> int:
     spec = StudySpec(controllers=controllers, episodes=args.episodes, max_steps=args.max_steps, seed=args.seed,
                      workers=args.workers, env=env, controller_config=overrides, save_episodes="all")
     with tempfile.TemporaryDirectory() as tmp:
-        res = run_study(spec, Path(tmp), progress=False, plots=False)
+        res = run_study(spec, Path(tmp), progress=False)
         print(f"nominal, {args.episodes} episodes of up to {args.max_steps} steps, seeds {args.seed}-"
               f"{args.seed + args.episodes - 1}, projected perception (means over episodes)\n")
         print("| controller | return | length | R_a per step | R_t per step | R_c per step | avg distance (m) |")

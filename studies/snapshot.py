@@ -17,7 +17,7 @@ from controllers.registry import make
 from sim.config import EnvConfig, ScenarioConfig
 from sim.env import ActiveTrackingEnv
 from sim.maneuvers import DISTRIBUTIONS
-from studies.cli import OneLineParser, fail, run_cli
+from studies.harness.cli import OneLineParser, fail, run_cli
 
 
 def main() -> int:

@@ -9,10 +9,10 @@ evaluation and every --checkpoint-every steps: the SB3 zip and, beside it, the n
 statistics as JSON; ledger.json holds their sha256, and --resume loads only a checkpoint that
 matches it, since loading an SB3 zip unpickles it), progress_*.csv (SB3's update log: entropy,
 approx_kl, clip fraction, ...), tb/ (TensorBoard), episodes.csv (training episodes) and
-evaluations.csv (the selection evaluations: ``studies/ppo_selection.py``), learning_curves.png,
+evaluations.csv (the selection evaluations: ``studies/training/ppo_selection.py``), learning_curves.png,
 and at the end policy.pt (the network's tensors only, ``controllers.policy_file``) with its model
 card policy.json: the **selected** checkpoint (most episodes kept, then closest to d*),
-not the last one. Recipes and hyperparameters: ``studies/ppo_setup.py``; change them with
+not the last one. Recipes and hyperparameters: ``studies/training/ppo_setup.py``; change them with
 --set ppo.ent_coef=0.01, --set training.shaping=0, the env with --set env.wind.enabled=false.
 """
 
@@ -30,10 +30,10 @@ from typing import Any
 from controllers.config import ConfigError, dump_yaml, from_dict, load_yaml, to_dict, write_text_atomic
 from controllers.ppo import ObservationNormalization
 from sim.frontends import FRONT_ENDS
-from studies.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
-from studies.content_hash import CheckpointLedger
-from studies.export_policy import export_policy
-from studies.ppo_selection import (
+from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
+from studies.harness.content_hash import CheckpointLedger
+from studies.training.policy_export import export_policy
+from studies.training.ppo_selection import (
     SCORE_HEADER,
     SELECTION_EPISODES,
     SELECTION_MAX_STEPS,
@@ -42,7 +42,7 @@ from studies.ppo_selection import (
     evaluation_config,
     selection_seeds,
 )
-from studies.ppo_setup import (
+from studies.training.ppo_setup import (
     DEFAULT_RECIPE,
     RECIPES,
     VEC_ENVS,
@@ -64,7 +64,7 @@ def parser() -> OneLineParser:
     p.add_argument("--steps", type=int, default=1_000_000, help="total environment steps (default: 1e6)")
     p.add_argument("--seed", type=int, default=0, help="seed of the policy and of the training envs (default: 0)")
     p.add_argument("--recipe", default=DEFAULT_RECIPE, choices=list(RECIPES),
-                   help=f"training recipe, before --set (default: {DEFAULT_RECIPE}; see studies/ppo_setup.py)")
+                   help=f"training recipe, before --set (default: {DEFAULT_RECIPE}; see studies/training/ppo_setup.py)")
     p.add_argument("--perception", default="projected", choices=list(FRONT_ENDS),
                    help="front-end while training (default: projected; yolo trains on rendered frames)")
     p.add_argument("--n-envs", type=int, default=2,
@@ -287,7 +287,7 @@ def train(args: Any) -> dict[str, Any]:
     every = segments.update(model.num_timesteps)
     wall = segments.current["wall_s"]
     selected = _ship_selected(setup, out, logs, every)
-    from studies.learning_curves import learning_curves
+    from studies.figures.learning_curves import learning_curves
 
     learning_curves([(f"seed {setup.seed}", out)], out / "learning_curves.png")
     return {"timesteps": model.num_timesteps, "segment_wall_s": wall, "selected": selected,

@@ -24,10 +24,10 @@ import yaml
 from scipy.optimize import minimize
 
 from controllers.config import write_text_atomic
-from studies.cli import OneLineParser, fail, run_cli
-from studies.rollout import run_episode
-from studies.run import tasks
-from studies.spec import StudySpec
+from studies.harness.cli import OneLineParser, fail, run_cli
+from studies.harness.rollout import run_episode
+from studies.harness.run import tasks
+from studies.harness.spec import StudySpec
 
 TUNED = ("k_psi", "kd_psi", "k_y", "k_z", "kd_z", "k_x", "kd_x")
 # hand-set starting point (not the current defaults, so the command reproduces them)

@@ -28,15 +28,16 @@ def test_readme_plugin_command_runs_from_the_plugin_s_folder(tmp_path):
     import os
     import shlex
     import subprocess
-    import sys
+
+    from cli_scripts import command
 
     text = README.read_text()
     example = re.search(r"<!-- example: add-controller -->\s*```python\n(.*?)```", text, re.S).group(1)
     (tmp_path / "my_controllers.py").write_text(example)
-    command = re.search(r"```bash\n(python studies/case_study.py --controllers pid,my_controllers:\S+.*?)\n```",
+    written = re.search(r"```bash\n(python studies/case_study.py --controllers pid,my_controllers:\S+.*?)\n```",
                         text, re.S).group(1)
-    argv = shlex.split(command)
-    argv[:2] = [sys.executable, str(README.parent / "studies" / "case_study.py")]
+    argv = shlex.split(written)
+    argv[:2] = command("case_study.py")
     small = ["--episodes", "2", "--max-steps", "30", "--perception", "projected", "--workers", "2", "--quiet",
              "--no-plots", "--out", str(tmp_path / "out")]
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}

@@ -7,20 +7,18 @@ import os
 import pickle
 import shutil
 import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
+from cli_scripts import command
 
 from controllers.base import ControllerContext
 from controllers.policy_file import PolicyError, read_state_dict
 from controllers.ppo import SHIPPED_POLICY, PpoConfig, PpoPolicy
 from sim import ActiveTrackingEnv
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 class _Payload:
@@ -70,7 +68,7 @@ def test_a_payload_in_the_weights_is_refused(tmp_path):
 def test_the_study_command_line_runs_a_crafted_zip_without_running_its_payload(tmp_path):
     marker = tmp_path / "pwned"
     evil = _sb3_zip(tmp_path / "evil.zip", marker, "data")
-    proc = subprocess.run([sys.executable, str(ROOT / "studies" / "case_study.py"), "--controllers", "ppo",
+    proc = subprocess.run([*command("case_study.py"), "--controllers", "ppo",
                            "--set", f"ppo.policy={evil}", "--episodes", "1", "--max-steps", "5", "--perception",
                            "projected", "--out", str(tmp_path / "out"), "--quiet", "--no-plots"],
                           capture_output=True, text=True, timeout=180)

@@ -3,13 +3,13 @@
 import json
 import shutil
 import subprocess
-import sys
 from argparse import Namespace
 from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
+from cli_scripts import command
 
 from controllers.actions import action_commands
 from controllers.base import ControllerContext, VelocityCommand
@@ -17,8 +17,8 @@ from controllers.config import ConfigError
 from controllers.policy_file import read_state_dict
 from controllers.ppo import SHIPPED_POLICY, PolicyCard, PolicyError, PpoConfig, PpoPolicy, load_card
 from sim import ActiveTrackingEnv
-from studies.ppo_selection import CASE_STUDY_SEEDS, SELECTION_SEED, selection_seeds
 from studies.train_ppo import TRAIN_SEED_BASE, checkpoint_path, parser, train
+from studies.training.ppo_selection import CASE_STUDY_SEEDS, SELECTION_SEED, selection_seeds
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -167,7 +167,7 @@ def test_incompatible_policy_is_refused(trained, tmp_path):
 ])
 def test_train_cli_bad_input_is_one_line_and_exit_2(tmp_path, argv, needle):
     out = tmp_path / "run"
-    proc = subprocess.run([sys.executable, str(ROOT / "studies" / "train_ppo.py"), "--out", str(out), *argv],
+    proc = subprocess.run([*command("train_ppo.py"), "--out", str(out), *argv],
                           capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.count("\n") == 1 and needle in proc.stderr

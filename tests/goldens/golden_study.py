@@ -36,7 +36,7 @@ TOLERANCES = {
 
 def golden_metrics(controller: str, config: dict | None = None) -> list[dict]:
     spec = StudySpec(controllers=(controller,), controller_config={controller: config} if config else {}, **SPEC)
-    res = run_study(spec, out=None, progress=False, plots=False)
+    res = run_study(spec, out=None, progress=False)
     return [{"episode": r.episode, "termination": r.termination,
              **{k: r.metrics[k] for k in TOLERANCES}} for r in res.episodes]
 

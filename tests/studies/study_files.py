@@ -4,7 +4,7 @@ import csv
 import io
 from pathlib import Path
 
-from studies.metrics import TIMING_METRICS
+from studies.harness.metrics import TIMING_METRICS
 
 
 def csv_without_timing(path: Path) -> str:

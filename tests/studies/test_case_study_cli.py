@@ -2,16 +2,16 @@
 
 import csv
 import subprocess
-import sys
 from pathlib import Path
 
-SCRIPT = Path(__file__).resolve().parents[2] / "studies" / "case_study.py"
+from cli_scripts import command
+
 HERE = Path(__file__).resolve().parent
 
 
 def _run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
     env = {"PYTHONPATH": str(HERE), "PATH": "/usr/bin:/bin"}
-    return subprocess.run([sys.executable, str(SCRIPT), *args], capture_output=True, text=True,
+    return subprocess.run(command("case_study.py", *args), capture_output=True, text=True,
                           timeout=300, cwd=cwd, env=env)
 
 

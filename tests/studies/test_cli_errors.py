@@ -5,18 +5,16 @@ import json
 import os
 import shutil
 import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_scripts import command
 
 from controllers.ppo import SHIPPED_POLICY
 from sim.maneuvers import SineManeuver
-from studies.episode_log import ARRAY_SHAPES
-
-STUDIES = Path(__file__).resolve().parents[2] / "studies"
+from studies.harness.episode_log import ARRAY_SHAPES
 
 
 @pytest.fixture(scope="module")
@@ -102,7 +100,7 @@ CASES = [
 def test_bad_input_is_one_line_and_exit_2(files, tmp_path, script, argv, needle):
     out = tmp_path / "out"
     args = [a.replace("{d}", str(files)) for a in argv]
-    proc = subprocess.run([sys.executable, str(STUDIES / script), *args, "--out", str(out)], capture_output=True,
+    proc = subprocess.run([*command(script, *args), "--out", str(out)], capture_output=True,
                           text=True, timeout=180, cwd=tmp_path)
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr, proc.stderr

@@ -2,17 +2,19 @@
 
 import math
 import subprocess
-import sys
 from pathlib import Path
 
 import cv2
 import numpy as np
 import pytest
+from cli_scripts import command
 
-from studies import StudySpec, episode_log, run_study
-from studies.episode import replay
-from studies.episode_plots import lost_steps, timeseries_figure, trajectory_figure
-from studies.metrics import TIMING_METRICS
+from studies import StudySpec, run_study
+from studies.figures.episode_plots import lost_steps, timeseries_figure, trajectory_figure
+from studies.figures.episode_video import EpisodeVideo
+from studies.harness import episode_log
+from studies.harness.metrics import TIMING_METRICS
+from studies.harness.replay import replay
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -29,7 +31,7 @@ def study(tmp_path_factory):
     out = tmp_path_factory.mktemp("study")
     spec = StudySpec(controllers=("pid", "sample_controllers:Hover"), distribution="high_amp", episodes=2,
                      max_steps=120, seed=5, workers=1, save_episodes="worst")
-    return run_study(spec, out, progress=False, plots=False), out
+    return run_study(spec, out, progress=False), out
 
 
 def test_study_keeps_the_worst_episode_of_each_controller(study):
@@ -53,7 +55,9 @@ def test_replaying_a_study_episode_gives_the_metrics_the_study_recorded(study):
 
 def test_video_has_one_readable_frame_per_step_and_the_reset(tmp_path):
     video = tmp_path / "ep.mp4"
-    log = replay("pid", "nominal", 0, "projected", 25, video=video)
+    writer = EpisodeVideo(video)
+    log = replay("pid", "nominal", 0, "projected", 25, observer=writer)
+    writer.close()
     cap = cv2.VideoCapture(str(video))
     frames = []
     while True:
@@ -79,12 +83,12 @@ def test_plots_are_written_for_an_episode_that_ends_early(tmp_path):
 def test_episode_cli_plots_a_saved_log_and_rejects_a_corrupt_one(study, tmp_path):
     _, out = study
     saved = next((out / "episodes").glob("pid_*.npz"))
-    ok = subprocess.run([sys.executable, str(ROOT / "studies" / "episode.py"), "--from", str(saved),
+    ok = subprocess.run([*command("episode.py"), "--from", str(saved),
                          "--out", str(tmp_path / "view")], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert ok.returncode == 0, ok.stderr
     assert (tmp_path / "view" / "timeseries.png").exists() and (tmp_path / "view" / "trajectory.png").exists()
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"garbage")
-    proc = subprocess.run([sys.executable, str(ROOT / "studies" / "episode.py"), "--from", str(bad)],
+    proc = subprocess.run([*command("episode.py"), "--from", str(bad)],
                           capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "unreadable" in proc.stderr

@@ -5,18 +5,17 @@ import os
 import shutil
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
+from cli_scripts import command
 from study_files import csv_without_timing
 
 from controllers.config import ConfigError
 from studies import StudySpec, run_study
 
 HERE = Path(__file__).resolve().parent
-SCRIPT = HERE.parents[1] / "studies" / "case_study.py"
 
 
 def test_hang_solver_failure_and_lost_physics_fail_their_episodes_only(tmp_path):
@@ -24,7 +23,7 @@ def test_hang_solver_failure_and_lost_physics_fail_their_episodes_only(tmp_path)
              "sample_controllers:LosesPhysicsAtStep5", "pid")
     spec = StudySpec(controllers=names, episodes=2, max_steps=30, workers=1, step_budget_s=0.5)
     t0 = time.perf_counter()
-    res = run_study(spec, tmp_path, progress=False, plots=False)
+    res = run_study(spec, tmp_path, progress=False)
     assert time.perf_counter() - t0 < 30  # the two 60 s hangs were cut at the 0.5 s budget
     hang, solver, lost, pid = (res.of(n) for n in names)
     assert all(r.failed and "step budget" in r.error and r.metrics["length"] == 2 for r in hang)
@@ -42,28 +41,28 @@ SMALL = dict(controllers=("pid", "sample_controllers:Hover"), distribution="high
 
 def test_a_study_resumes_from_its_journal_with_the_same_numbers(tmp_path):
     full = tmp_path / "full"
-    run_study(StudySpec(**SMALL, workers=1), full, progress=False, plots=False)
+    run_study(StudySpec(**SMALL, workers=1), full, progress=False)
     part = tmp_path / "part"
     part.mkdir()
     shutil.copy(full / "study.json", part)
     lines = (full / "episodes.jsonl").read_text().splitlines(keepends=True)
     assert len(lines) == 6
     (part / "episodes.jsonl").write_text("".join(lines[:3]) + lines[3][:25])  # a crash mid-line
-    res = run_study(StudySpec(**SMALL, workers=1), part, progress=False, plots=False)
+    res = run_study(StudySpec(**SMALL, workers=1), part, progress=False)
     assert res.resumed == 3
     assert len((part / "episodes.jsonl").read_text().splitlines()) == 6  # the fragment was dropped
     assert csv_without_timing(part / "episodes.csv") == csv_without_timing(full / "episodes.csv")
 
 
 def test_a_different_study_in_the_same_folder_is_refused(tmp_path):
-    run_study(StudySpec(**SMALL, workers=1), tmp_path, progress=False, plots=False)
+    run_study(StudySpec(**SMALL, workers=1), tmp_path, progress=False)
     with pytest.raises(ConfigError, match=r"different study \(env.scenario.max_steps: 40 there, 50 now\)"):
-        run_study(StudySpec(**{**SMALL, "max_steps": 50}, workers=1), tmp_path, progress=False, plots=False)
+        run_study(StudySpec(**{**SMALL, "max_steps": 50}, workers=1), tmp_path, progress=False)
 
 
 def _cli(out: Path, workers: int) -> list[str]:
     # SlowHover (20 ms an act) keeps the run several seconds long, so the interrupt lands mid-study
-    return [sys.executable, str(SCRIPT), "--dist", "high_amp", "--controllers", "pid,sample_controllers:SlowHover",
+    return [*command("case_study.py"), "--dist", "high_amp", "--controllers", "pid,sample_controllers:SlowHover",
             "--episodes", "4", "--max-steps", "60", "--perception", "projected", "--workers", str(workers),
             "--out", str(out), "--quiet", "--no-plots"]
 
@@ -114,7 +113,7 @@ def test_an_interrupted_cli_study_leaves_a_consistent_folder_and_resumes(tmp_pat
 def test_ray_executor_gives_the_local_pool_s_numbers(tmp_path):
     pytest.importorskip("ray")
     spec = dict(SMALL, episodes=2)
-    run_study(StudySpec(**spec, workers=2), tmp_path / "local", progress=False, plots=False)
-    run_study(StudySpec(**spec, workers=2, executor="ray"), tmp_path / "ray", progress=False, plots=False)
+    run_study(StudySpec(**spec, workers=2), tmp_path / "local", progress=False)
+    run_study(StudySpec(**spec, workers=2, executor="ray"), tmp_path / "ray", progress=False)
     assert csv_without_timing(tmp_path / "ray" / "episodes.csv") == \
         csv_without_timing(tmp_path / "local" / "episodes.csv")

@@ -6,7 +6,8 @@ import json
 import pytest
 
 from studies import StudySpec, run_study
-from studies.metrics import TIMING_METRICS
+from studies.figures.box_plots import study_box_plots
+from studies.harness.metrics import TIMING_METRICS
 
 
 def _rows(path):
@@ -28,6 +29,8 @@ def test_user_controller_runs_next_to_pid_and_outputs_are_written(tmp_path):
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert set(summary) == {"pid", "sample_controllers:Hover"}
     assert summary["pid"]["metrics"]["length"]["n"] == 2
+    assert not list(tmp_path.glob("*.png"))  # the harness is headless: the command lines draw
+    study_box_plots(res.episodes, spec.controllers, "t", tmp_path, 8.0)
     for name in ("box_length", "box_distance"):
         assert (tmp_path / f"{name}.png").stat().st_size > 1000
         assert (tmp_path / f"{name}.pdf").stat().st_size > 1000
@@ -37,8 +40,8 @@ def test_user_controller_runs_next_to_pid_and_outputs_are_written(tmp_path):
 
 def test_results_do_not_depend_on_worker_count(tmp_path):
     spec = dict(controllers=("pid",), episodes=3, max_steps=60, distribution="high_amp")
-    run_study(StudySpec(**spec, workers=1), tmp_path / "one", progress=False, plots=False)
-    run_study(StudySpec(**spec, workers=2), tmp_path / "two", progress=False, plots=False)
+    run_study(StudySpec(**spec, workers=1), tmp_path / "one", progress=False)
+    run_study(StudySpec(**spec, workers=2), tmp_path / "two", progress=False)
     one, two = _rows(tmp_path / "one" / "episodes.csv"), _rows(tmp_path / "two" / "episodes.csv")
     for row in one + two:
         for key in TIMING_METRICS:
@@ -49,7 +52,7 @@ def test_results_do_not_depend_on_worker_count(tmp_path):
 def test_faulty_controllers_fail_their_episodes_and_the_study_goes_on(tmp_path):
     spec = StudySpec(controllers=("sample_controllers:RaisesAtStep5", "sample_controllers:NanAtStep3", "pid"),
                      episodes=2, max_steps=40, workers=1)
-    res = run_study(spec, tmp_path, progress=False, plots=False)
+    res = run_study(spec, tmp_path, progress=False)
     raiser, nan, pid = res.of(spec.controllers[0]), res.of(spec.controllers[1]), res.of("pid")
     assert all(r.failed and "sensor fusion diverged" in r.error for r in raiser)
     assert all(r.metrics["length"] == 4 for r in raiser)

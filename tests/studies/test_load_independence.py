@@ -35,12 +35,12 @@ def _freeze_workers_at_random(parent: int, stop: threading.Event, frozen: list[i
 
 
 def test_frozen_and_resumed_workers_give_the_undisturbed_episodes(tmp_path):
-    run_study(StudySpec(**SPEC), tmp_path / "idle", progress=False, plots=False)
+    run_study(StudySpec(**SPEC), tmp_path / "idle", progress=False)
     stop, frozen = threading.Event(), []
     freezer = threading.Thread(target=_freeze_workers_at_random, args=(os.getpid(), stop, frozen))
     freezer.start()
     try:
-        run_study(StudySpec(**SPEC), tmp_path / "loaded", progress=False, plots=False)
+        run_study(StudySpec(**SPEC), tmp_path / "loaded", progress=False)
     finally:
         stop.set()
         freezer.join()

@@ -13,7 +13,8 @@ from controllers.ppo import PpoConfig, PpoPolicy
 from sim import ActiveTrackingEnv
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
-from studies.ppo_setup import (
+from studies.train_ppo import parser, train
+from studies.training.ppo_setup import (
     RECIPES,
     DistanceShaping,
     TrainingSetup,
@@ -21,7 +22,6 @@ from studies.ppo_setup import (
     recipe,
     restore_normalization,
 )
-from studies.train_ppo import parser, train
 
 HOVER = 12
 

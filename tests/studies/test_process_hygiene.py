@@ -4,21 +4,20 @@ wait for the running episodes, and plugin code that exits or interrupts fails on
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
+from cli_scripts import command
 
 from studies import StudySpec, run_study
 
 HERE = Path(__file__).resolve().parent
-SCRIPT = HERE.parents[1] / "studies" / "case_study.py"
 PROMPT_S = 15  # an episode below lasts 40 s (2000 steps x 20 ms): stopping within 15 s did not wait for it
 
 
 def _long_study(out: Path, workers: int) -> subprocess.Popen:
-    cmd = [sys.executable, str(SCRIPT), "--controllers", "sample_controllers:SlowHover", "--episodes", "4",
+    cmd = [*command("case_study.py"), "--controllers", "sample_controllers:SlowHover", "--episodes", "4",
            "--max-steps", "2000", "--dist", "low_amp", "--perception", "projected", "--workers", str(workers),
            "--out", str(out), "--quiet", "--no-plots"]
     return subprocess.Popen(cmd, env={**os.environ, "PYTHONPATH": str(HERE)}, stdout=subprocess.PIPE,
@@ -87,7 +86,7 @@ def test_sigterm_and_ctrl_c_stop_promptly_with_one_line(tmp_path, signum, code, 
 def test_plugin_code_that_exits_or_interrupts_fails_its_episodes_and_the_study_goes_on(tmp_path, workers):
     names = ("sample_controllers:ExitsAtStep3", "sample_controllers:InterruptsAtStep3", "pid")
     res = run_study(StudySpec(controllers=names, episodes=2, max_steps=20, workers=workers), tmp_path,
-                    progress=False, plots=False)
+                    progress=False)
     exits, interrupts, pid = (res.of(n) for n in names)
     assert all(r.failed and r.error.startswith("SystemExit: 0") and r.metrics["length"] == 2 for r in exits)
     assert all(r.failed and r.error.startswith("KeyboardInterrupt") for r in interrupts)
@@ -96,7 +95,7 @@ def test_plugin_code_that_exits_or_interrupts_fails_its_episodes_and_the_study_g
 
 
 def test_a_cli_study_with_a_plugin_calling_sys_exit_writes_its_outputs(tmp_path):
-    cmd = [sys.executable, str(SCRIPT), "--controllers", "pid,sample_controllers:ExitsAtStep3", "--episodes", "1",
+    cmd = [*command("case_study.py"), "--controllers", "pid,sample_controllers:ExitsAtStep3", "--episodes", "1",
            "--max-steps", "10", "--perception", "projected", "--workers", "1", "--out", str(tmp_path), "--quiet",
            "--no-plots"]
     proc = subprocess.run(cmd, env={**os.environ, "PYTHONPATH": str(HERE)}, capture_output=True, text=True,

@@ -6,29 +6,28 @@ import os
 import shutil
 import stat
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from cli_scripts import command
 
 from controllers.config import ConfigError, merge
 from controllers.pid import PidConfig
 from controllers.ppo import SHIPPED_POLICY
 from studies import StudySpec, run_study
-from studies.journal import FolderInUseError, Journal
-from studies.provenance import DependencyChangedError
-from studies.rollout import run_episode
-from studies.run import controller_configs, tasks
+from studies.harness.journal import FolderInUseError, Journal
+from studies.harness.provenance import DependencyChangedError
+from studies.harness.rollout import run_episode
+from studies.harness.run import controller_configs, tasks
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
-SCRIPT = ROOT / "studies" / "case_study.py"
 TINY = dict(controllers=("pid",), episodes=1, max_steps=5, workers=1)
 
 
 def _cli(out: Path) -> list[str]:
     # SlowHover (20 ms an act) makes each study last seconds, so the two surely overlap
-    return [sys.executable, str(SCRIPT), "--controllers", "pid,sample_controllers:SlowHover", "--episodes", "3",
+    return [*command("case_study.py"), "--controllers", "pid,sample_controllers:SlowHover", "--episodes", "3",
             "--max-steps", "60", "--perception", "projected", "--workers", "1", "--out", str(out), "--quiet",
             "--no-plots"]
 
@@ -51,21 +50,21 @@ def test_a_held_folder_refuses_a_second_study_before_it_writes(tmp_path):
     with Journal(tmp_path, {"a": 1}) as holder:
         holder.open()
         with pytest.raises(FolderInUseError, match=f"pid {os.getpid()}"):
-            run_study(StudySpec(**TINY), tmp_path, progress=False, plots=False)
+            run_study(StudySpec(**TINY), tmp_path, progress=False)
         assert not (tmp_path / "episodes.csv").exists()
-    run_study(StudySpec(**TINY), tmp_path / "after", progress=False, plots=False)  # released: usable again
+    run_study(StudySpec(**TINY), tmp_path / "after", progress=False)  # released: usable again
 
 
 def test_an_orphan_journal_is_not_adopted(tmp_path):
-    run_study(StudySpec(**TINY), tmp_path, progress=False, plots=False)
+    run_study(StudySpec(**TINY), tmp_path, progress=False)
     (tmp_path / "study.json").unlink()
     with pytest.raises(ConfigError, match="episodes.jsonl without study.json"):
-        run_study(StudySpec(**TINY), tmp_path, progress=False, plots=False)
+        run_study(StudySpec(**TINY), tmp_path, progress=False)
 
 
 @pytest.mark.parametrize("metrics", ["missing", None, "text"])
 def test_a_journal_line_with_bad_metrics_is_one_clear_error(tmp_path, metrics):
-    run_study(StudySpec(**TINY), tmp_path, progress=False, plots=False)
+    run_study(StudySpec(**TINY), tmp_path, progress=False)
     row = json.loads((tmp_path / "episodes.jsonl").read_text())
     if metrics == "missing":
         row.pop("metrics")
@@ -73,7 +72,7 @@ def test_a_journal_line_with_bad_metrics_is_one_clear_error(tmp_path, metrics):
         row["metrics"] = metrics
     (tmp_path / "episodes.jsonl").write_text(json.dumps(row) + "\n")
     with pytest.raises(ConfigError, match="episodes.jsonl line 1 is corrupt"):
-        run_study(StudySpec(**TINY), tmp_path, progress=False, plots=False)
+        run_study(StudySpec(**TINY), tmp_path, progress=False)
 
 
 def _policy_copy(folder: Path, source: Path = SHIPPED_POLICY) -> Path:
@@ -91,12 +90,12 @@ def _ppo_spec(policy: Path) -> StudySpec:
 
 def test_a_policy_changed_between_runs_is_not_resumed_into_the_old_results(tmp_path):
     policy = _policy_copy(tmp_path / "p")
-    run_study(_ppo_spec(policy), tmp_path / "out", progress=False, plots=False)
+    run_study(_ppo_spec(policy), tmp_path / "out", progress=False)
     fingerprint = json.loads((tmp_path / "out" / "study.json").read_text())
     assert fingerprint["files"] and fingerprint["code"]["sources_sha256"]
     _policy_copy(tmp_path / "p", ROOT / "docs" / "results" / "ppo" / "seeds" / "s1" / "policy.pt")  # same path
     with pytest.raises(ConfigError, match=r"different study \(files\."):
-        run_study(_ppo_spec(policy), tmp_path / "out", progress=False, plots=False)
+        run_study(_ppo_spec(policy), tmp_path / "out", progress=False)
 
 
 def test_a_policy_swapped_during_a_study_stops_it(tmp_path):
@@ -112,7 +111,7 @@ def test_a_policy_swapped_during_a_study_stops_it(tmp_path):
 def test_result_files_follow_the_umask(tmp_path):
     previous = os.umask(0o022)
     try:
-        run_study(StudySpec(**TINY), tmp_path, progress=False, plots=True)
+        run_study(StudySpec(**TINY), tmp_path, progress=False)
     finally:
         os.umask(previous)
     for name in ("episodes.csv", "summary.json", "config.yaml", "study.json", "episodes.jsonl"):

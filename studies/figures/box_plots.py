@@ -5,12 +5,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from studies.rollout import EpisodeResult
+from studies.harness.rollout import EpisodeResult
 
 LABELS = {"length": "Episode length (steps)", "avg_distance": "Average distance to target (m)"}
 
@@ -36,3 +33,11 @@ def box_plot(results: Sequence[EpisodeResult], controllers: Sequence[str], metri
         paths.append(path)
     plt.close(fig)
     return paths
+
+
+def study_box_plots(results: Sequence[EpisodeResult], controllers: Sequence[str], title: str, out: Path,
+                    desired_distance: float) -> dict[str, Path]:
+    """The case-study pair: episode length, and average distance with d* marked (PNG; PDF beside)."""
+    return {"plot_length": box_plot(results, controllers, "length", title, out / "box_length")[0],
+            "plot_distance": box_plot(results, controllers, "avg_distance", title, out / "box_distance",
+                                      reference=desired_distance)[0]}

@@ -4,13 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from studies.episode_log import EpisodeLog
+from studies.harness.episode_log import EpisodeLog
 
 SOURCE_COLORS = {"yolo": "tab:orange", "kcf": "tab:cyan", "projected": "tab:purple", "none": "tab:gray"}
 SOURCE_ROWS = ("none", "projected", "kcf", "yolo")

@@ -15,7 +15,7 @@ from pathlib import Path
 from controllers.base import Controller
 from controllers.config import ConfigError
 from sim.config import EnvConfig
-from studies.content_hash import sha256_file
+from studies.harness.content_hash import sha256_file
 
 PACKAGES = ("controllers", "perception", "sim", "studies")
 SOURCE_SUFFIXES = (".py", ".yaml", ".json", ".pt", ".onnx", ".npz")

@@ -14,8 +14,8 @@ import numpy as np
 import yaml
 
 from controllers.config import to_dict, write_text_atomic
-from studies.metrics import METRICS
-from studies.rollout import EpisodeResult
+from studies.harness.metrics import METRICS
+from studies.harness.rollout import EpisodeResult
 
 MANEUVER_COLUMNS = ("amplitude", "frequency", "plane")
 CSV_COLUMNS = ("controller", "episode", "seed", *MANEUVER_COLUMNS, *METRICS, "termination", "failed", "error")

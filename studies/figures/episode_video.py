@@ -99,3 +99,20 @@ def draw_inset(image: np.ndarray, trail: list[tuple[np.ndarray, np.ndarray]], ce
             cv2.polylines(panel, [pts], False, color, 1, cv2.LINE_AA)
         cv2.circle(panel, tuple(int(v) for v in pts[-1]), 2, color, -1)
     cv2.rectangle(image, (x0, y0), (x0 + INSET_PX - 1, y0 + INSET_PX - 1), (200, 200, 200), 1)
+
+
+def stills(video: Path, count: int, out: Path) -> list[Path]:
+    """Evenly spaced frames of the video as PNGs (for pages that cannot play MP4)."""
+    cap = cv2.VideoCapture(str(video))
+    n = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))
+    paths = []
+    for k in range(count):
+        idx = min(n - 1, round((k + 0.5) * n / count))
+        cap.set(cv2.CAP_PROP_POS_FRAMES, idx)
+        ok, frame = cap.read()
+        if ok:
+            path = out / f"still_{idx:04d}.png"
+            cv2.imwrite(str(path), frame)
+            paths.append(path)
+    cap.release()
+    return paths

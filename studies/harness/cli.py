@@ -12,9 +12,9 @@ from typing import Any, NoReturn
 from controllers.config import ConfigError, deep_merge, error_line, load_yaml, parse_overrides
 from controllers.registry import UnknownControllerError
 from sim.maneuvers import UnknownDistributionError
-from studies.executors import StudyInterruptedError
-from studies.journal import FolderInUseError
-from studies.stopping import StudyStopped, stop_on_signals
+from studies.harness.executors import StudyInterruptedError
+from studies.harness.journal import FolderInUseError
+from studies.harness.stopping import StudyStopped, stop_on_signals
 
 # bad input, in files or values: one line and exit status 2 (configs raise ValueError subclasses)
 USER_ERRORS = (ConfigError, UnknownControllerError, UnknownDistributionError, ValueError, OSError, ImportError,

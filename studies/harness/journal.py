@@ -24,7 +24,7 @@ except ImportError:  # not POSIX: no folder lock
     fcntl = None  # type: ignore[assignment]
 
 from controllers.config import ConfigError, write_text_atomic
-from studies.rollout import EpisodeResult
+from studies.harness.rollout import EpisodeResult
 
 FINGERPRINT, JOURNAL, LOCK = "study.json", "episodes.jsonl", ".lock"
 

@@ -10,8 +10,8 @@ from typing import Any
 from controllers.config import ConfigError, merge, to_dict
 from sim.config import EnvConfig
 from sim.maneuvers import distribution
-from studies.episode_log import SAVE_CHOICES
-from studies.executors import EXECUTORS, require_ray
+from studies.harness.episode_log import SAVE_CHOICES
+from studies.harness.executors import EXECUTORS, require_ray
 
 MAX_EPISODES = 100_000  # per controller: 1e5 x 100 s of flight is already weeks of compute
 

@@ -2,7 +2,7 @@
 
 Controller code is plugin code: anything it raises while being built, reset or asked to act
 (``SystemExit`` and ``KeyboardInterrupt`` included) fails its episode with the reason, and the study
-goes on. Only ``StudyStopped`` (a real SIGINT/SIGTERM, ``studies.stopping``) stops it.
+goes on. Only ``StudyStopped`` (a real SIGINT/SIGTERM, ``studies.harness.stopping``) stops it.
 """
 
 from __future__ import annotations
@@ -25,9 +25,9 @@ from sim.bullet import pybullet
 from sim.config import EnvConfig
 from sim.env import ActiveTrackingEnv
 from sim.maneuvers import Maneuver
-from studies.metrics import StepLog, episode_metrics
-from studies.provenance import check_unchanged
-from studies.stopping import StudyStopped, interrupts_handled
+from studies.harness.metrics import StepLog, episode_metrics
+from studies.harness.provenance import check_unchanged
+from studies.harness.stopping import StudyStopped, interrupts_handled
 
 
 @dataclass(frozen=True)

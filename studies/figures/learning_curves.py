@@ -3,7 +3,7 @@
 Four panels over environment steps: the training episodes' return under the paper's reward
 (binned means of the stochastic policy PPO optimises), the policy's entropy as a fraction of the
 uniform policy's (SB3's update log: a policy near 1 is still choosing between near-ties), and the
-deterministic policy's selection evaluations (``studies/ppo_selection.py``): episodes kept to the
+deterministic policy's selection evaluations (``studies/training/ppo_selection.py``): episodes kept to the
 end and mean |d - d*|. The selected checkpoint of each run is circled.
 """
 

@@ -1,9 +1,9 @@
 """``run_study``: paired episodes of several controllers on an executor, journaled, then the outputs.
 
 With an output folder the study is resumable: finished episodes are journaled as they arrive
-(``studies.journal``), and a rerun with the same ``--out`` runs only the missing ones. The final
+(``studies.harness.journal``), and a rerun with the same ``--out`` runs only the missing ones. The final
 files are written from all of them, sorted, so they do not depend on the order episodes finished in.
-Everything is validated, and every file the results depend on hashed (``studies.provenance``),
+Everything is validated, and every file the results depend on hashed (``studies.harness.provenance``),
 before anything is written; the folder is locked while the study runs.
 """
 
@@ -18,16 +18,15 @@ from tqdm import tqdm
 from controllers.config import to_dict
 from controllers.registry import make, resolve
 from sim.frontends import check_front_end
-from studies import episode_log
-from studies.executors import execute
-from studies.journal import Journal
-from studies.metrics import METRICS
-from studies.plots import box_plot
-from studies.provenance import check_unchanged, code_version, dependency_files
-from studies.results import summarize, write_outputs
-from studies.rollout import EpisodeResult, EpisodeTask
-from studies.spec import StudySpec
-from studies.stopping import stop_on_signals
+from studies.harness import episode_log
+from studies.harness.executors import execute
+from studies.harness.journal import Journal
+from studies.harness.metrics import METRICS
+from studies.harness.provenance import check_unchanged, code_version, dependency_files
+from studies.harness.results import summarize, write_outputs
+from studies.harness.rollout import EpisodeResult, EpisodeTask
+from studies.harness.spec import StudySpec
+from studies.harness.stopping import stop_on_signals
 
 
 @dataclass
@@ -64,8 +63,7 @@ def controller_configs(spec: StudySpec) -> dict[str, Any]:
     return {"controllers": out, "files": dependency_files(spec.env_config(), built)}
 
 
-def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = True,
-              plots: bool = True) -> Results:
+def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = True) -> Results:
     """Run every (episode, controller) pair not already in ``out``; results do not depend on the
     worker count, the executor, or on being resumed."""
     env_config = spec.env_config()
@@ -79,11 +77,11 @@ def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = T
                    "files": files, "code": code_version()}
     journal = Journal(Path(out), fingerprint) if out is not None else _NoJournal()
     with stop_on_signals(), journal:
-        return _run(spec, out, todo, journal, config, files, progress, plots)
+        return _run(spec, out, todo, journal, config, files, progress)
 
 
 def _run(spec: StudySpec, out: str | Path | None, todo: list[EpisodeTask], journal: Journal | _NoJournal,
-         config: dict[str, Any], files: dict[str, str], progress: bool, plots: bool) -> Results:
+         config: dict[str, Any], files: dict[str, str], progress: bool) -> Results:
     env_config = spec.env_config()
     done = journal.open()
     results = [done[k] for k in ((t.controller, t.episode) for t in todo) if k in done]
@@ -116,12 +114,6 @@ def _run(spec: StudySpec, out: str | Path | None, todo: list[EpisodeTask], journ
                 if path.name not in keep:
                     path.unlink()
             paths["episodes_dir"] = logs_dir
-        if plots:
-            title = f"{spec.distribution}, {spec.episodes} episodes, {spec.perception} perception"
-            dstar = env_config.scenario.desired_distance
-            paths["plot_length"] = box_plot(results, spec.controllers, "length", title, out / "box_length")[0]
-            paths["plot_distance"] = box_plot(results, spec.controllers, "avg_distance", title,
-                                              out / "box_distance", reference=dstar)[0]
     return Results(spec, results, summary, paths, resumed=len(done))
 
 

@@ -15,8 +15,8 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from controllers.config import ConfigError
-from studies.rollout import EpisodeResult, EpisodeTask, run_episode
-from studies.stopping import init_worker
+from studies.harness.rollout import EpisodeResult, EpisodeTask, run_episode
+from studies.harness.stopping import init_worker
 
 EXECUTORS = ("local", "ray")
 
