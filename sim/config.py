@@ -9,6 +9,8 @@ from controllers.base import Limits
 from controllers.observation import ObservationConfig
 from perception.detector import DETECTION_THRESHOLD
 from perception.pipeline import PipelineConfig
+from perception.plugins import UnknownPluginError
+from perception.registry import tracker_class
 from sim.camera import CameraConfig
 from sim.compute import profile as compute_profile
 from sim.frontends import FRONT_ENDS, DetectorConfig
@@ -89,7 +91,11 @@ class EnvConfig:
     def __post_init__(self) -> None:
         compute_profile(self.hardware)
         if self.perception not in FRONT_ENDS:
-            raise ValueError(f"perception={self.perception!r} is invalid: allowed {', '.join(FRONT_ENDS)}")
+            try:
+                tracker_class(self.perception)
+            except UnknownPluginError as exc:
+                raise ValueError(f"perception={self.perception!r} is invalid: allowed {', '.join(FRONT_ENDS)}, "
+                                 f"or a tracker plugin ({exc})") from None
         if self.pipeline.threshold != DETECTION_THRESHOLD:  # the front-end takes detector.threshold
             raise ValueError(f"pipeline.threshold={self.pipeline.threshold} is not used in the env: set "
                              f"detector.threshold instead (the one threshold every rendered front-end applies)")

@@ -1,24 +1,27 @@
 """Perception front-ends of the environment: projected (no frames) or a tracker on rendered frames.
 
 - ``projected``: the detector error model on the true view (``sim.sensing``), no rendering;
-- ``yolo``, ``kcf``, ``yolo_kcf``: the FPV frame is rendered every step and handed to the
-  tracker of that name (``perception.tracking`` / ``perception.pipeline``), which sees pixels only.
+- ``yolo``, ``kcf``, ``yolo_kcf``, or a tracker plugin (``perception.registry``): the FPV frame is
+  rendered every step and handed to the tracker of that name, which sees pixels only. Its detector
+  is ``detector.name`` (the shipped YOLO by default, or a plugin built with ``detector.options``).
 """
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
-from typing import Literal
+from dataclasses import dataclass, field, replace
+from typing import Any, Literal
 
 import numpy as np
 
 from perception.box import Detection
-from perception.detector import DETECTION_THRESHOLD
+from perception.detector import DETECTION_THRESHOLD, Detector
 from perception.pipeline import PipelineConfig, YoloKcfTracker
-from perception.tracking import KcfTracker, Tracker, YoloTracker
-from perception.yolo import DEFAULT_WEIGHTS, YoloDetector, load_model
+from perception.registry import make_detector, tracker_class
+from perception.tracking import Tracker
+from perception.yolo import DEFAULT_WEIGHTS, load_model
 from sim.camera import Frame
 from sim.sensing import DetectorErrorModel, ProjectedPerception, TargetView
 
@@ -27,23 +30,42 @@ FRONT_ENDS = ("projected", "yolo", "kcf", "yolo_kcf")
 
 @dataclass(frozen=True)
 class DetectorConfig:
-    """The rendered front-ends' detector: weights file ('' = the shipped ones), backend, threads,
-    and the confidence threshold every rendered front-end applies (the paper's 0.75)."""
+    """The rendered front-ends' detector and the confidence threshold every rendered front-end
+    applies (the paper's 0.75). ``name``: ``yolo`` (the shipped network: ``weights`` '' = the
+    shipped ones, ``backend``, ``threads``), or another detector (``perception.registry``: a
+    built-in, an entry point, or ``module:Class``) built with ``options`` as keyword arguments."""
 
+    name: str = "yolo"
     weights: str = ""
     backend: Literal["torch", "onnx"] = "torch"
     threads: int = 1
     threshold: float = DETECTION_THRESHOLD
+    options: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not 0 < self.threshold < 1:
             raise ValueError(f"detector.threshold={self.threshold} is invalid: allowed (0, 1)")
         if self.threads < 1:
             raise ValueError(f"detector.threads={self.threads} is invalid: allowed >= 1")
+        if self.name == "yolo" and self.options:
+            raise ValueError(f"detector.options {sorted(self.options)} are for another detector: the shipped "
+                             f"YOLO takes detector.weights, backend and threads")
+        if self.name != "yolo" and (self.weights or self.backend != "torch" or self.threads != 1):
+            raise ValueError(f"detector.weights, backend and threads are the shipped YOLO's: give "
+                             f"{self.name!r} its settings as detector.options.KEY=VALUE")
+
+    def __hash__(self) -> int:  # options is a mapping: hash its JSON (envs are cached per config)
+        return hash((self.name, self.weights, self.backend, self.threads, self.threshold,
+                     json.dumps(self.options, sort_keys=True, default=repr)))
 
     @property
     def path(self) -> str:
         return self.weights or str(DEFAULT_WEIGHTS)
+
+    def build(self) -> Detector:
+        if self.name == "yolo":
+            return make_detector("yolo", {"weights": self.path, "backend": self.backend, "threads": self.threads})
+        return make_detector(self.name, dict(self.options))
 
 
 class FrontEnd:
@@ -113,18 +135,21 @@ def make_front_end(name: str, sensing: DetectorErrorModel, detector: DetectorCon
                    pipeline: PipelineConfig, width: int, height: int) -> FrontEnd:
     if name == "projected":
         return ProjectedFrontEnd(sensing, width, height)
-    if name not in FRONT_ENDS:
-        raise ValueError(f"perception={name!r} is invalid: allowed {', '.join(FRONT_ENDS)}")
-    yolo = YoloDetector(detector.path, backend=detector.backend, threads=detector.threads)
-    if name == "yolo":
-        return TrackerFrontEnd(YoloTracker(yolo, detector.threshold))
-    if name == "kcf":
-        return TrackerFrontEnd(KcfTracker(yolo, detector.threshold))
-    return TrackerFrontEnd(YoloKcfTracker(yolo, replace(pipeline, threshold=detector.threshold)))
+    cls = tracker_class(name)
+    found = detector.build()
+    if cls is YoloKcfTracker:
+        return TrackerFrontEnd(YoloKcfTracker(found, replace(pipeline, threshold=detector.threshold)))
+    return TrackerFrontEnd(cls(found, detector.threshold))
 
 
 def check_front_end(name: str, detector: DetectorConfig) -> None:
-    """Fail now, in the calling process, on weights a worker would fail to load (missing, corrupt,
-    not YOLO weights): a study must not start, or write anything, with a front-end it cannot build."""
-    if name != "projected":
+    """Fail now, in the calling process, on a front-end a worker would fail to build (weights missing,
+    corrupt or not YOLO weights; a plugin that does not import or refuses its options): a study must
+    not start, or write anything, with a front-end it cannot build."""
+    if name == "projected":
+        return
+    tracker_class(name)
+    if detector.name == "yolo":
         load_model(detector.path)
+    else:
+        detector.build()

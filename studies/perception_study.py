@@ -31,7 +31,8 @@ from tqdm import tqdm
 from controllers.config import write_text_atomic
 from perception.box import BoundingBox, Detection
 from perception.pipeline import PipelineConfig, YoloKcfTracker
-from perception.tracking import KcfTracker, Tracker, YoloTracker
+from perception.registry import tracker_class
+from perception.tracking import Tracker
 from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
 from studies.figures import pyplot as plt
 from studies.harness.cli import OneLineParser, fail, run_cli
@@ -53,7 +54,7 @@ def make_tracker(name: str, detector: YoloDetector) -> Tracker:
     chasebench's default with the appearance check and region re-detection."""
     if name == "yolo_kcf_paper":
         return YoloKcfTracker(detector, PipelineConfig.paper())
-    return {"yolo": YoloTracker, "kcf": KcfTracker, "yolo_kcf": YoloKcfTracker}[name](detector)
+    return tracker_class(name)(detector)  # the env's trackers, resolved as the env resolves them
 
 
 def _centre_error(a: BoundingBox | None, b: BoundingBox | None) -> float:
