@@ -14,38 +14,12 @@
    default it first looks in a region around ``u_P`` (chasebench's addition, ``redetect_side``;
    full frame in ``paper()``), and over the whole frame only when the region holds no valid box.
 
-Thresholds (``PipelineConfig``), set on the development sequences (``data/detector/dev``, seed
-800000), never on the evaluation set:
-- ``P_T = max(physics_px, physics_box_factor * box diagonal)``: 16 px or 1.5 box diagonals,
-  whichever is larger, so a close target or a shaking camera is not rejected for moving as it
-  really does (a 2-point velocity is noisy: 12 px / 1 diagonal rejected 23 % of good KCF frames).
-- ``A_T = max(apce_min, apce_ratio * running mean of accepted APCE)``, the mean an exponential one
-  over ``apce_window`` frames restarted at each (re)training; for the first ``apce_warmup`` frames
-  ``apce_min`` alone. The floor matters: without it a drifting filter drags the recent mean, and
-  with it the threshold, down with it (seen: 5.0 falling to 1.8 over ten drifting frames).
-  Relative and recent, because APCE depends on the target's size and on what is behind it: a
-  17 px drone in a 60 px window gave a median 13 on target (5 over ground texture at the 5th
-  percentile), 5 once the filter had drifted off by 4 px or more. The first
-  KCF frame after each (re)training is left out of the mean: its peak is artificially sharp.
-- Why the appearance check: on the development sequences the paper's two checks do not see KCF
-  sliding onto the background. A 8-12 px drone fills a few percent of KCF's 48 px window, so the
-  filter mostly models the background and follows it smoothly: the physics check passed 90 % of
-  KCF frames more than 4 px off (it rejected good and drifted frames alike, 9 % each) and their
-  APCE (median 6.3) was no lower than on target. The box's NCC against YOLO's last box separates
-  them: at ``appearance_min = 0.5`` it rejected 1.7 % of frames within 2 px of the truth and 80 %
-  of those more than 4 px off. With it and the region re-detection the development RMSE fell from
-  6.6 to 2.0 px.
-- Why the region re-detection: a rejection means the target is near ``u_P``; a ``redetect_side``
-  square (at least ``redetect_factor * (P_T + box side)``, rounded up to 16 px) costs YOLO 0.85 ms
-  at 96 px against 4.1 ms for the 400 x 300 frame (torch, one thread, benchmarks/detector_speed.py).
-  A box touching the region's edge (where the frame goes on) is not trusted: the whole frame is
-  searched instead.
-- The velocity is the displacement between the last two accepted positions over the frames
-  between them (``velocity_smoothing`` 0, the paper's estimate; > 0 blends in the previous one).
-- ``search_at_prediction`` (off: the paper's flowchart searches where the target last was): KCF
-  searches around ``u_P`` instead. Measured both ways: in the closed loop (PID, nominal, seeds
-  5000-5005) it kept one more XY episode to the end; on the development sequences, whose operator
-  shake makes the two-point velocity noisy, it raised the centre RMSE from 7 to 58 px.
+Thresholds (``PipelineConfig``): ``P_T = max(physics_px, physics_box_factor * box diagonal)``;
+``A_T = max(apce_min, apce_ratio * running mean of accepted APCE)``, the mean an exponential one over
+``apce_window`` frames restarted at each (re)training (``apce_min`` alone for the first
+``apce_warmup`` frames); ``appearance_min`` on the NCC; ``redetect_side`` for the region. How each
+was set, on the development sequences only, and what was measured on the way:
+``docs/perception_tuning.md``.
 A KCF result's confidence is ``min(1, APCE / running mean)``.
 """
 

@@ -10,12 +10,10 @@ Costs come from a ``HardwareProfile``: ``none`` (zero, the paper's simulation an
 ``measured`` (each call's own wall time on this machine: realistic, not reproducible), or a modelled
 profile of per-call costs (deterministic). The modelled figures and where they come from:
 
-- ``laptop``: this machine (2-core x86 VM), measured by ``benchmarks/detector_speed.py`` and
-  ``benchmarks/kcf_speed.py``: YOLO 4.1 ms (torch, one thread) on the 400 x 300 frame and 0.8 ms on
-  the pipeline's 96 px re-detection region, KCF detect + update 0.44 ms, the checks 0.02 ms. KCF
-  now measures 0.24 ms at a 50 px window and 0.48 ms at 100 px; the 0.44 ms of the first
-  measurement is kept so latency results stay comparable across releases (at a 0.1 s step it
-  changes no result).
+- ``laptop``: this machine (2-core x86 VM): YOLO 4.1 ms (torch, one thread) on the 400 x 300 frame
+  and 0.8 ms on the pipeline's 96 px re-detection region, KCF detect + update 0.44 ms, the checks
+  0.02 ms (``benchmarks/detector_speed.py``, ``benchmarks/kcf_speed.py``; their history:
+  ``docs/perception_tuning.md``).
 - ``orin_nano`` (Jetson Orin Nano class, CPU inference): the laptop figures x 3. Assumption, not
   a measurement: a Cortex-A78AE core at 1.5 GHz against this x86 core at 2-3x slower on scalar and
   SIMD-bound code (vendor single-thread benchmark ratios); the GPU is not used.

@@ -7,7 +7,7 @@ velocity (PI, ``velocity_rate_hz``) -> attitude (quaternion P) -> body rate (P) 
 physics rate. Constants live in ``sim/data/x450.yaml``.
 
 Measured step response of the default airframe (``tests/sim/test_quadrotor.py`` checks it):
-a 0 -> 2 m/s forward step reaches 90% in 0.83 s with 3% overshoot; a 0 -> 60 deg/s yaw-rate
+a 0 -> 2 m/s forward step reaches 90% in 0.73 s with 6% overshoot; a 0 -> 60 deg/s yaw-rate
 step reaches 90% in 0.11 s. These are the figures quoted in the README.
 
 The substep loop is scalar Python on purpose: for 4-vectors and 3x3 matrices, float arithmetic
