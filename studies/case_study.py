@@ -68,11 +68,9 @@ def main() -> int:
         resolve(name)
     overrides = collect_overrides(args.config, args.overrides)
     env_overrides = overrides.pop("env", {})
-    if args.hardware != "none":
-        env_overrides = {**env_overrides, "hardware": args.hardware}
     spec = StudySpec(
         controllers=controllers, distribution=args.dist, episodes=args.episodes, max_steps=args.max_steps,
-        perception=args.perception, seed=args.seed, workers=args.workers, env=env_overrides,
+        perception=args.perception, hardware=args.hardware, seed=args.seed, workers=args.workers, env=env_overrides,
         controller_config=overrides, save_episodes=args.save_episodes, step_budget_s=args.step_budget,
         executor=args.executor, ray_address=args.ray_address,
     )

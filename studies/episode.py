@@ -55,7 +55,7 @@ def _replay_with_video(args: Any, overrides: dict[str, Any], video: Path | None)
     writer = EpisodeVideo(video) if video else None
     try:
         log = replay(args.controller, args.dist, args.seed, args.perception, args.max_steps, overrides,
-                     observer=writer, step_budget_s=args.step_budget)
+                     observer=writer, step_budget_s=args.step_budget, hardware=args.hardware)
     except BaseException:
         if writer:
             writer.abort()
@@ -79,8 +79,6 @@ def main() -> int:
         name = f"{args.controller.replace(':', '_')}_{args.dist}_{args.perception}_s{args.seed}"
         out = output_folder(args.out or Path("runs") / "episode" / name)
         overrides = collect_overrides(args.config, args.overrides)
-        if args.hardware != "none":
-            overrides["env"] = {**overrides.get("env", {}), "hardware": args.hardware}
         log = _replay_with_video(args, overrides, out / "episode.mp4" if args.video else None)
         episode_log.save(out / "episode.npz", log)
     out.mkdir(parents=True, exist_ok=True)

@@ -88,7 +88,7 @@ def main() -> int:
     pairs = [(fe, hw) for fe in front_ends for hw in profiles]
     specs = {f"{fe}__{hw}": StudySpec(controllers=tuple(controllers), distribution=args.dist, episodes=args.episodes,
                                       max_steps=args.max_steps, perception=fe, seed=args.seed, workers=args.workers,
-                                      env={"hardware": hw} if hw != "none" else {})
+                                      hardware=hw)
              for fe, hw in pairs}  # every spec is checked before the first episode runs
     base = output_folder(args.out) / args.dist
     table: dict[str, Any] = {}

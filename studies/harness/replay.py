@@ -16,12 +16,12 @@ from studies.harness.spec import StudySpec
 
 def replay(controller: str, distribution: str, seed: int, perception: str, max_steps: int,
            overrides: dict[str, Any] | None = None, observer: Observer | None = None,
-           step_budget_s: float = 1.0) -> episode_log.EpisodeLog:
+           step_budget_s: float = 1.0, hardware: str = "none") -> episode_log.EpisodeLog:
     """The episode's log; ``observer(env, info)`` sees every step (a video writer, say)."""
     overrides = dict(overrides or {})
     env_overrides = overrides.pop("env", {})
     spec = StudySpec(controllers=(controller,), distribution=distribution, episodes=1, max_steps=max_steps,
-                     perception=perception, seed=seed, workers=1, env=env_overrides,
+                     perception=perception, hardware=hardware, seed=seed, workers=1, env=env_overrides,
                      controller_config=overrides, step_budget_s=step_budget_s)
     env_config = spec.env_config()
     check_front_end(env_config.perception, env_config.detector)

@@ -33,7 +33,7 @@ from studies.harness.stopping import StudyStopped, interrupts_handled
 @dataclass(frozen=True)
 class EpisodeTask:
     controller: str
-    controller_config: dict[str, Any]
+    controller_config: Any  # the controller's typed config (a dict of overrides is accepted too)
     env_config: EnvConfig
     episode: int
     seed: int

@@ -42,10 +42,12 @@ class Results:
 
 
 def tasks(spec: StudySpec, files: dict[str, str] | None = None) -> list[EpisodeTask]:
+    """Every (episode, controller) pair, each controller's typed config built and validated once."""
     env_config = spec.env_config()
     checked = tuple(sorted((files or {}).items()))
+    configs = {name: make(name, spec.controller_config.get(name) or None).config for name in spec.controllers}
     return [
-        EpisodeTask(name, spec.controller_config.get(name, {}), env_config, i, spec.seed + i,
+        EpisodeTask(name, configs[name], env_config, i, spec.seed + i,
                     spec.save_episodes != "none", step_budget_s=spec.step_budget_s, files=checked)
         for i in range(spec.episodes) for name in spec.controllers
     ]

@@ -30,6 +30,7 @@ class StudySpec:
     episodes: int = 25
     max_steps: int = 1000
     perception: str = "projected"  # the harness default; case_study.py defaults to yolo_kcf
+    hardware: str = "none"  # perception compute profile (sim.compute); none = no latency
     seed: int = 0
     workers: int = 0
     env: dict[str, Any] = field(default_factory=dict)
@@ -67,7 +68,7 @@ class StudySpec:
         if unknown:
             raise ConfigError(f"configuration given for {unknown[0]!r}, which is not among the "
                               f"study's controllers {', '.join(self.controllers)}")
-        self.env_config()
+        object.__setattr__(self, "_env", self._build_env_config())  # built once, validated once
 
     def fingerprint(self) -> dict[str, Any]:
         """What the results depend on: everything but where and how many processes run them."""
@@ -81,19 +82,23 @@ class StudySpec:
         return self.workers or os.cpu_count() or 1
 
     def env_config(self) -> EnvConfig:
-        """The environment configuration every episode of the study runs with.
+        """The environment configuration every episode of the study runs with (built once)."""
+        return self._env  # type: ignore[attr-defined]
 
-        The distribution, step limit and perception front-end are the study's own fields; setting
-        them again through ``env`` overrides is refused rather than silently overwritten."""
+    def _build_env_config(self) -> EnvConfig:
+        """The distribution, step limit, perception front-end and compute profile are the study's own
+        fields (each a command-line flag); setting them again through ``env`` overrides is refused
+        rather than silently overwritten."""
         scenario = self.env.get("scenario", {}) if isinstance(self.env.get("scenario", {}), dict) else {}
         for key, flag in (("distribution", "--dist"), ("max_steps", "--max-steps")):
             if key in scenario:
                 raise ConfigError(f"env.scenario.{key} is set by the study: use {flag} instead")
-        if "perception" in self.env:
-            raise ConfigError("env.perception is set by the study: use --perception instead")
+        for key in ("perception", "hardware"):
+            if key in self.env:
+                raise ConfigError(f"env.{key} is set by the study: use --{key} instead")
         base = merge(EnvConfig(), self.env, "env") if self.env else EnvConfig()
         scenario = dataclasses.replace(base.scenario, distribution=self.distribution, max_steps=self.max_steps)
         try:
-            return dataclasses.replace(base, scenario=scenario, perception=self.perception)
+            return dataclasses.replace(base, scenario=scenario, perception=self.perception, hardware=self.hardware)
         except ValueError as exc:
             raise ConfigError(str(exc)) from exc
