@@ -50,6 +50,8 @@ class EkfIbvsConfig:
 class EkfIbvs(Controller):
     name = "ekf_ibvs"
     Config = EkfIbvsConfig
+    config: EkfIbvsConfig
+    context: ControllerContext  # set by reset(), before any act()
 
     def reset(self, context: ControllerContext) -> None:
         super().reset(context)

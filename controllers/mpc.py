@@ -34,7 +34,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
@@ -112,7 +112,7 @@ class _Problem:
             return (c.w_range * (dist - ctx.desired_distance) ** 2 + c.w_bearing * bearing**2
                     + c.w_elevation * elevation**2)
 
-        cost = 0
+        cost: Any = 0  # becomes a CasADi expression with the first term
         for k in range(n):
             x, u, s, nxt = xs[k], us[k], ss[k], xs[k + 1]
             cpsi, spsi = ca.cos(x[6]), ca.sin(x[6])
@@ -176,6 +176,8 @@ class _Problem:
 class Mpc(Controller):
     name = "mpc"
     Config = MpcConfig
+    config: MpcConfig
+    context: ControllerContext  # set by reset(), before any act()
 
     def reset(self, context: ControllerContext) -> None:
         super().reset(context)

@@ -65,6 +65,8 @@ class PidConfig:
 class IbvsPid(Controller):
     name = "pid"
     Config = PidConfig
+    config: PidConfig
+    context: ControllerContext  # set by reset(), before any act()
 
     def reset(self, context: ControllerContext) -> None:
         super().reset(context)
@@ -79,8 +81,10 @@ class IbvsPid(Controller):
         self._missed = 0
 
     def _range(self, m: Measurement) -> float:
+        """The measured range, else the pinhole estimate from the box width (called with a box)."""
         if m.range is not None and m.range > 0:
             return m.range
+        assert m.box is not None
         width = max(m.box.width, 1.0)
         return self.config.target_width * m.intrinsics.fx / width
 

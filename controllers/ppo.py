@@ -173,6 +173,8 @@ class PpoConfig:
 class PpoPolicy(Controller):
     name = "ppo"
     Config = PpoConfig
+    config: PpoConfig
+    context: ControllerContext  # set by reset(), before any act()
 
     def __init__(self, config: PpoConfig | None = None) -> None:
         super().__init__(config)

@@ -176,18 +176,23 @@ class TargetEstimator:
     def ready(self) -> bool:
         return self.ekf is not None and not self.lost
 
+    def _filter(self) -> ExtendedKalmanFilter:
+        if self.ekf is None:
+            raise RuntimeError("the target estimator has no estimate before its first detection (see ready)")
+        return self.ekf
+
     @property
     def position(self) -> np.ndarray:
-        return self.ekf.x[:3].copy()
+        return self._filter().x[:3].copy()
 
     @property
     def velocity(self) -> np.ndarray:
-        return self.ekf.x[3:].copy()
+        return self._filter().x[3:].copy()
 
     @property
     def covariance(self) -> np.ndarray:
-        return self.ekf.P.copy()
+        return self._filter().P.copy()
 
     def predicted_pixel(self, r_wc: np.ndarray) -> tuple[float, float]:
-        z = self._hx(self.ekf.x, r_wc)
+        z = self._hx(self._filter().x, r_wc)
         return float(z[0]), float(z[1])

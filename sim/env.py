@@ -5,7 +5,7 @@ in units of the scenario ``Limits`` (a Box of 4 in [-1, 1], as gymnasium and SB3
 clipped to it: ``action = command / limits``; ``command_to_action`` converts. Observation: the
 paper's stack of the last 5 tuples ``[xmin, ymin, xmax, ymax, d, vx, vy, vz, yaw]``, flattened
 (``controllers.observation``). ``info`` holds the
-``Measurement`` a controller would see, the ground truth, the tracker's APCE (None when no
+``Measurement`` a controller would see, the ground truth (``Truth``), the tracker's APCE (None when no
 correlation filter ran) and, under a hardware profile, the frames processed and dropped.
 
 Episode end: ``terminated`` after ``lost_steps`` consecutive steps without a valid detection
@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -49,6 +50,30 @@ CHASER_COLOR = (0.75, 0.2, 0.15, 1.0)
 def _contains(box: BoundingBox, point: tuple[float, float]) -> bool:
     return box.xmin <= point[0] <= box.xmax and box.ymin <= point[1] <= box.ymax
 
+
+
+@dataclass(frozen=True, slots=True)
+class Truth:
+    """The ground truth of one step (``info["truth"]``): what no controller sees, for metrics,
+    rewards, plots and the projected front-end. World frame ENU, metres; ``view`` is the camera's
+    exact view of the target (true box, in-view flag, occlusion)."""
+
+    chaser_position: np.ndarray
+    target_position: np.ndarray
+    target_velocity: np.ndarray
+    distance: float
+    view: TargetView
+    camera_position: np.ndarray
+    camera_rotation: np.ndarray
+
+    @property
+    def box(self) -> BoundingBox | None:
+        """The target's true box clipped to the image (None out of view)."""
+        return self.view.box
+
+    @property
+    def in_view(self) -> bool:
+        return self.view.in_view
 
 class ActiveTrackingEnv(gym.Env):
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -140,7 +165,7 @@ class ActiveTrackingEnv(gym.Env):
         detected = meas.box is not None
         self._consecutive = self._consecutive + 1 if detected else 0
         self._lost = 0 if detected else self._lost + 1
-        terms = reward_terms(self.config.reward, meas.box, self.intrinsics, truth["distance"],
+        terms = reward_terms(self.config.reward, meas.box, self.intrinsics, truth.distance,
                              sc.desired_distance, self._consecutive, sc.max_steps)
         reason = self._termination()
         terminated = reason is not None
@@ -171,7 +196,7 @@ class ActiveTrackingEnv(gym.Env):
         return None
 
     # ------------------------------------------------------------------ sensing
-    def _sense(self) -> tuple[Measurement, dict[str, Any]]:
+    def _sense(self) -> tuple[Measurement, Truth]:
         c_pos, c_rot, c_vel, _ = self.chaser.state()
         t_pos, t_rot, t_vel, _ = self.target.state()
         cam_pos, r_wc = self.camera.pose(c_pos, c_rot)
@@ -185,11 +210,7 @@ class ActiveTrackingEnv(gym.Env):
         c, s = math.cos(yaw), math.sin(yaw)
         v_level = (c * c_vel[0] + s * c_vel[1], -s * c_vel[0] + c * c_vel[1], float(c_vel[2]))
         meas = self._measurement(det, rng_m, age, v_level, (roll, pitch, yaw))
-        truth = {
-            "chaser_position": c_pos, "target_position": t_pos, "target_velocity": t_vel,
-            "distance": float(np.linalg.norm(t_pos - c_pos)), "view": view,
-            "box": view.box, "in_view": view.in_view, "camera_position": cam_pos, "camera_rotation": r_wc,
-        }
+        truth = Truth(c_pos, t_pos, t_vel, float(np.linalg.norm(t_pos - c_pos)), view, cam_pos, r_wc)
         return meas, truth
 
     def _range(self, det: Detection | None, view: TargetView) -> float | None:

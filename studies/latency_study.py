@@ -16,8 +16,6 @@ import math
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from controllers.config import write_text_atomic
 from controllers.registry import resolve
 from sim.compute import PROFILES
@@ -39,13 +37,12 @@ def _names(raw: str, allowed: Any, what: str) -> list[str]:
     return names
 
 
-def cell(results: list[Any], controller: str, metric: str) -> dict[str, float]:
-    vals = np.array([r.metrics[metric] for r in results if r.controller == controller and not r.failed])
-    vals = vals[np.isfinite(vals)]
-    if not len(vals):
+def cell(summary: dict[str, Any], controller: str, metric: str) -> dict[str, float]:
+    """The study summary's median and quartiles of one metric (``studies.harness.results``)."""
+    entry = summary[controller]["metrics"][metric]
+    if entry is None:
         return {"median": math.nan, "q1": math.nan, "q3": math.nan}
-    q1, med, q3 = np.percentile(vals, [25, 50, 75])
-    return {"median": float(med), "q1": float(q1), "q3": float(q3)}
+    return {k: entry[k] for k in ("median", "q1", "q3")}
 
 
 def plot(table: dict[str, Any], controllers: list[str], pairs: list[tuple[str, str]], path: Path, title: str) -> Path:
@@ -94,7 +91,7 @@ def main() -> int:
     table: dict[str, Any] = {}
     for key, spec in specs.items():
         res = run_study(spec, base / key, progress=not args.quiet)
-        table[key] = {"cells": {c: {m: cell(res.episodes, c, m) for m in CELL_METRICS} for c in controllers},
+        table[key] = {"cells": {c: {m: cell(res.summary, c, m) for m in CELL_METRICS} for c in controllers},
                       "lengths": {c: [r.metrics["length"] for r in res.of(c) if not r.failed] for c in controllers},
                       "tracked": {c: sum(r.termination == "max_steps" for r in res.of(c)) for c in controllers}}
     lines = [f"{args.dist}: {args.episodes} episodes per cell, {args.max_steps} max steps, seeds "

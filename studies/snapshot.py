@@ -42,7 +42,7 @@ def main() -> int:
             break
     img = cv2.cvtColor(env.frame().rgb, cv2.COLOR_RGB2BGR)
     img = cv2.resize(img, None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST)
-    for box, color in ((info["truth"]["box"], (60, 200, 60)), (info["measurement"].box, (0, 140, 255))):
+    for box, color in ((info["truth"].box, (60, 200, 60)), (info["measurement"].box, (0, 140, 255))):
         if box is not None:
             x0, y0, x1, y1 = (round(float(2 * v)) for v in box.as_tuple())
             cv2.rectangle(img, (x0 - 2, y0 - 2), (x1 + 2, y1 + 2), color, 1)

@@ -14,9 +14,8 @@ written to --out as YAML; the defaults in ``controllers/pid.py`` come from the c
 
 from __future__ import annotations
 
+import dataclasses
 import math
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +24,7 @@ from scipy.optimize import minimize
 
 from controllers.config import write_text_atomic
 from studies.harness.cli import OneLineParser, fail, run_cli
-from studies.harness.rollout import run_episode
+from studies.harness.executors import WorkerPool
 from studies.harness.run import tasks
 from studies.harness.spec import StudySpec
 
@@ -34,15 +33,15 @@ TUNED = ("k_psi", "kd_psi", "k_y", "k_z", "kd_z", "k_x", "kd_x")
 INITIAL = {"k_psi": 1.6, "kd_psi": 0.05, "k_y": 0.6, "k_z": 1.0, "kd_z": 0.1, "k_x": 0.8, "kd_x": 0.2}
 
 
-def objective_factory(spec: StudySpec, pool: ProcessPoolExecutor | None):
+def objective_factory(spec: StudySpec, pool: WorkerPool):
     half_diag = math.hypot(spec.env_config().camera.width, spec.env_config().camera.height) / 2
     dstar = spec.env_config().scenario.desired_distance
     history: list[tuple[float, dict[str, float]]] = []
 
     def objective(log_gains: np.ndarray) -> float:
         gains = {k: float(math.exp(v)) for k, v in zip(TUNED, log_gains, strict=True)}
-        todo = tasks(StudySpec(**{**spec.__dict__, "controller_config": {"pid": gains}}))
-        results = list(pool.map(run_episode, todo)) if pool else [run_episode(t) for t in todo]
+        todo = tasks(dataclasses.replace(spec, controller_config={"pid": gains}))
+        results = sorted(pool.run(todo), key=lambda r: r.episode)  # sums in one order: the same cost
         m = [r.metrics for r in results]
         length = np.mean([x["length"] for x in m]) / spec.max_steps
         range_err = np.mean([x["mean_range_error"] for x in m]) / dstar
@@ -70,17 +69,11 @@ def main() -> int:
     spec = StudySpec(controllers=("pid",), distribution="design", episodes=args.episodes,
                      max_steps=args.max_steps, seed=args.seed, workers=args.workers)
     x0 = np.log([INITIAL[k] for k in TUNED])
-    workers = spec.worker_count
-    pool = (ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
-            if workers > 1 else None)
-    try:
+    with WorkerPool(min(spec.worker_count, spec.episodes)) as pool:
         objective, history = objective_factory(spec, pool)
         minimize(objective, x0, method="Nelder-Mead",
                  options={"maxfev": args.evals, "initial_simplex": x0 + np.vstack([np.zeros(len(x0)),
                                                                                   0.5 * np.eye(len(x0))])})
-    finally:
-        if pool:
-            pool.shutdown()
     cost, gains = min(history, key=lambda h: h[0])
     text = yaml.safe_dump({"cost": cost, "pid": gains, "command": "python studies/tune_pid.py "
                            f"--episodes {args.episodes} --max-steps {args.max_steps} --evals {args.evals} "

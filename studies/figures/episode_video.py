@@ -39,9 +39,9 @@ class EpisodeVideo:
             if not self._writer.isOpened():
                 raise OSError(f"OpenCV cannot write an MP4 video to {self._tmp}")
         truth, m = info["truth"], info["measurement"]
-        self._trail.append((truth["chaser_position"][:2].copy(), truth["target_position"][:2].copy()))
-        draw_overlay(image, truth["box"], m.box, m.source, info.get("apce") or math.nan, info.get("command"), m.t)
-        draw_inset(image, self._trail, truth["chaser_position"][:2])
+        self._trail.append((truth.chaser_position[:2].copy(), truth.target_position[:2].copy()))
+        draw_overlay(image, truth.box, m.box, m.source, info.get("apce") or math.nan, info.get("command"), m.t)
+        draw_inset(image, self._trail, truth.chaser_position[:2])
         self._writer.write(image)
         self.frames += 1
 

@@ -25,28 +25,57 @@ class StudyInterruptedError(RuntimeError):
     """The study stopped before every episode ran (a worker died); what finished is kept."""
 
 
-def local(todo: Sequence[EpisodeTask], workers: int) -> Iterator[EpisodeResult]:
-    if workers <= 1 or len(todo) <= 1:
-        for task in todo:
-            yield run_episode(task)
-        return
-    ctx = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx, initializer=init_worker)
-    finished = False
-    try:
-        futures = [pool.submit(run_episode, t) for t in todo]
-        for fut in as_completed(futures):
-            yield fut.result()
-        finished = True
-    except BrokenProcessPool as exc:
-        raise StudyInterruptedError(f"a worker process died ({exc}); finished episodes are kept: "
-                                    f"rerun with the same --out to resume") from None
-    finally:  # on any stop (error, Ctrl-C, SIGTERM, the consumer giving up) nothing more runs
+class WorkerPool:
+    """Spawned worker processes that outlive one batch of episodes (an optimiser's many evaluations
+    reuse them), with the study's stopping rules: workers ignore Ctrl-C and die with their parent,
+    and any stop terminates the running episodes instead of waiting for them."""
+
+    def __init__(self, workers: int) -> None:
+        self.workers = workers
+        self._pool: ProcessPoolExecutor | None = None
+
+    def __enter__(self) -> WorkerPool:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close(terminate=exc[0] is not None)
+
+    def run(self, todo: Sequence[EpisodeTask]) -> Iterator[EpisodeResult]:
+        """Results in completion order; in-process when one worker (or one task) is enough."""
+        if self.workers <= 1 or len(todo) <= 1:
+            for task in todo:
+                yield run_episode(task)
+            return
+        if self._pool is None:
+            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
+                                             initializer=init_worker)
+        finished = False
+        try:
+            futures = [self._pool.submit(run_episode, t) for t in todo]
+            for fut in as_completed(futures):
+                yield fut.result()
+            finished = True
+        except BrokenProcessPool as exc:
+            raise StudyInterruptedError(f"a worker process died ({exc}); finished episodes are kept: "
+                                        f"rerun with the same --out to resume") from None
+        finally:  # on any stop (error, Ctrl-C, SIGTERM, the consumer giving up) nothing more runs
+            if not finished:
+                self.close(terminate=True)
+
+    def close(self, terminate: bool = False) -> None:
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
         # the pool has no public way to stop running work (terminate_workers arrives in Python 3.14)
         processes = list((getattr(pool, "_processes", None) or {}).values())
-        pool.shutdown(wait=False, cancel_futures=True)
-        if not finished:
+        pool.shutdown(wait=not terminate, cancel_futures=True)
+        if terminate:
             _terminate(processes)
+
+
+def local(todo: Sequence[EpisodeTask], workers: int) -> Iterator[EpisodeResult]:
+    with WorkerPool(min(workers, len(todo))) as pool:
+        yield from pool.run(todo)
 
 
 def _terminate(processes: Sequence[Any]) -> None:

@@ -23,7 +23,7 @@ from controllers.base import ControllerContext, VelocityCommand
 from controllers.registry import make
 from sim.bullet import pybullet
 from sim.config import EnvConfig
-from sim.env import ActiveTrackingEnv
+from sim.env import ActiveTrackingEnv, Truth
 from sim.maneuvers import Maneuver
 from studies.harness.metrics import StepLog, episode_metrics
 from studies.harness.provenance import check_unchanged
@@ -104,17 +104,17 @@ class _Trajectory:
         apce = info.get("apce")
         r["apce"].append(math.nan if apce is None else apce)
         r["age"].append(m.age)
-        r["chaser_position"].append(truth["chaser_position"])
-        r["target_position"].append(truth["target_position"])
-        r["distance"].append(truth["distance"])
+        r["chaser_position"].append(truth.chaser_position)
+        r["target_position"].append(truth.target_position)
+        r["distance"].append(truth.distance)
         r["box"].append(m.box.as_tuple() if m.box else nan4)
-        r["true_box"].append(truth["box"].as_tuple() if truth["box"] else nan4)
+        r["true_box"].append(truth.box.as_tuple() if truth.box else nan4)
         r["source"].append(m.source)
         cmd = info.get("command")
         r["command"].append(cmd.as_array() if cmd is not None else np.full(4, math.nan))
         terms = info.get("reward_terms")
         r["reward_terms"].append((terms.alignment, terms.distance, terms.continuity) if terms else (0.0,) * 3)
-        r["in_view"].append(truth["in_view"])
+        r["in_view"].append(truth.in_view)
 
     def arrays(self) -> dict[str, np.ndarray]:
         return {k: np.asarray(v) for k, v in self.rows.items()}
@@ -131,10 +131,10 @@ def _env_for(config: EnvConfig) -> ActiveTrackingEnv:
     return env
 
 
-def _centering_px(truth: dict[str, Any], k: Any) -> float:
+def _centering_px(truth: Truth, k: Any) -> float:
     """Pixel distance of the target's true box centre from the image centre (NaN out of view)."""
-    if truth["in_view"] and truth["box"] is not None:
-        u, v = truth["view"].full_box.center
+    if truth.in_view and truth.box is not None:
+        u, v = truth.view.full_box.center
         return math.hypot(u - k.cx, v - k.cy)
     return math.nan
 
@@ -189,8 +189,8 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
                 raise FloatingPointError(f"act() returned {cmd!r}; need a finite VelocityCommand")
             _, _, terminated, truncated, info = env.step(env.command_to_action(cmd))
             m, truth = info["measurement"], info["truth"]
-            log.distance.append(truth["distance"])
-            log.in_view.append(truth["in_view"])
+            log.distance.append(truth.distance)
+            log.in_view.append(truth.in_view)
             log.detected.append(m.box is not None)
             centering = _centering_px(truth, k)
             log.centering_px.append(centering)

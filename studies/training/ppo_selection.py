@@ -68,7 +68,7 @@ def evaluate(choose: Callable[[np.ndarray], int], config: EnvConfig, seeds: Sequ
             err, total, steps = 0.0, 0.0, 0
             while True:
                 obs, reward, terminated, truncated, info = env.step(choose(obs))
-                err += abs(info["truth"]["distance"] - desired)
+                err += abs(info["truth"].distance - desired)
                 total += reward
                 steps += 1
                 if terminated or truncated:

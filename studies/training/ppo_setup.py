@@ -174,7 +174,7 @@ class DistanceShaping(gym.Wrapper):
         self.desired = env.unwrapped.config.scenario.desired_distance
 
     def _potential(self, info: dict[str, Any]) -> float:
-        return -self.coef * abs(info["truth"]["distance"] - self.desired)
+        return -self.coef * abs(info["truth"].distance - self.desired)
 
     def reset(self, **kwargs: Any):
         obs, info = self.env.reset(**kwargs)

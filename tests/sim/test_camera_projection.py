@@ -32,8 +32,8 @@ def test_projected_box_matches_segmentation_mask_within_2px():
     compared = 0
     for _ in range(60):
         _, _, term, trunc, info = env.step(rng.uniform(-0.5, 0.5, 4).astype(np.float32))
-        box = info["truth"]["box"]
-        view = info["truth"]["view"]
+        box = info["truth"].box
+        view = info["truth"].view
         if box is None or view.inside_fraction < 1.0:
             continue
         seg = env.frame().segmentation
@@ -51,6 +51,6 @@ def test_projected_box_matches_segmentation_mask_within_2px():
 def test_target_at_desired_distance_spans_at_least_16px():
     env = ActiveTrackingEnv()
     _, info = env.reset(seed=0)
-    assert info["truth"]["distance"] == pytest.approx(8.0, abs=0.05)
-    assert info["truth"]["box"].width >= 16.0
+    assert info["truth"].distance == pytest.approx(8.0, abs=0.05)
+    assert info["truth"].box.width >= 16.0
     env.close()

@@ -35,7 +35,7 @@ def _rollout(env: ActiveTrackingEnv, seed: int, steps: int) -> np.ndarray:
     for _ in range(steps):
         obs, reward, term, trunc, info = env.step(rng.uniform(-1, 1, 4).astype(np.float32))
         t = info["truth"]
-        rows.append(np.concatenate((t["chaser_position"], t["target_position"], obs, [reward])))
+        rows.append(np.concatenate((t.chaser_position, t.target_position, obs, [reward])))
         if term or trunc:
             break
     return np.array(rows)
@@ -66,7 +66,7 @@ def test_two_envs_in_one_process_match_one_alone():
         obs, reward, _, _, info = e1.step(rng.uniform(-1, 1, 4).astype(np.float32))
         e2.step(np.ones(4, dtype=np.float32))  # interleaved steps of the other env
         t = info["truth"]
-        rows.append(np.concatenate((t["chaser_position"], t["target_position"], obs, [reward])))
+        rows.append(np.concatenate((t.chaser_position, t.target_position, obs, [reward])))
     np.testing.assert_array_equal(np.array(rows), expected)
     e1.close()
     e2.close()

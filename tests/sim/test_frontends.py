@@ -20,8 +20,8 @@ def test_full_pipeline_episode_runs_and_tracks_at_the_start(front_end):
         _, _, term, trunc, info = env.step(env.command_to_action(ctl.act(info["measurement"])))
         m, truth = info["measurement"], info["truth"]
         sources.append(m.source)
-        if m.box is not None and truth["box"] is not None:
-            errors.append(np.hypot(*np.subtract(m.box.center, truth["box"].center)))
+        if m.box is not None and truth.box is not None:
+            errors.append(np.hypot(*np.subtract(m.box.center, truth.box.center)))
         if term or trunc:
             break
     assert len(sources) == 40, "the target was lost within 4 s of a nominal start"

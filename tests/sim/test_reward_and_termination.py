@@ -74,7 +74,7 @@ def test_flying_into_the_ground_is_a_crash():
         if term or trunc:
             break
     assert info["termination"] == "crash"
-    assert info["truth"]["chaser_position"][2] < 0.5
+    assert info["truth"].chaser_position[2] < 0.5
     env.close()
 
 

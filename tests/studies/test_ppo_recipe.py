@@ -30,12 +30,12 @@ def test_distance_shaping_adds_gamma_phi_next_minus_phi_and_zero_potential_when_
     gamma, coef = 0.9, 0.5
     env = DistanceShaping(DiscreteActions(ActiveTrackingEnv(EnvConfig(perception="projected"))), coef, gamma)
     _, info = env.reset(seed=4)
-    phi = -coef * abs(info["truth"]["distance"] - 8.0)
+    phi = -coef * abs(info["truth"].distance - 8.0)
     task = 0.0
     for _ in range(1000):  # hovering, the target drifts out of view and the episode ends "lost"
         _, shaped, terminated, truncated, info = env.step(HOVER)
         task += info["reward_terms"].total
-        phi_next = 0.0 if terminated else -coef * abs(info["truth"]["distance"] - 8.0)
+        phi_next = 0.0 if terminated else -coef * abs(info["truth"].distance - 8.0)
         assert shaped - info["reward_terms"].total == pytest.approx(gamma * phi_next - phi, abs=1e-12)
         phi = phi_next
         if terminated or truncated:
