@@ -66,6 +66,16 @@ class Truth:
     camera_position: np.ndarray
     camera_rotation: np.ndarray
 
+    def __eq__(self, other: object) -> bool:  # field by field, arrays by value
+        if not isinstance(other, Truth):
+            return NotImplemented
+        return all(np.array_equal(a, b) if isinstance(a, np.ndarray) else a == b
+                   for a, b in zip(self._fields(), other._fields(), strict=True))
+
+    def _fields(self) -> tuple[Any, ...]:
+        return (self.chaser_position, self.target_position, self.target_velocity, self.distance, self.view,
+                self.camera_position, self.camera_rotation)
+
     @property
     def box(self) -> BoundingBox | None:
         """The target's true box clipped to the image (None out of view)."""
