@@ -9,7 +9,7 @@ import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from pathlib import Path
-from typing import ClassVar
+from typing import Any, ClassVar, Generic, TypeVar
 
 import numpy as np
 
@@ -112,22 +112,27 @@ class ControllerContext:
     seed: int = 0
 
 
-class Controller(ABC):
+ConfigT = TypeVar("ConfigT")
+
+
+class Controller(ABC, Generic[ConfigT]):
     """The common controller interface: ``reset`` once per episode, then ``act`` every ``dt``.
 
-    Subclasses set ``name`` and a dataclass ``Config`` with defaults (``controllers.make``
-    builds it from overrides). ``act`` must return a finite command; the environment clips
-    it to ``Limits`` either way, so the limits are the same for every controller.
+    Subclasses set ``name`` and a dataclass ``Config`` with defaults (``controllers.make`` builds
+    it from overrides); ``Controller[MyConfig]`` types ``self.config`` as ``MyConfig``. ``act``
+    must return a finite command; the environment clips it to ``Limits`` either way, so the
+    limits are the same for every controller.
     """
 
     name: ClassVar[str] = "controller"
     Config: ClassVar[type | None] = None
+    context: ControllerContext  # set by reset(), before any act()
+    config: ConfigT
 
-    def __init__(self, config: object | None = None) -> None:
+    def __init__(self, config: Any = None) -> None:
         if config is None and self.Config is not None:
             config = self.Config()
         self.config = config
-        self.context: ControllerContext | None = None
 
     def reset(self, context: ControllerContext) -> None:
         self.context = context

@@ -172,17 +172,27 @@ def merge(base: Any, updates: Mapping[str, Any], where: str = "") -> Any:
     return from_dict(type(base), deep_merge(to_dict(base), updates), where)
 
 
+def read_text_file(path: Path, what: str, error: type[ConfigError] = ConfigError) -> str:
+    """The UTF-8 text of a regular file; ``error`` names ``what`` and the path when it is missing, not a
+    regular file (a FIFO or a device would block the read), unreadable or not UTF-8."""
+    if not path.exists():
+        raise error(f"{what} {path} does not exist")
+    if not path.is_file():
+        raise error(f"{what} {path} is not a regular file")
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise error(f"{what} {path} is not UTF-8 text (byte {exc.start}): save it as UTF-8") from None
+    except OSError as exc:
+        raise error(f"{what} {path} is unreadable ({exc.strerror})") from None
+
+
 def load_yaml(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Read a YAML mapping; a missing or malformed file raises ConfigError naming the path."""
     p = Path(path)
-    if not p.exists():
-        raise ConfigError(f"config file {p} does not exist")
-    if not p.is_file():  # a FIFO or a device would block the read
-        raise ConfigError(f"config file {p} is not a regular file")
+    text = read_text_file(p, "config file")
     try:
-        data = yaml.safe_load(p.read_text(encoding="utf-8"))
-    except UnicodeDecodeError as exc:
-        raise ConfigError(f"config file {p} is not UTF-8 text (byte {exc.start}): save it as UTF-8") from None
+        data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""

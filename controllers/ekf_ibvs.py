@@ -47,11 +47,9 @@ class EkfIbvsConfig:
                 raise ValueError(f"ekf_ibvs.{name}={value} is invalid: allowed a finite value >= 0")
 
 
-class EkfIbvs(Controller):
+class EkfIbvs(Controller[EkfIbvsConfig]):
     name = "ekf_ibvs"
     Config = EkfIbvsConfig
-    config: EkfIbvsConfig
-    context: ControllerContext  # set by reset(), before any act()
 
     def reset(self, context: ControllerContext) -> None:
         super().reset(context)

@@ -173,11 +173,9 @@ class _Problem:
         return np.clip(u_sol.T, -self.lim, self.lim)
 
 
-class Mpc(Controller):
+class Mpc(Controller[MpcConfig]):
     name = "mpc"
     Config = MpcConfig
-    config: MpcConfig
-    context: ControllerContext  # set by reset(), before any act()
 
     def reset(self, context: ControllerContext) -> None:
         super().reset(context)

@@ -62,11 +62,9 @@ class PidConfig:
             raise ValueError(f"pid.target_width={self.target_width} is invalid: allowed > 0")
 
 
-class IbvsPid(Controller):
+class IbvsPid(Controller[PidConfig]):
     name = "pid"
     Config = PidConfig
-    config: PidConfig
-    context: ControllerContext  # set by reset(), before any act()
 
     def reset(self, context: ControllerContext) -> None:
         super().reset(context)

@@ -25,6 +25,7 @@ import numpy as np
 
 from controllers.actions import ACTION_TABLE, action_commands
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
+from controllers.config import read_text_file
 from controllers.observation import ObservationBuilder, ObservationConfig
 from controllers.policy_file import PolicyError, build_policy, infer_network, read_state_dict
 
@@ -125,13 +126,11 @@ def load_card(policy: Path) -> PolicyCard:
 
 
 def read_card(path: Path) -> PolicyCard:
-    if not path.exists():
-        raise PolicyError(f"model card {path} is missing (each policy needs its .json card beside it)")
-    if not path.is_file():  # a FIFO or a device would block the read
-        raise PolicyError(f"model card {path} is not a regular file")
+    """A model card (each policy has its ``.json`` card beside it)."""
+    text = read_text_file(path, "model card", PolicyError)
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
         raise PolicyError(f"model card {path} is unreadable ({type(exc).__name__}: {exc})") from None
     if not isinstance(data, dict):
         raise PolicyError(f"model card {path} is not a JSON object")
@@ -170,11 +169,9 @@ class PpoConfig:
         return Path(self.policy).expanduser() if self.policy else SHIPPED_POLICY
 
 
-class PpoPolicy(Controller):
+class PpoPolicy(Controller[PpoConfig]):
     name = "ppo"
     Config = PpoConfig
-    config: PpoConfig
-    context: ControllerContext  # set by reset(), before any act()
 
     def __init__(self, config: PpoConfig | None = None) -> None:
         super().__init__(config)

@@ -20,7 +20,6 @@ from __future__ import annotations
 import json
 import math
 import os
-from pathlib import Path
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
@@ -33,9 +32,9 @@ from tqdm import tqdm
 from controllers.config import write_text_atomic
 from perception.detector import DETECTION_THRESHOLD
 from perception.evaluation import iou
-from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
+from perception.yolo import YoloDetector
 from studies.harness.cli import OneLineParser, run_cli
-from studies.training.detector_data import load_rgb, read_labels
+from studies.training.detector_data import add_labelled_set_args, load_rgb, read_labels
 
 THRESHOLD = DETECTION_THRESHOLD
 
@@ -71,10 +70,7 @@ def fit_jitter(size: np.ndarray, abs_err: np.ndarray) -> dict[str, float]:
 
 def main() -> int:
     p = OneLineParser(prog="calibrate_sensing.py", description=__doc__.split("\n\n")[0])
-    p.add_argument("--weights", type=Path, default=DEFAULT_WEIGHTS)
-    p.add_argument("--data", type=Path, default=Path("data/detector/val"))
-    p.add_argument("--empty", type=Path, default=Path("data/detector/empty"))
-    p.add_argument("--out", type=Path, default=Path("runs/calibration"))
+    add_labelled_set_args(p, "--data", "data/detector/val", "runs/calibration")
     args = p.parse_args()
     det = YoloDetector(args.weights, threads=1)
     labels = read_labels(args.data) + (read_labels(args.empty) if args.empty else [])

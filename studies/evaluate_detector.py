@@ -25,10 +25,10 @@ from tqdm import tqdm
 from controllers.config import write_text_atomic
 from perception.detector import DETECTION_THRESHOLD
 from perception.evaluation import evaluate, iou
-from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
+from perception.yolo import YoloDetector
 from studies.figures import pyplot as plt
 from studies.harness.cli import OneLineParser, run_cli
-from studies.training.detector_data import load_rgb, read_labels
+from studies.training.detector_data import add_labelled_set_args, load_rgb, read_labels
 
 SIZE_BINS = (0, 4, 6, 8, 10, 12, 16, 24, 48, 1000)
 THRESHOLD = DETECTION_THRESHOLD
@@ -36,10 +36,7 @@ THRESHOLD = DETECTION_THRESHOLD
 
 def main() -> int:
     p = OneLineParser(prog="evaluate_detector.py", description=__doc__.split("\n\n")[0])
-    p.add_argument("--weights", type=Path, default=DEFAULT_WEIGHTS)
-    p.add_argument("--eval", type=Path, default=Path("data/detector/eval"))
-    p.add_argument("--empty", type=Path, default=Path("data/detector/empty"))
-    p.add_argument("--out", type=Path, default=Path("runs/detector_eval"))
+    add_labelled_set_args(p, "--eval", "data/detector/eval", "runs/detector_eval")
     args = p.parse_args()
     det = YoloDetector(args.weights, threads=1)
     labels = read_labels(args.eval)

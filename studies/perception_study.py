@@ -35,6 +35,7 @@ from perception.registry import tracker_class
 from perception.tracking import Tracker
 from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
 from studies.figures import pyplot as plt
+from studies.figures.axes import dress
 from studies.harness.cli import OneLineParser, fail, run_cli
 from studies.training.detector_data import load_rgb, read_labels
 
@@ -178,11 +179,8 @@ def write_outputs(out: Path, rows: list[dict], summary: dict, traces: dict, dete
     for name, err in traces.items():
         ax.plot(np.arange(len(err)) / 10.0, err, label=name, linewidth=1.0)
     ax.set_yscale("symlog", linthresh=10)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("centre error vs truth (px)")
-    ax.set_title(f"centre error on {PLOT_SEQUENCE} (gaps: no valid box)", fontsize=9)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+    dress(ax, "time (s)", "centre error vs truth (px)", f"centre error on {PLOT_SEQUENCE} (gaps: no valid box)",
+          legend_size=8)
     fig.tight_layout()
     fig.savefig(out / "centre_error.png", dpi=150)
     plt.close(fig)

@@ -12,6 +12,7 @@ import numpy as np
 
 from controllers.linear.loops import TrackingLoop
 from controllers.linear.prediction import Boundary
+from studies.figures.axes import dress
 
 COLORS = {"pid": "tab:blue", "ekf_ibvs": "tab:orange"}
 
@@ -66,11 +67,7 @@ def nyquist(loops: Sequence[TrackingLoop], path: Path) -> Path:
     ax.set_xlim(-3, 1.5)
     ax.set_ylim(-3, 1.5)
     ax.set_aspect("equal")
-    ax.grid(alpha=0.3)
-    ax.set_xlabel("Re L")
-    ax.set_ylabel("Im L")
-    ax.legend(fontsize=7)
-    ax.set_title("Nyquist (positive frequencies, near -1)", fontsize=9)
+    dress(ax, "Re L", "Im L", "Nyquist (positive frequencies, near -1)")
     fig.tight_layout()
     return _save(fig, path)
 
@@ -84,11 +81,8 @@ def steps(loops: Sequence[TrackingLoop], path: Path, seconds: float = 6.0) -> Pa
         beta = np.asarray(resp.outputs)[0].ravel()
         ax.step(t, np.degrees(beta), where="post", color=COLORS.get(loop.controller),
                 ls="-" if loop.axis == "horizontal" else "--", label=f"{loop.controller} {loop.axis}")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("bearing error (deg)")
-    ax.set_title(f"target steps 1 m across the line of sight at d* = {loops[0].setup.distance:g} m", fontsize=9)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+    dress(ax, "time (s)", "bearing error (deg)",
+          f"target steps 1 m across the line of sight at d* = {loops[0].setup.distance:g} m")
     fig.tight_layout()
     return _save(fig, path)
 

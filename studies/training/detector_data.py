@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import csv
 from dataclasses import dataclass
 from pathlib import Path
@@ -10,6 +11,7 @@ import cv2
 import numpy as np
 
 from perception.box import BoundingBox
+from perception.yolo import DEFAULT_WEIGHTS
 
 
 @dataclass(frozen=True)
@@ -41,3 +43,12 @@ def load_rgb(path: Path) -> np.ndarray:
     if img is None:
         raise FileNotFoundError(f"{path} is missing or unreadable")
     return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
+
+
+def add_labelled_set_args(parser: argparse.ArgumentParser, set_flag: str, set_default: str, out_default: str) -> None:
+    """The options of a command line that runs the detector over a labelled set: the weights, the
+    set, the target-free set and the output folder."""
+    parser.add_argument("--weights", type=Path, default=DEFAULT_WEIGHTS)
+    parser.add_argument(set_flag, type=Path, default=Path(set_default))
+    parser.add_argument("--empty", type=Path, default=Path("data/detector/empty"))
+    parser.add_argument("--out", type=Path, default=Path(out_default))

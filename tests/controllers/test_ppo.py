@@ -129,7 +129,7 @@ def test_the_shipped_policy_loads_and_acts_within_the_action_table():
 
 
 def test_missing_policy_file_names_the_path(tmp_path):
-    with pytest.raises(PolicyError, match="nope.json is missing"):
+    with pytest.raises(PolicyError, match="model card .*nope.json does not exist"):
         PpoPolicy(PpoConfig(policy=str(tmp_path / "nope.pt")))
 
 

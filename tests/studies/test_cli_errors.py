@@ -41,12 +41,10 @@ def policy_files(d: Path) -> None:
     """Broken PPO policies, each with a valid card: SB3 zips with a corrupt or missing ``policy.pth``,
     and a policy whose card is a FIFO (reading it would block forever)."""
     card = SHIPPED_POLICY.with_suffix(".json").read_text()
-    with zipfile.ZipFile(d / "corrupt_pth.zip", "w") as z:
-        z.writestr("data", "{}")
-        z.writestr("policy.pth", b"PK\x03\x04 not a torch file")
-    with zipfile.ZipFile(d / "no_pth.zip", "w") as z:
-        z.writestr("data", "{}")
-    for name in ("corrupt_pth", "no_pth"):
+    for name, entries in (("corrupt_pth", {"policy.pth": b"PK\x03\x04 not a torch file"}), ("no_pth", {})):
+        with zipfile.ZipFile(d / f"{name}.zip", "w") as z:
+            for entry, data in {"data": b"{}", **entries}.items():
+                z.writestr(entry, data)
         (d / f"{name}.json").write_text(card)
     shutil.copy(SHIPPED_POLICY, d / "fifo_card.pt")
     os.mkfifo(d / "fifo_card.json")
