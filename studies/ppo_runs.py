@@ -14,10 +14,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from controllers.config import ConfigError, from_dict, load_yaml, to_dict, write_text_atomic
+from controllers.config import to_dict, write_text_atomic
 from studies.figures.learning_curves import learning_curves, read_rows, selected
 from studies.harness.cli import OneLineParser, run_cli
-from studies.training.ppo_setup import TrainingSetup, recipe
+from studies.training.ppo_setup import TrainingSetup, load_setup, recipe
 
 
 def parser() -> OneLineParser:
@@ -27,19 +27,20 @@ def parser() -> OneLineParser:
     p.add_argument("--table", type=Path, help="write the table here (Markdown); it is printed either way")
     return p
 
+
+
 def changes(setup: TrainingSetup) -> str:
     """What a run changed from its named recipe, as ``--set`` items."""
-    ppo, training = recipe(setup.recipe, {})
-    base = {"ppo": to_dict(ppo), "training": to_dict(training)}
-    mine = {"ppo": to_dict(setup.ppo), "training": to_dict(setup.training)}
-    diff = [f"{section}.{k}={v}" for section in ("ppo", "training") for k, v in mine[section].items()
+    sb3, training = recipe(setup.recipe, {})
+    base = {"sb3": to_dict(sb3), "training": to_dict(training)}
+    mine = {"sb3": to_dict(setup.sb3), "training": to_dict(setup.training)}
+    diff = [f"{section}.{k}={v}" for section in ("sb3", "training") for k, v in mine[section].items()
             if base[section][k] != v]
     return ", ".join(diff) or "-"
 
+
 def run_row(folder: Path) -> dict[str, Any]:
-    if not (folder / "setup.yaml").is_file():
-        raise ConfigError(f"{folder} is not a training run folder: its setup.yaml is missing")
-    setup = from_dict(TrainingSetup, load_yaml(folder / "setup.yaml"), "setup")
+    setup = load_setup(folder)
     evals = read_rows(folder / "evaluations.csv")
     segments = json.loads((folder / "segments.json").read_text()) if (folder / "segments.json").exists() else []
     best = selected(evals)
@@ -51,12 +52,15 @@ def run_row(folder: Path) -> dict[str, Any]:
             "mean_abs_error": round(best["mean_abs_error"], 2) if best else None,
             "label": f"{setup.recipe} seed {setup.seed}" + ("" if changes(setup) == "-" else f" ({changes(setup)})")}
 
+
 COLUMNS = ("run", "recipe", "changes", "seed", "steps", "wall_min", "evaluations", "selected_step", "kept",
            "mean_abs_error")
+
 
 def table(rows: list[dict[str, Any]]) -> str:
     head = "| " + " | ".join(COLUMNS) + " |\n| " + " | ".join("---" for _ in COLUMNS) + " |\n"
     return head + "".join("| " + " | ".join(str(r[c]) for c in COLUMNS) + " |\n" for r in rows)
+
 
 def main() -> int:
     args = parser().parse_args()

@@ -13,7 +13,8 @@ evaluations.csv (the selection evaluations: ``studies/training/ppo_selection.py`
 and at the end policy.pt (the network's tensors only, ``controllers.policy_file``) with its model
 card policy.json: the **selected** checkpoint (most episodes kept, then closest to d*),
 not the last one. Recipes and hyperparameters: ``studies/training/ppo_setup.py``; change them with
---set ppo.ent_coef=0.01, --set training.shaping=0, the env with --set env.wind.enabled=false.
+--set sb3.ent_coef=0.01 (SB3's PPO hyperparameters), --set training.shaping=0, the env with
+--set env.wind.enabled=false.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from controllers.config import ConfigError, dump_yaml, from_dict, load_yaml, to_dict, write_text_atomic
+from controllers.config import ConfigError, dump_yaml, to_dict, write_text_atomic
 from controllers.ppo import ObservationNormalization
 from sim.frontends import FRONT_ENDS
 from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
@@ -47,6 +48,7 @@ from studies.training.ppo_setup import (
     RECIPES,
     VEC_ENVS,
     TrainingSetup,
+    load_setup,
     make_vec,
     normalization_state,
     recipe,
@@ -96,19 +98,20 @@ def checkpoint_path(out: Path, timesteps: int) -> Path:
 
 def _setup_from_args(args: Any) -> TrainingSetup:
     overrides = collect_overrides(args.config, args.overrides)
-    unknown = sorted(set(overrides) - {"ppo", "training", "env"})
+    unknown = sorted(set(overrides) - {"sb3", "training", "env"})
     if unknown:
-        raise ConfigError(f"override section {unknown[0]!r} is unknown: allowed ppo, training, env")
-    ppo, training = recipe(args.recipe, overrides)
+        hint = " (the PPO hyperparameters are sb3.*; ppo.* is the controller's config in a study)" \
+            if unknown[0] == "ppo" else ""
+        raise ConfigError(f"override section {unknown[0]!r} is unknown: allowed sb3, training, env{hint}")
+    sb3, training = recipe(args.recipe, overrides)
     return TrainingSetup(perception=args.perception, seed=args.seed, n_envs=args.n_envs, vec_env=args.vec_env,
-                         recipe=args.recipe, ppo=ppo, training=training, env=overrides.get("env", {}))
+                         recipe=args.recipe, sb3=sb3, training=training, env=overrides.get("env", {}))
 
 
 def _load_setup(out: Path) -> TrainingSetup:
-    path = out / "setup.yaml"
-    if not path.is_file():
-        raise ConfigError(f"--resume: {path} is missing: {out} is not a training run folder")
-    return from_dict(TrainingSetup, load_yaml(path), "setup")
+    if not (out / "setup.yaml").is_file():
+        raise ConfigError(f"--resume: {out / 'setup.yaml'} is missing: {out} is not a training run folder")
+    return load_setup(out)
 
 
 def _step_of(row: str) -> int | None:
@@ -271,7 +274,7 @@ def train(args: Any) -> dict[str, Any]:
         restore_normalization(env, json.loads(checkpoint.with_suffix(".json").read_text())["normalization"])
         print(f"resuming from {checkpoint} at {model.num_timesteps} steps", flush=True)
     else:
-        model = PPO("MlpPolicy", env, seed=setup.seed, device="cpu", verbose=0, **setup.ppo.sb3_kwargs())
+        model = PPO("MlpPolicy", env, seed=setup.seed, device="cpu", verbose=0, **setup.sb3.sb3_kwargs())
     formats = ["csv"] if args.no_tensorboard else ["csv", "tensorboard"]
     model.set_logger(configure(str(out / f"progress_{model.num_timesteps}"), formats))
     remaining = args.steps - model.num_timesteps

@@ -24,13 +24,14 @@ import math
 import platform
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
 
-from controllers.config import ConfigError, merge
+from controllers.config import ConfigError, from_dict, load_yaml, merge
 from controllers.ppo import ObservationNormalization, PolicyCard
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
@@ -57,15 +58,15 @@ class PpoHyperparameters:
         for name in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
             v = getattr(self, name)
             if not 0 < v <= 1:
-                raise ConfigError(f"ppo.{name}={v} is invalid: allowed (0, 1]")
+                raise ConfigError(f"sb3.{name}={v} is invalid: allowed (0, 1]")
         for name in ("batch_size", "n_steps", "n_epochs"):
             if getattr(self, name) < 1:
-                raise ConfigError(f"ppo.{name}={getattr(self, name)} is invalid: allowed >= 1")
+                raise ConfigError(f"sb3.{name}={getattr(self, name)} is invalid: allowed >= 1")
         for name in ("ent_coef", "target_kl"):
             if getattr(self, name) < 0:
-                raise ConfigError(f"ppo.{name}={getattr(self, name)} is invalid: allowed >= 0")
+                raise ConfigError(f"sb3.{name}={getattr(self, name)} is invalid: allowed >= 0")
         if not self.net_arch or min(self.net_arch) < 1:
-            raise ConfigError(f"ppo.net_arch={list(self.net_arch)} is invalid: allowed a list of widths >= 1")
+            raise ConfigError(f"sb3.net_arch={list(self.net_arch)} is invalid: allowed a list of widths >= 1")
 
     def sb3_kwargs(self) -> dict[str, Any]:
         arch = list(self.net_arch)
@@ -97,9 +98,9 @@ class TrainingOptions:
 
 _SB3_DEFAULTS = {"learning_rate": 3e-4, "n_steps": 2048, "batch_size": 64, "ent_coef": 0.0}
 RECIPES: dict[str, dict[str, dict[str, Any]]] = {
-    "paper": {"ppo": {}, "training": {}},
-    "authors": {"ppo": _SB3_DEFAULTS, "training": {}},
-    "shaped": {"ppo": _SB3_DEFAULTS,
+    "paper": {"sb3": {}, "training": {}},
+    "authors": {"sb3": _SB3_DEFAULTS, "training": {}},
+    "shaped": {"sb3": _SB3_DEFAULTS,
                    "training": {"max_steps": 1000, "shaping": 0.5, "normalize_observation": True,
                                 "normalize_reward": True}},
 }
@@ -107,13 +108,25 @@ DEFAULT_RECIPE = "authors"
 
 
 def recipe(name: str, overrides: dict[str, Any]) -> tuple[PpoHyperparameters, TrainingOptions]:
-    """The named recipe with ``{"ppo": {...}, "training": {...}}`` overrides on top."""
+    """The named recipe with ``{"sb3": {...}, "training": {...}}`` overrides on top (``sb3``: SB3's PPO
+    hyperparameters; in a study, ``ppo.*`` is the controller's config, a different thing)."""
     if name not in RECIPES:
         raise ConfigError(f"--recipe {name!r} is invalid: allowed {', '.join(RECIPES)}")
     base = RECIPES[name]
-    ppo = merge(PpoHyperparameters(**base["ppo"]), overrides.get("ppo", {}), "ppo")
+    sb3 = merge(PpoHyperparameters(**base["sb3"]), overrides.get("sb3", {}), "sb3")
     training = merge(TrainingOptions(**base["training"]), overrides.get("training", {}), "training")
-    return ppo, training
+    return sb3, training
+
+
+def load_setup(folder: Path) -> TrainingSetup:
+    """A run folder's ``setup.yaml`` (a folder written before ``ppo:`` was renamed ``sb3:`` reads too)."""
+    path = folder / "setup.yaml"
+    if not path.is_file():
+        raise ConfigError(f"{folder} is not a training run folder: its setup.yaml is missing")
+    data = load_yaml(path)
+    if "ppo" in data and "sb3" not in data:
+        data["sb3"] = data.pop("ppo")
+    return from_dict(TrainingSetup, data, "setup")
 
 
 @dataclass(frozen=True)
@@ -126,7 +139,7 @@ class TrainingSetup:
     n_envs: int = 4
     vec_env: str = "subproc"
     recipe: str = "paper"
-    ppo: PpoHyperparameters = field(default_factory=PpoHyperparameters)
+    sb3: PpoHyperparameters = field(default_factory=PpoHyperparameters)
     training: TrainingOptions = field(default_factory=TrainingOptions)
     env: dict[str, Any] = field(default_factory=dict)
 
@@ -229,12 +242,12 @@ def make_vec(setup: TrainingSetup, seed: int, n_envs: int | None = None, monitor
     cls = VEC_ENVS[setup.vec_env] if n > 1 else DummyVecEnv
     kwargs = {"start_method": "spawn"} if cls is SubprocVecEnv else None
     t = setup.training
-    maker = env_factory(setup.env_config(), t.shaping, setup.ppo.gamma)
+    maker = env_factory(setup.env_config(), t.shaping, setup.sb3.gamma)
     venv = make_vec_env(maker, n_envs=n, seed=seed, vec_env_cls=cls, vec_env_kwargs=kwargs,
                         monitor_dir=monitor_dir, monitor_kwargs={"override_existing": not append_monitor})
     if t.normalize_observation or t.normalize_reward:
         venv = VecNormalize(venv, norm_obs=t.normalize_observation, norm_reward=t.normalize_reward,
-                            gamma=setup.ppo.gamma)
+                            gamma=setup.sb3.gamma)
     return venv
 
 

@@ -27,7 +27,7 @@ def _args(out: Path, steps: int, resume: bool = False, *extra: str) -> Namespace
     args = parser().parse_args(["--out", str(out), "--steps", str(steps), "--n-envs", "2", "--vec-env", "dummy",
                                 "--eval-every", "1024", "--eval-episodes", "2", "--eval-max-steps", "120",
                                 "--checkpoint-every", "1024", "--recipe", "shaped", "--no-tensorboard", "--quiet",
-                                "--set", "ppo.n_steps=256", "--set", "ppo.batch_size=128", "--set", "ppo.n_epochs=2",
+                                "--set", "sb3.n_steps=256", "--set", "sb3.batch_size=128", "--set", "sb3.n_epochs=2",
                                 *extra])
     args.resume = resume
     return args
@@ -161,7 +161,8 @@ def test_incompatible_policy_is_refused(trained, tmp_path):
 @pytest.mark.parametrize("argv, needle", [
     (["--steps", "-5"], "--steps -5 is invalid"),
     (["--n-envs", "0"], "--n-envs 0 is invalid"),
-    (["--set", "ppo.gamma=1.5"], "ppo.gamma=1.5 is invalid"),
+    (["--set", "sb3.gamma=1.5"], "sb3.gamma=1.5 is invalid"),
+    (["--set", "ppo.gamma=0.9"], "the PPO hyperparameters are sb3.*"),
     (["--set", "nope.x=1"], "'nope' is unknown"),
     (["--resume"], "is not a training run folder"),
 ])

@@ -65,7 +65,7 @@ def normalised_run(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("ppo_norm") / "run"
     args = parser().parse_args(["--out", str(out), "--steps", "1024", "--eval-every", "0", "--eval-episodes", "1",
                                 "--eval-max-steps", "50", "--recipe", "shaped", "--no-tensorboard", "--quiet",
-                                "--set", "ppo.n_steps=256", "--set", "ppo.n_epochs=1"])
+                                "--set", "sb3.n_steps=256", "--set", "sb3.n_epochs=1"])
     train(args)
     return out
 
