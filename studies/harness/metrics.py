@@ -17,7 +17,7 @@ TIMING_METRICS = ("act_median_ms", "act_p95_ms")
 
 @dataclass
 class StepLog:
-    """Columns appended once per step (lists for cheap appends)."""
+    """The control steps' columns the metrics read (``studies.harness.step_record`` records them)."""
 
     distance: list[float]
     in_view: list[bool]
@@ -27,10 +27,6 @@ class StepLog:
     act_ms: list[float]
     age: list[float]  # age of the perception result the controller acted on (s): 0 without latency
     frames: tuple[int, int] = (0, 0)  # frames processed and dropped by the compute model
-
-    @classmethod
-    def empty(cls) -> StepLog:
-        return cls([], [], [], [], [], [], [])
 
 
 def episode_metrics(log: StepLog, desired_distance: float) -> dict[str, float]:

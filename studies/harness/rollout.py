@@ -23,10 +23,11 @@ from controllers.base import ControllerContext, VelocityCommand
 from controllers.registry import make
 from sim.bullet import pybullet
 from sim.config import EnvConfig
-from sim.env import ActiveTrackingEnv, Truth
+from sim.env import ActiveTrackingEnv
 from sim.maneuvers import Maneuver
-from studies.harness.metrics import StepLog, episode_metrics
+from studies.harness.metrics import episode_metrics
 from studies.harness.provenance import check_unchanged
+from studies.harness.step_record import StepRecord
 from studies.harness.stopping import StudyStopped, interrupts_handled
 
 
@@ -87,39 +88,6 @@ class EpisodeResult:
     trajectory: dict[str, np.ndarray] | None = None
 
 
-class _Trajectory:
-    """Per-step arrays for plots and replays (only when asked: it costs memory)."""
-
-    def __init__(self) -> None:
-        self.rows: dict[str, list] = {k: [] for k in (
-            "t", "chaser_position", "target_position", "distance", "box", "true_box",
-            "source", "command", "reward_terms", "in_view", "centering_px", "apce", "age")}
-
-    def add(self, info: dict[str, Any], t: float, centering_px: float) -> None:
-        m, truth = info["measurement"], info["truth"]
-        nan4 = (math.nan,) * 4
-        r = self.rows
-        r["t"].append(t)
-        r["centering_px"].append(centering_px)
-        apce = info.get("apce")
-        r["apce"].append(math.nan if apce is None else apce)
-        r["age"].append(m.age)
-        r["chaser_position"].append(truth.chaser_position)
-        r["target_position"].append(truth.target_position)
-        r["distance"].append(truth.distance)
-        r["box"].append(m.box.as_tuple() if m.box else nan4)
-        r["true_box"].append(truth.box.as_tuple() if truth.box else nan4)
-        r["source"].append(m.source)
-        cmd = info.get("command")
-        r["command"].append(cmd.as_array() if cmd is not None else np.full(4, math.nan))
-        terms = info.get("reward_terms")
-        r["reward_terms"].append((terms.alignment, terms.distance, terms.continuity) if terms else (0.0,) * 3)
-        r["in_view"].append(truth.in_view)
-
-    def arrays(self) -> dict[str, np.ndarray]:
-        return {k: np.asarray(v) for k, v in self.rows.items()}
-
-
 _ENV_CACHE: dict[EnvConfig, ActiveTrackingEnv] = {}
 
 
@@ -129,14 +97,6 @@ def _env_for(config: EnvConfig) -> ActiveTrackingEnv:
     if env is None or not env.world.is_connected():
         env = _ENV_CACHE[config] = ActiveTrackingEnv(config)
     return env
-
-
-def _centering_px(truth: Truth, k: Any) -> float:
-    """Pixel distance of the target's true box centre from the image centre (NaN out of view)."""
-    if truth.in_view and truth.box is not None:
-        u, v = truth.view.full_box.center
-        return math.hypot(u - k.cx, v - k.cy)
-    return math.nan
 
 
 def _reset(task: EpisodeTask) -> tuple[ActiveTrackingEnv, dict[str, Any]]:
@@ -163,14 +123,10 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
     env, info = _reset(task)
     sc = task.env_config.scenario
     maneuver = {k: v for k, v in vars(env.maneuver).items() if isinstance(v, int | float | str)}
-    log = StepLog.empty()
-    traj = _Trajectory() if task.save_trajectory else None
-    k = env.intrinsics
-    if traj:
-        traj.add(info, env.t, _centering_px(info["truth"], k))
+    record = StepRecord(env.intrinsics, env.limits.as_array())
+    record.add(info, env.t)
     if observer:
         observer(env, info)
-    limits = env.limits.as_array()
     termination, error, stats = "max_steps", "", {}
     controller = None
     try:
@@ -184,24 +140,12 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
             elapsed = time.perf_counter() - t0
             if elapsed > task.step_budget_s:
                 raise StepBudgetError(f"act() took {elapsed:.3g} s, past the {task.step_budget_s:g} s step budget")
-            log.act_ms.append(elapsed * 1e3)
+            record.act_ms.append(elapsed * 1e3)
             if not isinstance(cmd, VelocityCommand) or not cmd.is_finite():
                 raise FloatingPointError(f"act() returned {cmd!r}; need a finite VelocityCommand")
             _, _, terminated, truncated, info = env.step(env.command_to_action(cmd))
-            m, truth = info["measurement"], info["truth"]
-            log.distance.append(truth.distance)
-            log.in_view.append(truth.in_view)
-            log.detected.append(m.box is not None)
-            centering = _centering_px(truth, k)
-            log.centering_px.append(centering)
-            log.age.append(m.age)
-            frames = info.get("frames")
-            if frames:
-                log.frames = (frames["processed"], frames["dropped"])
-            applied = info["command"].as_array() / limits
-            log.effort.append(float(applied @ applied))
-            if traj:
-                traj.add(info, env.t, centering)
+            m = info["measurement"]
+            record.add(info, env.t)
             if observer:
                 observer(env, info)
             if terminated or truncated:
@@ -217,7 +161,7 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
         error = f"{type(exc).__name__}: {exc}".replace("\n", " ")[:300]
         if not isinstance(exc, FloatingPointError | ValueError | StepBudgetError):
             error += " @ " + traceback.extract_tb(exc.__traceback__)[-1].name
-    metrics = episode_metrics(log, sc.desired_distance)
+    metrics = episode_metrics(record.log(), sc.desired_distance)
     return EpisodeResult(task.controller, task.episode, task.seed, maneuver, metrics, termination,
                          failed=termination == "failed", error=error, stats=stats,
-                         trajectory=traj.arrays() if traj else None)
+                         trajectory=record.arrays() if task.save_trajectory else None)
