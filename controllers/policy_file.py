@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from controllers.config import ConfigError, error_line
+from controllers.typed_config import ConfigError, error_line
 
 ACTIVATIONS = ("tanh", "relu")
 _LAYER = re.compile(r"^mlp_extractor\.(policy|value)_net\.(\d+)\.weight$")

@@ -25,9 +25,9 @@ import numpy as np
 
 from controllers.actions import ACTION_TABLE, action_commands
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
-from controllers.config import read_text_file
 from controllers.observation import ObservationBuilder, ObservationConfig
 from controllers.policy_file import PolicyError, build_policy, infer_network, read_state_dict
+from controllers.typed_config import read_text_file
 
 __all__ = ["CARD_FORMAT", "SHIPPED_POLICY", "ObservationNormalization", "PolicyCard", "PolicyError", "PpoConfig",
            "PpoPolicy", "load_card", "load_policy", "read_card"]

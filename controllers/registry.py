@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from controllers.base import Controller
-from controllers.config import ConfigError, merge
+from controllers.typed_config import ConfigError, merge
 from perception.plugins import UnknownPluginError, registered, resolve_class
 
 BUILTINS: dict[str, str] = {

@@ -34,7 +34,7 @@ import cv2
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from controllers.config import write_text_atomic
+from controllers.atomic_files import write_text_atomic
 from perception.box import BoundingBox
 from sim.backdrop import Backdrop
 from sim.bullet import pybullet as p

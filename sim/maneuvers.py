@@ -20,7 +20,7 @@ from typing import Literal, Protocol
 
 import numpy as np
 
-from controllers.config import ConfigError
+from controllers.typed_config import ConfigError
 
 
 class Maneuver(Protocol):

@@ -23,7 +23,7 @@ from importlib import resources
 import numpy as np
 
 from controllers.base import VelocityCommand
-from controllers.config import from_dict, load_yaml
+from controllers.typed_config import from_dict, load_yaml
 from sim.bullet import pybullet as p
 
 GRAVITY = 9.81

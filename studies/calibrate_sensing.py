@@ -29,7 +29,7 @@ from scipy.optimize import minimize
 from scipy.special import expit
 from tqdm import tqdm
 
-from controllers.config import write_text_atomic
+from controllers.atomic_files import write_text_atomic
 from perception.detector import DETECTION_THRESHOLD
 from perception.evaluation import iou
 from perception.yolo import YoloDetector

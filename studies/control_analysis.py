@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from controllers.atomic_files import write_text_atomic
 from controllers.base import Limits
-from controllers.config import write_text_atomic
 from controllers.ekf_ibvs import EkfIbvsConfig
 from controllers.linear.autopilot import MODEL_FILE, AutopilotModel
 from controllers.linear.design import axis_plant, pd_for_specs

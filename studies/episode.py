@@ -17,7 +17,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from controllers.config import write_text_atomic
+from controllers.atomic_files import write_text_atomic
 from controllers.registry import resolve
 from sim.compute import PROFILES
 from sim.frontends import FRONT_ENDS

@@ -22,7 +22,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np
 from tqdm import tqdm
 
-from controllers.config import write_text_atomic
+from controllers.atomic_files import write_text_atomic
 from perception.detector import DETECTION_THRESHOLD
 from perception.evaluation import evaluate, iou
 from perception.yolo import YoloDetector

@@ -28,7 +28,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np
 from tqdm import tqdm
 
-from controllers.config import write_text_atomic
+from controllers.atomic_files import write_text_atomic
 from perception.box import BoundingBox, Detection
 from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.registry import tracker_class

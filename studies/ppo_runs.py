@@ -14,7 +14,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from controllers.config import to_dict, write_text_atomic
+from controllers.atomic_files import write_text_atomic
+from controllers.typed_config import to_dict
 from studies.figures.learning_curves import learning_curves, read_rows, selected
 from studies.harness.cli import OneLineParser, run_cli
 from studies.training.ppo_setup import TrainingSetup, load_setup, recipe

@@ -28,8 +28,9 @@ import time
 from pathlib import Path
 from typing import Any
 
-from controllers.config import ConfigError, dump_yaml, to_dict, write_text_atomic
+from controllers.atomic_files import dump_yaml, write_text_atomic
 from controllers.ppo import ObservationNormalization
+from controllers.typed_config import ConfigError, to_dict
 from sim.frontends import FRONT_ENDS
 from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
 from studies.harness.content_hash import CheckpointLedger

@@ -22,7 +22,7 @@ import numpy as np
 import yaml
 from scipy.optimize import minimize
 
-from controllers.config import write_text_atomic
+from controllers.atomic_files import write_text_atomic
 from studies.harness.cli import OneLineParser, fail, run_cli
 from studies.harness.executors import WorkerPool
 from studies.harness.run import tasks

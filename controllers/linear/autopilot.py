@@ -16,7 +16,8 @@ import control
 import numpy as np
 from scipy.optimize import least_squares
 
-from controllers.config import dump_yaml, from_dict, load_yaml, to_dict
+from controllers.atomic_files import dump_yaml
+from controllers.typed_config import from_dict, load_yaml, to_dict
 
 AXES = ("vx", "vy", "vz", "yaw_rate")
 MODEL_FILE = Path(__file__).resolve().parent.parent / "data" / "autopilot_model.yaml"

@@ -9,8 +9,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from controllers.config import ConfigError, deep_merge, error_line, load_yaml, parse_overrides
 from controllers.registry import UnknownControllerError
+from controllers.typed_config import ConfigError, deep_merge, error_line, load_yaml, parse_overrides
 from sim.maneuvers import UnknownDistributionError
 from studies.harness.executors import StudyInterruptedError
 from studies.harness.journal import FolderInUseError

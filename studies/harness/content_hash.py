@@ -12,7 +12,8 @@ import hashlib
 import json
 from pathlib import Path
 
-from controllers.config import ConfigError, write_text_atomic
+from controllers.atomic_files import write_text_atomic
+from controllers.typed_config import ConfigError
 
 CHUNK = 1 << 20
 

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from controllers.config import ConfigError
+from controllers.typed_config import ConfigError
 
 SAVE_CHOICES = ("none", "worst", "best", "all")
 FORMAT = "chasebench-episode/1"

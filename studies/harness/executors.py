@@ -14,7 +14,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from controllers.config import ConfigError
+from controllers.typed_config import ConfigError
 from studies.harness.rollout import EpisodeResult, EpisodeTask, run_episode
 from studies.harness.stopping import init_worker
 

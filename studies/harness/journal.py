@@ -23,7 +23,8 @@ try:
 except ImportError:  # not POSIX: no folder lock
     fcntl = None  # type: ignore[assignment]
 
-from controllers.config import ConfigError, write_text_atomic
+from controllers.atomic_files import write_text_atomic
+from controllers.typed_config import ConfigError
 from studies.harness.rollout import EpisodeResult
 
 FINGERPRINT, JOURNAL, LOCK = "study.json", "episodes.jsonl", ".lock"

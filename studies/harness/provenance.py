@@ -13,7 +13,7 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from controllers.base import Controller
-from controllers.config import ConfigError
+from controllers.typed_config import ConfigError
 from sim.config import EnvConfig
 from studies.harness.content_hash import sha256_file
 

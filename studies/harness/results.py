@@ -13,7 +13,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from controllers.config import to_dict, write_text_atomic
+from controllers.atomic_files import write_text_atomic
+from controllers.typed_config import to_dict
 from studies.harness.metrics import METRICS
 from studies.harness.rollout import EpisodeResult
 

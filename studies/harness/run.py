@@ -15,8 +15,8 @@ from typing import Any
 
 from tqdm import tqdm
 
-from controllers.config import to_dict
 from controllers.registry import make, resolve
+from controllers.typed_config import to_dict
 from sim.frontends import check_front_end
 from studies.harness import episode_log
 from studies.harness.executors import execute

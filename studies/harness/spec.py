@@ -7,7 +7,7 @@ import os
 from dataclasses import dataclass, field
 from typing import Any
 
-from controllers.config import ConfigError, merge, to_dict
+from controllers.typed_config import ConfigError, merge, to_dict
 from sim.config import EnvConfig
 from sim.maneuvers import distribution
 from studies.harness.episode_log import SAVE_CHOICES

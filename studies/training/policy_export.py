@@ -9,9 +9,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from controllers.config import ConfigError, write_text_atomic
+from controllers.atomic_files import write_text_atomic
 from controllers.policy_file import infer_network, read_state_dict, write_state_dict
 from controllers.ppo import PolicyCard, load_policy
+from controllers.typed_config import ConfigError
 
 
 def export_policy(source: Path, dest: Path, card: PolicyCard) -> Path:

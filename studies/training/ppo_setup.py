@@ -31,8 +31,8 @@ import gymnasium as gym
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
 
-from controllers.config import ConfigError, from_dict, load_yaml, merge
 from controllers.ppo import ObservationNormalization, PolicyCard
+from controllers.typed_config import ConfigError, from_dict, load_yaml, merge
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
 from sim.env import ActiveTrackingEnv

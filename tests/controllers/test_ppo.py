@@ -13,9 +13,9 @@ from cli_scripts import command
 
 from controllers.actions import action_commands
 from controllers.base import ControllerContext, VelocityCommand
-from controllers.config import ConfigError
 from controllers.policy_file import read_state_dict
 from controllers.ppo import SHIPPED_POLICY, PolicyCard, PolicyError, PpoConfig, PpoPolicy, load_card
+from controllers.typed_config import ConfigError
 from sim import ActiveTrackingEnv
 from studies.train_ppo import TRAIN_SEED_BASE, checkpoint_path, parser, train
 from studies.training.ppo_selection import CASE_STUDY_SEEDS, SELECTION_SEED, selection_seeds

@@ -6,8 +6,8 @@ import pytest
 
 import controllers
 from controllers.base import Controller, VelocityCommand
-from controllers.config import ConfigError, from_dict, merge, parse_overrides
 from controllers.pid import IbvsPid, PidConfig
+from controllers.typed_config import ConfigError, from_dict, merge, parse_overrides
 
 
 def test_make_builds_builtin_with_overrides():

@@ -12,7 +12,7 @@ import pytest
 from cli_scripts import command
 from study_files import csv_without_timing
 
-from controllers.config import ConfigError
+from controllers.typed_config import ConfigError
 from studies import StudySpec, run_study
 
 HERE = Path(__file__).resolve().parent

@@ -66,7 +66,7 @@ def test_faulty_controllers_fail_their_episodes_and_the_study_goes_on(tmp_path):
 
 
 def test_spec_refuses_bad_values():
-    from controllers.config import ConfigError
+    from controllers.typed_config import ConfigError
 
     with pytest.raises(ConfigError, match="episodes=-1"):
         StudySpec(episodes=-1)

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from controllers.config import ConfigError, from_dict, load_yaml
 from controllers.ppo import PpoConfig, PpoPolicy
+from controllers.typed_config import ConfigError, from_dict, load_yaml
 from sim import ActiveTrackingEnv
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions

@@ -11,9 +11,9 @@ from pathlib import Path
 import pytest
 from cli_scripts import command
 
-from controllers.config import ConfigError, merge
 from controllers.pid import PidConfig
 from controllers.ppo import SHIPPED_POLICY
+from controllers.typed_config import ConfigError, merge
 from studies import StudySpec, run_study
 from studies.harness.journal import FolderInUseError, Journal
 from studies.harness.provenance import DependencyChangedError
@@ -120,7 +120,7 @@ def test_result_files_follow_the_umask(tmp_path):
 
 def test_a_number_in_exponent_notation_is_a_number():
     """PyYAML (YAML 1.1) reads ``1e-3`` as a string; a float field takes it as 0.001."""
-    from controllers.config import parse_overrides
+    from controllers.typed_config import parse_overrides
 
     value = parse_overrides(["pid.k_psi=1e-3"])["pid"]["k_psi"]
     assert merge(PidConfig(), {"k_psi": value}, "pid").k_psi == 0.001

@@ -1,4 +1,4 @@
-"""Typed dataclass configs: build from dicts/YAML with checked keys, dump, and dotted overrides.
+"""Typed dataclass configs: build them from dicts and YAML with checked keys, and apply dotted overrides.
 
 Every config in chasebench is a dataclass with defaults. This module turns mappings (from YAML
 or ``--set a.b=1`` overrides) into those dataclasses, refusing unknown keys and wrong types with a
@@ -10,7 +10,6 @@ from __future__ import annotations
 import dataclasses
 import os
 import re
-import tempfile
 import types
 import typing
 from collections.abc import Mapping, Sequence
@@ -203,30 +202,3 @@ def load_yaml(path: str | os.PathLike[str]) -> dict[str, Any]:
     if not isinstance(data, dict):
         raise ConfigError(f"config file {p} must hold a mapping at the top level, got {type(data).__name__}")
     return data
-
-
-def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename: never half-written. The file
-    gets the permissions the umask gives a new file (``mkstemp`` alone would make it 0600)."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-            os.fchmod(fh.fileno(), 0o666 & ~_umask())
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def dump_yaml(obj: Any, path: str | os.PathLike[str]) -> None:
-    """Dump a dataclass (or plain structure) to YAML atomically."""
-    write_text_atomic(path, yaml.safe_dump(to_dict(obj), sort_keys=False))
