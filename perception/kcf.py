@@ -136,7 +136,7 @@ class Kcf:
         """Dual coefficients (Fourier domain) of the ridge regression on a window, from its spectrum."""
         return self._yf / (sfft.rfft2(self._kernel(xf, xf, xx, xx)) + self.config.lambda_)
 
-    def detect(self, frame: np.ndarray, center: tuple[float, float] | None = None) -> KcfResult:
+    def detect(self, frame: np.ndarray, center: tuple[float, float] | np.ndarray | None = None) -> KcfResult:
         """Where the target moved: the response peak in the window around ``center`` (default:
         the last box's centre; a tracker with a motion model passes its prediction)."""
         if self.box is None:
@@ -163,6 +163,7 @@ class Kcf:
         The model's spectrum is blended too (the FFT is linear), which saves one FFT per frame.
         """
         eta = self.config.interp_factor
+        assert self.box is not None, "Kcf.update() before init()"
         (cx, cy), w, h = box.center, self.box.width, self.box.height
         self.box = BoundingBox(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
         x = self._features(frame, self.box.center)

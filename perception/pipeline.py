@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any, cast
 
 import numpy as np
 
@@ -77,7 +78,7 @@ class PipelineConfig:
             raise ValueError(f"pipeline.velocity_smoothing={self.velocity_smoothing}: allowed [0, 1)")
 
     @classmethod
-    def paper(cls, **overrides: object) -> PipelineConfig:
+    def paper(cls, **overrides: Any) -> PipelineConfig:
         """The paper's flowchart as published: physics and APCE checks, whole-frame re-detection."""
         return replace(cls(appearance_min=-1.0, redetect_side=0), **overrides)
 
@@ -90,7 +91,8 @@ class YoloKcfTracker(Tracker):
         super().__init__()
         self.detector = detector
         self.config = config or PipelineConfig()
-        self.kcf = kcf if hasattr(kcf, "detect") else Kcf(kcf)  # any object with init/detect/update
+        # any object with init/detect/update, or a Kcf built from a config
+        self.kcf: Kcf = cast(Kcf, kcf) if hasattr(kcf, "detect") else Kcf(cast(KcfConfig | None, kcf))
         self.last_result: KcfResult | None = None
         self.reset()
 
@@ -154,6 +156,7 @@ class YoloKcfTracker(Tracker):
         if not self._active:
             return self._detect(frame, None)
         u_p = self.prediction()
+        assert u_p is not None  # an active filter has an accepted position to predict from
         res = self.kcf.detect(frame, center=u_p if self.config.search_at_prediction else None)
         self.last_result = res
         self.last_apce = res.apce

@@ -15,6 +15,7 @@ import json
 import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
@@ -54,9 +55,11 @@ class YoloTiny(nn.Module):
         self.head16 = nn.Conv2d(w4, 5, 1)
         prior = -4.6  # objectness starts near 1 %: few cells hold the target
         for head in (self.head8, self.head16):
-            nn.init.constant_(head.bias, 0.0)
+            bias = head.bias
+            assert bias is not None  # Conv2d's default bias=True
+            nn.init.constant_(bias, 0.0)
             with torch.no_grad():
-                head.bias[0] = prior
+                bias[0] = prior
 
     def forward(self, x: torch.Tensor) -> list[torch.Tensor]:
         p3 = self.c3(self.stem(x))
@@ -103,9 +106,8 @@ def nms(boxes: np.ndarray, scores: np.ndarray, iou_threshold: float = 0.45) -> n
     if len(boxes) == 0:
         return np.zeros(0, dtype=np.int64)
     xywh = np.column_stack((boxes[:, :2], boxes[:, 2:] - boxes[:, :2])).tolist()
-    keep = cv2.dnn.NMSBoxes(xywh, scores.tolist(), 0.0, iou_threshold)
-    keep = np.asarray(keep, dtype=np.int64).reshape(-1)
-    return keep[np.argsort(-scores[keep], kind="stable")]
+    kept = np.asarray(cv2.dnn.NMSBoxes(xywh, scores.tolist(), 0.0, iou_threshold), dtype=np.int64).reshape(-1)
+    return kept[np.argsort(-scores[kept], kind="stable")]
 
 
 def load_model(path: str | Path) -> tuple[YoloTiny, dict]:
@@ -116,8 +118,8 @@ def load_model(path: str | Path) -> tuple[YoloTiny, dict]:
         raise WeightsError(f"detector weights {path} {problem}")
     try:
         ckpt = torch.load(path, map_location="cpu", weights_only=True)
-        model = YoloTiny(YoloConfig(**{k: tuple(v) if isinstance(v, list) else v
-                                       for k, v in ckpt["config"].items()}))
+        fields: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in ckpt["config"].items()}
+        model = YoloTiny(YoloConfig(**fields))
         model.load_state_dict(ckpt["state_dict"])
     except WeightsError:
         raise
@@ -157,7 +159,7 @@ class YoloDetector(Detector):
         self.score_floor, self.iou_threshold = score_floor, iou_threshold
         self.backend = backend
         self._threads = threads
-        self.model = self.model.to(memory_format=torch.channels_last)
+        self.model = self.model.to(memory_format=torch.channels_last)  # type: ignore[call-overload]  # stub lacks it
         self._session = self._onnx_session() if backend == "onnx" else None
 
     def _onnx_session(self):

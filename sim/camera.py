@@ -135,7 +135,7 @@ class FpvCamera:
             return p.ER_TINY_RENDERER
         if client not in self._egl_loaded_for:
             loader = pkgutil.get_loader("eglRenderer")
-            if loader is None or p.loadPlugin(loader.get_filename(), "_eglRendererPlugin",
+            if loader is None or p.loadPlugin(loader.get_filename(), "_eglRendererPlugin",  # type: ignore[attr-defined]
                                               physicsClientId=client) < 0:
                 raise RuntimeError("camera.renderer='egl' but the PyBullet EGL plugin did not load; "
                                    "use renderer='tiny'")

@@ -61,12 +61,19 @@ class HardwareProfile:
 
 
 _LAPTOP = (4.1e-3, 0.8e-3, 0.44e-3, 0.02e-3)
+
+
+def _laptop_times(factor: float) -> tuple[float, float, float, float]:
+    yolo, region, kcf, check = _LAPTOP
+    return factor * yolo, factor * region, factor * kcf, factor * check
+
+
 PROFILES: dict[str, HardwareProfile] = {
     "none": HardwareProfile("none"),
     "measured": HardwareProfile("measured", measured=True),
     "laptop": HardwareProfile("laptop", *_LAPTOP),
-    "orin_nano": HardwareProfile("orin_nano", *(3 * c for c in _LAPTOP)),
-    "rpi5": HardwareProfile("rpi5", *(4 * c for c in _LAPTOP)),
+    "orin_nano": HardwareProfile("orin_nano", *_laptop_times(3)),
+    "rpi5": HardwareProfile("rpi5", *_laptop_times(4)),
     "slow_detector": HardwareProfile("slow_detector", 0.2, 0.2 * _LAPTOP[1] / _LAPTOP[0], *_LAPTOP[2:]),
 }
 

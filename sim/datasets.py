@@ -125,10 +125,8 @@ class RenderRig:
         scenery = self.scenery
         if vary_sky:
             scale = rng.uniform(0.8, 1.1, size=(2, 1)) * rng.uniform(0.97, 1.03, size=(2, 3))
-            scenery = replace(scenery, sky_horizon=tuple(int(min(255, c * f)) for c, f in
-                                                         zip(scenery.sky_horizon, scale[0], strict=True)),
-                              sky_zenith=tuple(int(min(255, c * f)) for c, f in
-                                               zip(scenery.sky_zenith, scale[1], strict=True)),
+            scenery = replace(scenery, sky_horizon=_scaled_rgb(scenery.sky_horizon, scale[0]),
+                              sky_zenith=_scaled_rgb(scenery.sky_zenith, scale[1]),
                               haze_distance=float(rng.uniform(600.0, 2500.0)))
         bodies = self.world.reset(scenery, rng)
         self.backdrop = Backdrop(scenery, bodies.ground)
@@ -157,12 +155,17 @@ def mask_label(frame: Frame, target: int) -> tuple[BoundingBox | None, np.ndarra
     return BoundingBox(float(xs.min()), float(ys.min()), float(xs.max() + 1), float(ys.max() + 1)), mask
 
 
+def _scaled_rgb(rgb: tuple[int, int, int], factors: np.ndarray) -> tuple[int, int, int]:
+    r, g, b = (int(min(255, c * f)) for c, f in zip(rgb, factors, strict=True))
+    return r, g, b
+
+
 def _random_lighting(rng: np.random.Generator) -> Lighting:
     az, el = rng.uniform(0, 2 * math.pi), rng.uniform(0.2, 1.4)
     tint = 1.0 + rng.uniform(-0.08, 0.08, size=3)
     return Lighting((math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)),
-                    tuple(float(v) for v in tint), float(rng.uniform(0.35, 0.8)), float(rng.uniform(0.2, 0.7)),
-                    float(rng.uniform(0.0, 0.2)))
+                    (float(tint[0]), float(tint[1]), float(tint[2])), float(rng.uniform(0.35, 0.8)),
+                    float(rng.uniform(0.2, 0.7)), float(rng.uniform(0.0, 0.2)))
 
 
 class _Writer:
@@ -180,7 +183,7 @@ class _Writer:
         present = box is not None
         if present:
             cv2.imwrite(str(self.out / "masks" / f"{name}.png"), mask.astype(np.uint8) * 255)
-        b = box.as_tuple() if present else ("",) * 4
+        b = box.as_tuple() if box is not None else ("",) * 4
         visible = view.inside_fraction * view.visible_fraction if present else 0.0
         self.rows.append(dict(zip(LABEL_COLUMNS, (f"{name}.png", sequence, index, int(present), *b,
                                                   int(mask.sum()), round(visible, 4), round(view.distance, 3)),
@@ -303,7 +306,7 @@ def generate_evaluation_set(out: Path, config: EvalSetConfig, camera: CameraConf
                     r_wc = look_rotation(forward, roll=0.05 * math.sin(0.7 * t))
                     vel = np.asarray(maneuver.velocity(t))
                     heading = math.atan2(vel[1], vel[0]) if np.linalg.norm(vel[:2]) > 0.1 else 0.0
-                    target_rot = _rotation(heading, 0.08 * min(np.linalg.norm(vel), 4.0), 0.0)
+                    target_rot = _rotation(heading, 0.08 * min(float(np.linalg.norm(vel)), 4.0), 0.0)
                     frame, view = rig.shot(cam_pos, r_wc, target, target_rot)
                     box, mask = mask_label(frame, rig.target)
                     writer.add(f"{name}_{i:04d}", name, i, frame, box, mask, view)

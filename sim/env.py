@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -86,7 +86,7 @@ class Truth:
         return self.view.in_view
 
 class ActiveTrackingEnv(gym.Env):
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012 (gymnasium's attribute)
 
     def __init__(self, config: EnvConfig | None = None, render_mode: str | None = None) -> None:
         if render_mode not in (None, "rgb_array"):
@@ -247,7 +247,8 @@ class ActiveTrackingEnv(gym.Env):
             det = self._perception.perceive(view, self.frame)
             wall = time.perf_counter() - t0
             after = self._perception.calls()
-            cost = compute.hardware.cost(tuple(a - b for a, b in zip(after, before, strict=True)), wall)
+            calls = (after[0] - before[0], after[1] - before[1], after[2] - before[2])
+            cost = compute.hardware.cost(calls, wall)
             compute.submit(self.t, cost, (det, self._range(det, view), self._perception.apce))
         else:
             self._range_rng.standard_normal()  # the rangefinder's draw happens every step, dropped or not

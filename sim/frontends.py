@@ -139,7 +139,7 @@ def make_front_end(name: str, sensing: DetectorErrorModel, detector: DetectorCon
     found = detector.build()
     if cls is YoloKcfTracker:
         return TrackerFrontEnd(YoloKcfTracker(found, replace(pipeline, threshold=detector.threshold)))
-    return TrackerFrontEnd(cls(found, detector.threshold))
+    return TrackerFrontEnd(cls(found, detector.threshold))  # type: ignore[call-arg]  # the plugin contract
 
 
 def check_front_end(name: str, detector: DetectorConfig) -> None:

@@ -56,7 +56,7 @@ class LineManeuver:
 
     def velocity(self, t: float) -> tuple[float, float, float]:
         d = np.asarray(self.direction, dtype=np.float64)
-        d = d / max(np.linalg.norm(d), 1e-12) * self.speed
+        d = d / max(float(np.linalg.norm(d)), 1e-12) * self.speed
         return (float(d[0]), float(d[1]), float(d[2]))
 
 
@@ -85,7 +85,7 @@ class RandomManeuver:
              knot_dt: float = 3.0, vertical_scale: float = 0.3) -> RandomManeuver:
         n = math.ceil(duration / knot_dt) + 2
         vel = rng.normal(0.0, speed, size=(n, 3)) * np.array([1.0, 1.0, vertical_scale])
-        return cls(tuple(tuple(float(x) for x in row) for row in vel), knot_dt)
+        return cls(tuple((float(row[0]), float(row[1]), float(row[2])) for row in vel), knot_dt)
 
     def velocity(self, t: float) -> tuple[float, float, float]:
         k = min(int(t // self.knot_dt), len(self.knots) - 2)
@@ -111,7 +111,7 @@ class SineDistribution:
         spread = 3 * self.amp_std
         amp = float(np.clip(rng.normal(self.amp_mean, self.amp_std), self.amp_mean - spread, self.amp_mean + spread))
         freq = float(np.clip(rng.normal(self.freq_mean, self.freq_std), *FREQ_RANGE))
-        plane = "xy" if rng.uniform() < 0.5 else "yz"
+        plane: Literal["xy", "yz"] = "xy" if rng.uniform() < 0.5 else "yz"
         return SineManeuver(amp, freq, plane)
 
 

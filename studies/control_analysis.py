@@ -61,6 +61,7 @@ def simulate_grid(max_steps: int, workers: int, seed: int) -> dict[str, dict[str
     for res in local(todo, workers or os.cpu_count() or 1):
         i, j = divmod(res.episode, len(FREQUENCIES))
         out[res.controller]["length"][i, j] = res.metrics["length"]
+        assert res.trajectory is not None  # the tasks ask for it
         boxes = res.trajectory["true_box"][res.trajectory["in_view"].astype(bool)]
         u = (boxes[:, 0] + boxes[:, 2]) / 2  # the visible box: near the edge its centre lags the target's
         beta = np.abs(np.arctan((u[np.isfinite(u)] - cam.cx) / cam.fx))

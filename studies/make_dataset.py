@@ -44,17 +44,17 @@ def main() -> int:
     if args.seed is not None and args.seed < 0:
         fail("make_dataset.py", f"--seed={args.seed} is invalid: allowed >= 0")
     if args.set == "train":
-        config = TrainSetConfig(frames=args.frames, scenes=args.scenes, empty_fraction=args.empty_fraction,
-                                seed=1 if args.seed is None else args.seed)
-        total, make = config.frames, generate_training_set
+        train = TrainSetConfig(frames=args.frames, scenes=args.scenes, empty_fraction=args.empty_fraction,
+                               seed=1 if args.seed is None else args.seed)
+        with tqdm(total=train.frames, unit="frame", desc=args.set) as bar:
+            manifest = generate_training_set(args.out, train, progress=bar.update)
     else:
-        config = EvalSetConfig(sequences_per_case=args.sequences_per_case,
-                               frames_per_sequence=args.frames_per_sequence,
-                               seed=900_000 if args.seed is None else args.seed)
-        total = len(MANEUVERS) * len(BACKGROUNDS) * config.sequences_per_case * config.frames_per_sequence
-        make = generate_evaluation_set
-    with tqdm(total=total, unit="frame", desc=args.set) as bar:
-        manifest = make(args.out, config, progress=bar.update)
+        evaluation = EvalSetConfig(sequences_per_case=args.sequences_per_case,
+                                   frames_per_sequence=args.frames_per_sequence,
+                                   seed=900_000 if args.seed is None else args.seed)
+        total = len(MANEUVERS) * len(BACKGROUNDS) * evaluation.sequences_per_case * evaluation.frames_per_sequence
+        with tqdm(total=total, unit="frame", desc=args.set) as bar:
+            manifest = generate_evaluation_set(args.out, evaluation, progress=bar.update)
     print(f"wrote {manifest['frames']} frames ({manifest['with_target']} with the target) to {args.out}")
     return 0
 

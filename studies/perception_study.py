@@ -22,6 +22,7 @@ import os
 import time
 from collections import defaultdict
 from pathlib import Path
+from typing import Any
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
@@ -55,7 +56,7 @@ def make_tracker(name: str, detector: YoloDetector) -> Tracker:
     chasebench's default with the appearance check and region re-detection."""
     if name == "yolo_kcf_paper":
         return YoloKcfTracker(detector, PipelineConfig.paper())
-    return tracker_class(name)(detector)  # the env's trackers, resolved as the env resolves them
+    return tracker_class(name)(detector)  # type: ignore[call-arg]  # trackers take their detector
 
 
 def _centre_error(a: BoundingBox | None, b: BoundingBox | None) -> float:
@@ -124,10 +125,10 @@ def main() -> int:
 
 
 def summarize(rows: list[dict]) -> dict:
-    out = {}
+    out: dict[str, Any] = {}
     for tracker in TRACKERS:
         mine = [r for r in rows if r["tracker"] == tracker]
-        entry = {}
+        entry: dict[str, Any] = {}
         for key in ("fps", "rmse_truth_px", "rmse_vs_yolo_px", "yolo_call_rate"):
             vals = np.array([r[key] for r in mine], dtype=np.float64)
             vals = vals[~np.isnan(vals)]

@@ -58,7 +58,7 @@ def main() -> int:
     images, masks, boxes = read_set(args.train)
     val_images, _, val_boxes = read_set(args.val)
     sampler = Sampler(images, masks, boxes, config)
-    model = YoloTiny(YoloConfig()).to(memory_format=torch.channels_last)
+    model = YoloTiny(YoloConfig()).to(memory_format=torch.channels_last)  # type: ignore[call-overload]
     steps_per_epoch = config.samples_per_epoch // config.batch
     opt = torch.optim.AdamW(model.parameters(), lr=config.lr, weight_decay=config.weight_decay)
     total = config.epochs * steps_per_epoch

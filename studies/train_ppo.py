@@ -138,7 +138,7 @@ class _Logs:
         """Drop rows logged after ``timesteps`` (by a run stopped past the checkpoint resumed from)."""
         for path in (self.episodes, self.evaluations):
             lines = path.read_text().splitlines(keepends=True)
-            kept = [lines[0]] + [ln for ln in lines[1:] if _step_of(ln) is not None and _step_of(ln) <= timesteps]
+            kept = [lines[0]] + [ln for ln in lines[1:] if (step := _step_of(ln)) is not None and step <= timesteps]
             if len(kept) != len(lines):
                 write_text_atomic(path, "".join(kept))
 

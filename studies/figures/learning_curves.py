@@ -75,8 +75,9 @@ def learning_curves(runs: Sequence[tuple[str, Path]], out: Path) -> Path:
             axes[2].plot(steps, [r["kept"] / r["episodes"] for r in evals], "o-", ms=3, color=color, label=label)
             axes[3].plot(steps, [r["mean_abs_error"] for r in evals], "o-", ms=3, color=color, label=label)
             best = selected(evals)
-            axes[2].plot(best["timesteps"], best["kept"] / best["episodes"], "o", ms=10, mfc="none", color=color)
-            axes[3].plot(best["timesteps"], best["mean_abs_error"], "o", ms=10, mfc="none", color=color)
+            if best is not None:
+                axes[2].plot(best["timesteps"], best["kept"] / best["episodes"], "o", ms=10, mfc="none", color=color)
+                axes[3].plot(best["timesteps"], best["mean_abs_error"], "o", ms=10, mfc="none", color=color)
     titles = ("training episode return (paper's reward, binned mean)", "policy entropy / log 13",
               "evaluation: fraction kept to the end", "evaluation: mean |d - d*| (m)")
     for ax, title in zip(axes, titles, strict=True):

@@ -54,7 +54,7 @@ def save(path: Path, log: EpisodeLog) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.stem + ".tmp.npz")
     meta = json.dumps({"format": FORMAT, **log.meta})
-    np.savez_compressed(tmp, meta=np.array(meta), **log.arrays)
+    np.savez_compressed(tmp, meta=np.array(meta), **log.arrays)  # type: ignore[arg-type]  # names, not flags
     tmp.replace(path)
     return path
 

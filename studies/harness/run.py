@@ -109,7 +109,7 @@ def _run(spec: StudySpec, out: str | Path | None, todo: list[EpisodeTask], journ
     if out is not None:
         out = Path(out)
         paths = write_outputs(out, results, summary, config)
-        if spec.save_episodes != "none":
+        if logs_dir is not None and spec.save_episodes != "none":
             keep = {episode_log.file_name(r.controller, r.episode)
                     for r in episode_log.select(results, spec.save_episodes)}
             for path in logs_dir.glob("*.npz"):

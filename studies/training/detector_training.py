@@ -40,12 +40,15 @@ class TrainConfig:
 
 def read_set(folder: Path) -> tuple[list[np.ndarray], list[np.ndarray | None], list[BoundingBox | None]]:
     """Images (RGB), target masks and true boxes of a dataset folder."""
-    images, masks, boxes = [], [], []
+    images: list[np.ndarray] = []
+    masks: list[np.ndarray | None] = []
+    boxes: list[BoundingBox | None] = []
     for label in read_labels(folder):
         images.append(load_rgb(label.image))
         boxes.append(label.box)
         mask_path = label.image.parent.parent / "masks" / label.image.name
-        masks.append(cv2.imread(str(mask_path), cv2.IMREAD_GRAYSCALE) > 0 if label.box is not None else None)
+        mask = cv2.imread(str(mask_path), cv2.IMREAD_GRAYSCALE) if label.box is not None else None
+        masks.append(None if mask is None else mask > 0)
     return images, masks, boxes
 
 

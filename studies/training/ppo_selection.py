@@ -69,7 +69,7 @@ def evaluate(choose: Callable[[np.ndarray], int], config: EnvConfig, seeds: Sequ
             while True:
                 obs, reward, terminated, truncated, info = env.step(choose(obs))
                 err += abs(info["truth"].distance - desired)
-                total += reward
+                total += float(reward)
                 steps += 1
                 if terminated or truncated:
                     break

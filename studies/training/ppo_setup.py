@@ -25,10 +25,11 @@ import platform
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import gymnasium as gym
 from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
 
 from controllers.ppo import ObservationNormalization, PolicyCard
@@ -38,7 +39,7 @@ from sim.discrete import DiscreteActions
 from sim.env import ActiveTrackingEnv
 from sim.frontends import FRONT_ENDS
 
-VEC_ENVS: dict[str, type[VecEnv]] = {"dummy": DummyVecEnv, "subproc": SubprocVecEnv}
+VEC_ENVS: dict[str, type[DummyVecEnv] | type[SubprocVecEnv]] = {"dummy": DummyVecEnv, "subproc": SubprocVecEnv}
 
 
 @dataclass(frozen=True)
@@ -184,7 +185,7 @@ class DistanceShaping(gym.Wrapper):
     def __init__(self, env: gym.Env, coef: float, gamma: float) -> None:
         super().__init__(env)
         self.coef, self.gamma = coef, gamma
-        self.desired = env.unwrapped.config.scenario.desired_distance
+        self.desired = cast(ActiveTrackingEnv, env.unwrapped).config.scenario.desired_distance
 
     def _potential(self, info: dict[str, Any]) -> float:
         return -self.coef * abs(info["truth"].distance - self.desired)
@@ -196,9 +197,9 @@ class DistanceShaping(gym.Wrapper):
 
     def step(self, action: Any):
         obs, reward, terminated, truncated, info = self.env.step(action)
-        self._return += reward
+        self._return += float(reward)
         phi = 0.0 if terminated else self._potential(info)
-        shaped = reward + self.gamma * phi - self._phi
+        shaped = float(reward) + self.gamma * phi - self._phi
         self._phi = phi
         if terminated or truncated:
             info["task_return"] = self._return
@@ -239,7 +240,7 @@ def make_vec(setup: TrainingSetup, seed: int, n_envs: int | None = None, monitor
     """``n_envs`` monitored training envs, env ``i`` seeded ``seed + i`` (SB3's convention), under
     ``VecNormalize`` when the recipe asks for it."""
     n = n_envs or setup.n_envs
-    cls = VEC_ENVS[setup.vec_env] if n > 1 else DummyVecEnv
+    cls: type[DummyVecEnv] | type[SubprocVecEnv] = VEC_ENVS[setup.vec_env] if n > 1 else DummyVecEnv
     kwargs = {"start_method": "spawn"} if cls is SubprocVecEnv else None
     t = setup.training
     maker = env_factory(setup.env_config(), t.shaping, setup.sb3.gamma)
@@ -255,7 +256,7 @@ def frozen_normalization(venv: VecEnv) -> ObservationNormalization | None:
     """The observation statistics of a ``VecNormalize`` as plain numbers (None without one)."""
     if not isinstance(venv, VecNormalize) or not venv.norm_obs:
         return None
-    rms = venv.obs_rms
+    rms = cast(RunningMeanStd, venv.obs_rms)  # a Box observation: one running mean, not a dict
     return ObservationNormalization(tuple(float(v) for v in rms.mean), tuple(float(v) for v in rms.var),
                                     float(venv.epsilon), float(venv.clip_obs))
 
@@ -265,7 +266,7 @@ def normalization_state(venv: VecEnv) -> dict[str, Any] | None:
     if not isinstance(venv, VecNormalize):
         return None
     state: dict[str, Any] = {name: {"mean": rms.mean.tolist(), "var": rms.var.tolist(), "count": float(rms.count)}
-                             for name, rms in (("obs", venv.obs_rms), ("ret", venv.ret_rms))}
+                             for name, rms in (("obs", cast(RunningMeanStd, venv.obs_rms)), ("ret", venv.ret_rms))}
     return {**state, "normalize_observation": bool(venv.norm_obs), "epsilon": float(venv.epsilon),
             "clip": float(venv.clip_obs)}
 
@@ -275,7 +276,7 @@ def restore_normalization(venv: VecEnv, state: dict[str, Any] | None) -> None:
 
     if not isinstance(venv, VecNormalize) or state is None:
         return
-    for name, rms in (("obs", venv.obs_rms), ("ret", venv.ret_rms)):
+    for name, rms in (("obs", cast(RunningMeanStd, venv.obs_rms)), ("ret", venv.ret_rms)):
         rms.mean = np.asarray(state[name]["mean"], dtype=np.float64).reshape(rms.mean.shape)
         rms.var = np.asarray(state[name]["var"], dtype=np.float64).reshape(rms.var.shape)
         rms.count = float(state[name]["count"])
