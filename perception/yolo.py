@@ -179,28 +179,47 @@ class YoloDetector(Detector):
 
     def raw(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """All decoded boxes above the score floor, before NMS."""
-        x, (h, w) = preprocess(image)
         if self._session is not None:
-            maps = self._session.run(None, {"image": x})
-        else:
-            if torch.get_num_threads() != self._threads:
-                torch.set_num_threads(self._threads)
-            with torch.inference_mode():
-                t = torch.from_numpy(x).contiguous(memory_format=torch.channels_last)
-                maps = [m.numpy() for m in self.model(t)]
-        boxes, scores = decode(maps, self.score_floor, self.model.config.max_log_size)
-        np.clip(boxes[:, 0::2], 0, w, out=boxes[:, 0::2])
-        np.clip(boxes[:, 1::2], 0, h, out=boxes[:, 1::2])
-        return boxes, scores
+            x, size = preprocess(image)
+            return decode_clipped(self._session.run(None, {"image": x}), size, self.score_floor,
+                                  self.model.config.max_log_size)
+        if torch.get_num_threads() != self._threads:
+            torch.set_num_threads(self._threads)
+        return raw_boxes(self.model, image, self.score_floor)
 
     def detect(self, image: np.ndarray) -> list[Detection]:
         boxes, scores = self.raw(image)
-        out = []
-        for i in nms(boxes, scores, self.iou_threshold):
-            x0, y0, x1, y1 = (float(v) for v in boxes[i])
-            if x1 > x0 and y1 > y0:
-                out.append(Detection(BoundingBox(x0, y0, x1, y1), float(scores[i]), self.source))
-        return out
+        return detections(boxes, scores, self.iou_threshold, self.source)
+
+
+def decode_clipped(maps: list[np.ndarray], size: tuple[int, int], score_floor: float,
+                   max_log_size: float) -> tuple[np.ndarray, np.ndarray]:
+    """Decoded boxes above the floor, clipped to the ``(height, width)`` image."""
+    h, w = size
+    boxes, scores = decode(maps, score_floor, max_log_size)
+    np.clip(boxes[:, 0::2], 0, w, out=boxes[:, 0::2])
+    np.clip(boxes[:, 1::2], 0, h, out=boxes[:, 1::2])
+    return boxes, scores
+
+
+def raw_boxes(model: YoloTiny, image: np.ndarray, score_floor: float) -> tuple[np.ndarray, np.ndarray]:
+    """The torch model's decoded, clipped boxes on an RGB frame (the detector's and a training run's
+    validation alike); the caller sets the threads."""
+    x, size = preprocess(image)
+    with torch.inference_mode():
+        t = torch.from_numpy(x).contiguous(memory_format=torch.channels_last)
+        maps = [m.numpy() for m in model(t)]
+    return decode_clipped(maps, size, score_floor, model.config.max_log_size)
+
+
+def detections(boxes: np.ndarray, scores: np.ndarray, iou_threshold: float, source: str) -> list[Detection]:
+    """Non-maximum suppression, best first, boxes of zero area dropped."""
+    out = []
+    for i in nms(boxes, scores, iou_threshold):
+        x0, y0, x1, y1 = (float(v) for v in boxes[i])
+        if x1 > x0 and y1 > y0:
+            out.append(Detection(BoundingBox(x0, y0, x1, y1), float(scores[i]), source))
+    return out
 
 
 def export_onnx(model: YoloTiny, path: str | Path, height: int = 304, width: int = 400) -> None:

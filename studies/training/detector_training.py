@@ -20,7 +20,7 @@ import torch
 
 from perception.box import BoundingBox, Detection
 from perception.evaluation import evaluate
-from perception.yolo import STRIDES, YoloTiny, decode, nms, preprocess
+from perception.yolo import STRIDES, YoloTiny, detections, raw_boxes
 from studies.training.detector_data import load_rgb, read_labels
 
 CROP_W, CROP_H = 256, 192
@@ -191,16 +191,8 @@ def detection_loss(maps: list[torch.Tensor], targets: list[np.ndarray | None],
 
 
 def predict(model: YoloTiny, image: np.ndarray, score_floor: float = 0.05) -> list[Detection]:
-    x, (h, w) = preprocess(image)
-    with torch.inference_mode():
-        maps = [m.numpy() for m in model(torch.from_numpy(x))]
-    boxes, scores = decode(maps, score_floor, model.config.max_log_size)
-    out = []
-    for k in nms(boxes, scores):
-        x0, y0, x1, y1 = np.clip(boxes[k], 0, [w, h, w, h])
-        if x1 > x0 and y1 > y0:
-            out.append(Detection(BoundingBox(float(x0), float(y0), float(x1), float(y1)), float(scores[k]), "yolo"))
-    return out
+    """The in-training model's detections, exactly as ``YoloDetector`` makes them from its weights."""
+    return detections(*raw_boxes(model, image, score_floor), iou_threshold=0.45, source="yolo")
 
 
 def validate(model: YoloTiny, images, boxes) -> dict[str, float]:
