@@ -22,6 +22,7 @@ from sim.compute import PROFILES
 from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
 from studies.figures import pyplot as plt
+from studies.figures.box_plots import boxes
 from studies.harness.cli import OneLineParser, output_folder, run_cli
 from studies.harness.run import run_study
 from studies.harness.spec import StudySpec
@@ -49,9 +50,7 @@ def plot(table: dict[str, Any], controllers: list[str], pairs: list[tuple[str, s
     fig, axes = plt.subplots(1, len(controllers), figsize=(1.0 + 0.9 * len(pairs) * len(controllers), 4.0),
                              squeeze=False, sharey=True)
     for ax, name in zip(axes[0], controllers, strict=True):
-        data = [table[f"{fe}__{hw}"]["lengths"][name] for fe, hw in pairs]
-        ax.boxplot(data, tick_labels=[f"{fe}\n{hw}" for fe, hw in pairs], widths=0.5,
-                   medianprops={"color": "tab:red", "linewidth": 1.6})
+        boxes(ax, [table[f"{fe}__{hw}"]["lengths"][name] for fe, hw in pairs], [f"{fe}\n{hw}" for fe, hw in pairs])
         ax.set_title(name, fontsize=9)
         ax.tick_params(axis="x", labelsize=7, rotation=90)
         ax.grid(axis="y", alpha=0.3)

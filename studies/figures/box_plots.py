@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import matplotlib.pyplot as plt
 
@@ -12,14 +13,19 @@ from studies.harness.rollout import EpisodeResult
 LABELS = {"length": "Episode length (steps)", "avg_distance": "Average distance to target (m)"}
 
 
+def boxes(ax: Any, data: Sequence[Sequence[float]], labels: list[str]) -> None:
+    """The house style of a box: red median, hollow outliers."""
+    ax.boxplot(data, tick_labels=labels, widths=0.5, showfliers=True,
+               medianprops={"color": "tab:red", "linewidth": 1.6},
+               flierprops={"marker": "o", "markersize": 4, "markerfacecolor": "none"})
+
+
 def box_plot(results: Sequence[EpisodeResult], controllers: Sequence[str], metric: str,
              title: str, path_stem: Path, reference: float | None = None) -> list[Path]:
     """Write ``<stem>.png`` and ``<stem>.pdf``; ``reference`` draws a dashed line (e.g. d*)."""
     data = [[r.metrics[metric] for r in results if r.controller == c and not r.failed] for c in controllers]
     fig, ax = plt.subplots(figsize=(max(4.0, 1.6 + 1.2 * len(controllers)), 3.6))
-    ax.boxplot(data, tick_labels=list(controllers), widths=0.5, showfliers=True,
-               medianprops={"color": "tab:red", "linewidth": 1.6},
-               flierprops={"marker": "o", "markersize": 4, "markerfacecolor": "none"})
+    boxes(ax, data, list(controllers))
     if reference is not None:
         ax.axhline(reference, color="0.4", linestyle="--", linewidth=1.0)
     ax.set_ylabel(LABELS.get(metric, metric))
