@@ -13,6 +13,7 @@ from typing import Any, ClassVar, Generic, TypeVar
 
 import numpy as np
 
+from controllers.typed_config import ConfigError
 from perception.box import BoundingBox
 from perception.camera_model import CameraIntrinsics
 
@@ -57,7 +58,7 @@ class Limits:
         for name in ("vx", "vy", "vz", "yaw_rate_deg"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"limits.{name}={value} is invalid: allowed a finite value > 0")
+                raise ConfigError(f"limits.{name}={value} is invalid: allowed a finite value > 0")
 
     @property
     def yaw_rate(self) -> float:

@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass, field
 
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
+from controllers.typed_config import ConfigError
 from perception.estimator import EstimatorConfig, TargetEstimator
 
 
@@ -44,7 +45,7 @@ class EkfIbvsConfig:
         for name in ("k_psi", "k_y", "k_z", "k_x", "feedforward", "search_yaw_fraction"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
-                raise ValueError(f"ekf_ibvs.{name}={value} is invalid: allowed a finite value >= 0")
+                raise ConfigError(f"ekf_ibvs.{name}={value} is invalid: allowed a finite value >= 0")
 
 
 class EkfIbvs(Controller[EkfIbvsConfig]):

@@ -40,6 +40,7 @@ import casadi as ca
 import numpy as np
 
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
+from controllers.typed_config import ConfigError
 from perception.estimator import EstimatorConfig, TargetEstimator
 
 
@@ -66,12 +67,12 @@ class MpcConfig:
 
     def __post_init__(self) -> None:
         if self.horizon < 2:
-            raise ValueError(f"mpc.horizon={self.horizon} is invalid: allowed >= 2")
+            raise ConfigError(f"mpc.horizon={self.horizon} is invalid: allowed >= 2")
         for name in ("step", "tau_velocity", "budget_ms"):
             if not getattr(self, name) > 0:
-                raise ValueError(f"mpc.{name}={getattr(self, name)} is invalid: allowed > 0")
+                raise ConfigError(f"mpc.{name}={getattr(self, name)} is invalid: allowed > 0")
         if not 0 < self.fov_margin <= 1:
-            raise ValueError(f"mpc.fov_margin={self.fov_margin} is invalid: allowed (0, 1]")
+            raise ConfigError(f"mpc.fov_margin={self.fov_margin} is invalid: allowed (0, 1]")
 
 
 class SolverFailureError(RuntimeError):

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from controllers.base import Limits, Measurement
+from controllers.typed_config import ConfigError
 from perception.camera_model import CameraIntrinsics
 
 FEATURES = ("xmin", "ymin", "xmax", "ymax", "d", "vx", "vy", "vz", "yaw")
@@ -32,9 +33,9 @@ class ObservationConfig:
 
     def __post_init__(self) -> None:
         if self.history < 1:
-            raise ValueError(f"observation.history={self.history} is invalid: allowed >= 1")
+            raise ConfigError(f"observation.history={self.history} is invalid: allowed >= 1")
         if not self.range_scale > 0:
-            raise ValueError(f"observation.range_scale={self.range_scale} is invalid: allowed > 0")
+            raise ConfigError(f"observation.range_scale={self.range_scale} is invalid: allowed > 0")
 
 
 class ObservationBuilder:

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
 from controllers.pid_terms import PidTerm
+from controllers.typed_config import ConfigError
 
 
 @dataclass(frozen=True)
@@ -52,14 +53,14 @@ class PidConfig:
     def __post_init__(self) -> None:
         for name, value in self.__dict__.items():
             if isinstance(value, float) and not (math.isfinite(value) and value >= 0):
-                raise ValueError(f"pid.{name}={value} is invalid: allowed a finite value >= 0")
+                raise ConfigError(f"pid.{name}={value} is invalid: allowed a finite value >= 0")
         if self.hold_steps < 0:
-            raise ValueError(f"pid.hold_steps={self.hold_steps} is invalid: allowed >= 0")
+            raise ConfigError(f"pid.hold_steps={self.hold_steps} is invalid: allowed >= 0")
         for name in ("search_yaw_fraction", "search_climb_fraction"):
             if not 0 <= getattr(self, name) <= 1:
-                raise ValueError(f"pid.{name}={getattr(self, name)} is invalid: allowed [0, 1]")
+                raise ConfigError(f"pid.{name}={getattr(self, name)} is invalid: allowed [0, 1]")
         if not self.target_width > 0:
-            raise ValueError(f"pid.target_width={self.target_width} is invalid: allowed > 0")
+            raise ConfigError(f"pid.target_width={self.target_width} is invalid: allowed > 0")
 
 
 class IbvsPid(Controller[PidConfig]):

@@ -27,7 +27,7 @@ from controllers.actions import ACTION_TABLE, action_commands
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
 from controllers.observation import ObservationBuilder, ObservationConfig
 from controllers.policy_file import PolicyError, build_policy, infer_network, read_state_dict
-from controllers.typed_config import read_text_file
+from controllers.typed_config import ConfigError, read_text_file
 
 __all__ = ["CARD_FORMAT", "SHIPPED_POLICY", "ObservationNormalization", "PolicyCard", "PolicyError", "PpoConfig",
            "PpoPolicy", "load_card", "load_policy", "read_card"]
@@ -50,7 +50,7 @@ class ObservationNormalization:
 
     def __post_init__(self) -> None:
         if len(self.mean) != len(self.var) or min(self.var, default=0.0) < 0 or not self.clip > 0:
-            raise ValueError(f"normalization: need mean and var of one length, var >= 0 and clip > 0 "
+            raise ConfigError(f"normalization: need mean and var of one length, var >= 0 and clip > 0 "
                              f"(got {len(self.mean)} means, {len(self.var)} variances, clip {self.clip})")
         object.__setattr__(self, "_mean", np.asarray(self.mean, dtype=np.float32))
         object.__setattr__(self, "_scale", 1.0 / np.sqrt(np.asarray(self.var, dtype=np.float32) + self.epsilon))

@@ -22,6 +22,7 @@ from typing import Literal
 
 import numpy as np
 
+from controllers.typed_config import ConfigError
 from perception.camera_model import CameraIntrinsics
 from sim.backdrop import Backdrop
 from sim.bullet import pybullet as p
@@ -46,12 +47,12 @@ class CameraConfig:
 
     def __post_init__(self) -> None:
         if not 0.0 < self.hfov_deg < 180.0:
-            raise ValueError(f"camera.hfov_deg={self.hfov_deg} is invalid: allowed 0 < hfov_deg < 180")
+            raise ConfigError(f"camera.hfov_deg={self.hfov_deg} is invalid: allowed 0 < hfov_deg < 180")
         if not (0 < self.width <= MAX_SIDE_PX and 0 < self.height <= MAX_SIDE_PX):
-            raise ValueError(f"camera size {self.width}x{self.height} is invalid: allowed 1 to {MAX_SIDE_PX} "
+            raise ConfigError(f"camera size {self.width}x{self.height} is invalid: allowed 1 to {MAX_SIDE_PX} "
                              f"pixels a side")
         if not 0.0 < self.near < self.far:
-            raise ValueError(f"camera near={self.near}, far={self.far} are invalid: need 0 < near < far")
+            raise ConfigError(f"camera near={self.near}, far={self.far} are invalid: need 0 < near < far")
 
     @property
     def intrinsics(self) -> CameraIntrinsics:

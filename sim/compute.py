@@ -29,6 +29,8 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Any
 
+from controllers.typed_config import ConfigError
+
 
 @dataclass(frozen=True)
 class HardwareProfile:
@@ -44,7 +46,7 @@ class HardwareProfile:
     def __post_init__(self) -> None:
         for key in ("yolo_s", "yolo_region_s", "kcf_s", "check_s"):
             if not getattr(self, key) >= 0:
-                raise ValueError(f"hardware.{key}={getattr(self, key)} is invalid: allowed >= 0 seconds")
+                raise ConfigError(f"hardware.{key}={getattr(self, key)} is invalid: allowed >= 0 seconds")
 
     @property
     def bypass(self) -> bool:
@@ -80,7 +82,7 @@ PROFILES: dict[str, HardwareProfile] = {
 
 def profile(name: str) -> HardwareProfile:
     if name not in PROFILES:
-        raise ValueError(f"hardware={name!r} is invalid: allowed {', '.join(PROFILES)}")
+        raise ConfigError(f"hardware={name!r} is invalid: allowed {', '.join(PROFILES)}")
     return PROFILES[name]
 
 

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 from controllers.base import Limits
 from controllers.observation import ObservationConfig
+from controllers.typed_config import ConfigError
 from perception.detector import DETECTION_THRESHOLD
 from perception.pipeline import PipelineConfig
 from perception.plugins import UnknownPluginError
@@ -44,25 +45,25 @@ class ScenarioConfig:
     def __post_init__(self) -> None:
         distribution(self.distribution)
         if not (math.isfinite(self.dt) and self.dt > 0):
-            raise ValueError(f"scenario.dt={self.dt} is invalid: allowed a finite value > 0")
+            raise ConfigError(f"scenario.dt={self.dt} is invalid: allowed a finite value > 0")
         if not self.physics_hz > 0:
-            raise ValueError(f"scenario.physics_hz={self.physics_hz} is invalid: allowed > 0")
+            raise ConfigError(f"scenario.physics_hz={self.physics_hz} is invalid: allowed > 0")
         n = self.dt * self.physics_hz
         if abs(n - round(n)) > 1e-6 or round(n) < 1:
-            raise ValueError(f"scenario.dt={self.dt} is not a whole number of physics steps at "
+            raise ConfigError(f"scenario.dt={self.dt} is not a whole number of physics steps at "
                              f"{self.physics_hz} Hz: allowed multiples of {1 / self.physics_hz:.6g} s")
         if self.max_steps < 1:
-            raise ValueError(f"scenario.max_steps={self.max_steps} is invalid: allowed >= 1")
+            raise ConfigError(f"scenario.max_steps={self.max_steps} is invalid: allowed >= 1")
         if self.lost_steps < 1:
-            raise ValueError(f"scenario.lost_steps={self.lost_steps} is invalid: allowed >= 1")
+            raise ConfigError(f"scenario.lost_steps={self.lost_steps} is invalid: allowed >= 1")
         if not self.altitude > 1.0:
-            raise ValueError(f"scenario.altitude={self.altitude} is invalid: allowed > 1 m")
+            raise ConfigError(f"scenario.altitude={self.altitude} is invalid: allowed > 1 m")
         if not self.target_ahead > 0.5:
-            raise ValueError(f"scenario.target_ahead={self.target_ahead} is invalid: allowed > 0.5 m")
+            raise ConfigError(f"scenario.target_ahead={self.target_ahead} is invalid: allowed > 0.5 m")
         if not self.desired_distance > 0:
-            raise ValueError(f"scenario.desired_distance={self.desired_distance} is invalid: allowed > 0")
+            raise ConfigError(f"scenario.desired_distance={self.desired_distance} is invalid: allowed > 0")
         if self.range_noise < 0:
-            raise ValueError(f"scenario.range_noise={self.range_noise} is invalid: allowed >= 0")
+            raise ConfigError(f"scenario.range_noise={self.range_noise} is invalid: allowed >= 0")
 
     @property
     def substeps(self) -> int:
@@ -94,8 +95,8 @@ class EnvConfig:
             try:
                 tracker_class(self.perception)
             except UnknownPluginError as exc:
-                raise ValueError(f"perception={self.perception!r} is invalid: allowed {', '.join(FRONT_ENDS)}, "
+                raise ConfigError(f"perception={self.perception!r} is invalid: allowed {', '.join(FRONT_ENDS)}, "
                                  f"or a tracker plugin ({exc})") from None
         if self.pipeline.threshold != DETECTION_THRESHOLD:  # the front-end takes detector.threshold
-            raise ValueError(f"pipeline.threshold={self.pipeline.threshold} is not used in the env: set "
+            raise ConfigError(f"pipeline.threshold={self.pipeline.threshold} is not used in the env: set "
                              f"detector.threshold instead (the one threshold every rendered front-end applies)")

@@ -35,6 +35,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from controllers.atomic_files import write_text_atomic
+from controllers.typed_config import ConfigError
 from perception.box import BoundingBox
 from sim.backdrop import Backdrop
 from sim.bullet import pybullet as p
@@ -59,12 +60,12 @@ class TrainSetConfig:
 
     def __post_init__(self) -> None:
         if self.frames < 1 or self.scenes < 1:
-            raise ValueError(f"frames={self.frames}, scenes={self.scenes}: allowed >= 1")
+            raise ConfigError(f"frames={self.frames}, scenes={self.scenes}: allowed >= 1")
         if not 0 <= self.empty_fraction <= 1:
-            raise ValueError(f"empty_fraction={self.empty_fraction} is invalid: allowed [0, 1]")
+            raise ConfigError(f"empty_fraction={self.empty_fraction} is invalid: allowed [0, 1]")
         lo, hi = self.distance
         if not 0.5 <= lo < hi:
-            raise ValueError(f"distance={self.distance} is invalid: need 0.5 <= low < high")
+            raise ConfigError(f"distance={self.distance} is invalid: need 0.5 <= low < high")
 
 
 @dataclass(frozen=True)
@@ -81,9 +82,9 @@ class EvalSetConfig:
 
     def __post_init__(self) -> None:
         if self.sequences_per_case < 1 or self.frames_per_sequence < 1:
-            raise ValueError("sequences_per_case and frames_per_sequence must be >= 1")
+            raise ConfigError("sequences_per_case and frames_per_sequence must be >= 1")
         if not self.dt > 0 or not self.operator_lag > 0:
-            raise ValueError(f"dt={self.dt}, operator_lag={self.operator_lag}: allowed > 0")
+            raise ConfigError(f"dt={self.dt}, operator_lag={self.operator_lag}: allowed > 0")
 
 
 MANEUVERS = ("line", "sine", "circle", "random")

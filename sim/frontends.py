@@ -16,6 +16,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from controllers.typed_config import ConfigError
 from perception.box import Detection
 from perception.detector import DETECTION_THRESHOLD, Detector
 from perception.pipeline import PipelineConfig, YoloKcfTracker
@@ -44,14 +45,14 @@ class DetectorConfig:
 
     def __post_init__(self) -> None:
         if not 0 < self.threshold < 1:
-            raise ValueError(f"detector.threshold={self.threshold} is invalid: allowed (0, 1)")
+            raise ConfigError(f"detector.threshold={self.threshold} is invalid: allowed (0, 1)")
         if self.threads < 1:
-            raise ValueError(f"detector.threads={self.threads} is invalid: allowed >= 1")
+            raise ConfigError(f"detector.threads={self.threads} is invalid: allowed >= 1")
         if self.name == "yolo" and self.options:
-            raise ValueError(f"detector.options {sorted(self.options)} are for another detector: the shipped "
+            raise ConfigError(f"detector.options {sorted(self.options)} are for another detector: the shipped "
                              f"YOLO takes detector.weights, backend and threads")
         if self.name != "yolo" and (self.weights or self.backend != "torch" or self.threads != 1):
-            raise ValueError(f"detector.weights, backend and threads are the shipped YOLO's: give "
+            raise ConfigError(f"detector.weights, backend and threads are the shipped YOLO's: give "
                              f"{self.name!r} its settings as detector.options.KEY=VALUE")
 
     def __hash__(self) -> int:  # options is a mapping: hash its JSON (envs are cached per config)

@@ -38,11 +38,11 @@ class SineManeuver:
 
     def __post_init__(self) -> None:
         if not math.isfinite(self.amplitude):
-            raise ValueError(f"maneuver amplitude={self.amplitude} is invalid: allowed a finite value (m/s)")
+            raise ConfigError(f"maneuver amplitude={self.amplitude} is invalid: allowed a finite value (m/s)")
         if not (math.isfinite(self.frequency) and self.frequency > 0):
-            raise ValueError(f"maneuver frequency={self.frequency} is invalid: allowed a finite value > 0 Hz")
+            raise ConfigError(f"maneuver frequency={self.frequency} is invalid: allowed a finite value > 0 Hz")
         if self.plane not in ("xy", "yz"):
-            raise ValueError(f"maneuver plane={self.plane!r} is invalid: allowed 'xy' or 'yz'")
+            raise ConfigError(f"maneuver plane={self.plane!r} is invalid: allowed 'xy' or 'yz'")
 
     def velocity(self, t: float) -> tuple[float, float, float]:
         s = self.amplitude * math.sin(2.0 * math.pi * self.frequency * t)

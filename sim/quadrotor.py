@@ -23,7 +23,7 @@ from importlib import resources
 import numpy as np
 
 from controllers.base import VelocityCommand
-from controllers.typed_config import from_dict, load_yaml
+from controllers.typed_config import ConfigError, from_dict, load_yaml
 from sim.bullet import pybullet as p
 
 GRAVITY = 9.81
@@ -50,9 +50,9 @@ class AirframeParams:
         for name in ("mass", "diagonal", "thrust_coeff", "torque_coeff", "motor_speed_max",
                      "motor_time_constant", "rotor_radius"):
             if not getattr(self, name) > 0:
-                raise ValueError(f"airframe.{name}={getattr(self, name)} is invalid: allowed > 0")
+                raise ConfigError(f"airframe.{name}={getattr(self, name)} is invalid: allowed > 0")
         if self.thrust_coeff * self.motor_speed_max**2 * 4 <= self.mass * GRAVITY:
-            raise ValueError("airframe cannot hover: 4 * thrust_coeff * motor_speed_max^2 <= m g")
+            raise ConfigError("airframe cannot hover: 4 * thrust_coeff * motor_speed_max^2 <= m g")
 
     @property
     def arm(self) -> float:

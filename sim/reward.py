@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
+from controllers.typed_config import ConfigError
 from perception.box import BoundingBox
 from perception.camera_model import CameraIntrinsics
 
@@ -26,7 +27,7 @@ class RewardConfig:
 
     def __post_init__(self) -> None:
         if self.alpha_1 < 0 or self.alpha_2 < 0:
-            raise ValueError(f"reward alphas ({self.alpha_1}, {self.alpha_2}) are invalid: allowed >= 0")
+            raise ConfigError(f"reward alphas ({self.alpha_1}, {self.alpha_2}) are invalid: allowed >= 0")
 
 
 @dataclass(frozen=True)

@@ -18,6 +18,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from controllers.typed_config import ConfigError
+
 ATLAS_CELLS = 4  # the atlas is a 4 x 4 grid of colour swatches
 _SWATCHES = (
     # bark (row 0), canopies (rows 1-2), bushes and dry grass (row 3); RGB 0-255
@@ -45,12 +47,12 @@ class SceneryConfig:
 
     def __post_init__(self) -> None:
         if self.trees < 0 or self.bushes < 0:
-            raise ValueError(f"scenery counts trees={self.trees}, bushes={self.bushes}: allowed >= 0")
+            raise ConfigError(f"scenery counts trees={self.trees}, bushes={self.bushes}: allowed >= 0")
         if not self.radius > 0:
-            raise ValueError(f"scenery.radius={self.radius} is invalid: allowed > 0")
+            raise ConfigError(f"scenery.radius={self.radius} is invalid: allowed > 0")
         lo, hi = self.tree_height
         if not 0 < lo <= hi:
-            raise ValueError(f"scenery.tree_height={self.tree_height} is invalid: need 0 < low <= high")
+            raise ConfigError(f"scenery.tree_height={self.tree_height} is invalid: need 0 < low <= high")
 
 
 @dataclass

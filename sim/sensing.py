@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controllers.typed_config import ConfigError
 from perception.box import BoundingBox, Detection
 from perception.detector import DETECTION_THRESHOLD
 from sim.camera import FpvCamera
@@ -111,13 +112,13 @@ class DetectorErrorModel:
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.p_max <= 1.0:
-            raise ValueError(f"sensing.p_max={self.p_max} is invalid: allowed 0 <= p_max <= 1")
+            raise ConfigError(f"sensing.p_max={self.p_max} is invalid: allowed 0 <= p_max <= 1")
         if not 0.0 <= self.false_positive_rate <= 1.0:
-            raise ValueError(f"sensing.false_positive_rate={self.false_positive_rate}: allowed [0, 1]")
+            raise ConfigError(f"sensing.false_positive_rate={self.false_positive_rate}: allowed [0, 1]")
         if not 0.0 < self.confidence_threshold < 1.0:
-            raise ValueError(f"sensing.confidence_threshold={self.confidence_threshold}: allowed (0, 1)")
+            raise ConfigError(f"sensing.confidence_threshold={self.confidence_threshold}: allowed (0, 1)")
         if not self.size_scale_px > 0:
-            raise ValueError(f"sensing.size_scale_px={self.size_scale_px} is invalid: allowed > 0")
+            raise ConfigError(f"sensing.size_scale_px={self.size_scale_px} is invalid: allowed > 0")
 
     def detect_probability(self, view: TargetView) -> float:
         if view.box is None:

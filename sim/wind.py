@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controllers.typed_config import ConfigError
+
 
 @dataclass(frozen=True)
 class WindConfig:
@@ -26,9 +28,9 @@ class WindConfig:
 
     def __post_init__(self) -> None:
         if self.sigma_xy < 0 or self.sigma_z < 0:
-            raise ValueError(f"wind sigma ({self.sigma_xy}, {self.sigma_z}) is invalid: allowed >= 0")
+            raise ConfigError(f"wind sigma ({self.sigma_xy}, {self.sigma_z}) is invalid: allowed >= 0")
         if not self.tau > 0:
-            raise ValueError(f"wind.tau={self.tau} is invalid: allowed > 0")
+            raise ConfigError(f"wind.tau={self.tau} is invalid: allowed > 0")
 
 
 class Wind:

@@ -17,7 +17,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from controllers.atomic_files import dump_yaml
-from controllers.typed_config import from_dict, load_yaml, to_dict
+from controllers.typed_config import ConfigError, from_dict, load_yaml, to_dict
 
 AXES = ("vx", "vy", "vz", "yaw_rate")
 MODEL_FILE = Path(__file__).resolve().parent.parent / "data" / "autopilot_model.yaml"
@@ -32,7 +32,7 @@ class AxisModel:
 
     def __post_init__(self) -> None:
         if not (self.gain > 0 and self.wn > 0 and self.zeta > 0 and self.delay >= 0):
-            raise ValueError(f"autopilot axis model {self} is invalid: need gain, wn, zeta > 0 and delay >= 0")
+            raise ConfigError(f"autopilot axis model {self} is invalid: need gain, wn, zeta > 0 and delay >= 0")
 
     def tf(self, pade_order: int = 2) -> control.TransferFunction:
         lag = control.tf([self.gain * self.wn**2], [1.0, 2 * self.zeta * self.wn, self.wn**2])
