@@ -54,6 +54,7 @@ def test_a_payload_in_data_stays_inert_and_the_weights_load(tmp_path):
     np.testing.assert_array_equal(policy.logits(obs), shipped.logits(obs))  # the zip's weights, nothing else
 
 
+@pytest.mark.filterwarnings("ignore:Detected pickle protocol")  # torch's note on the crafted file, expected
 def test_a_payload_in_the_weights_is_refused(tmp_path):
     marker = tmp_path / "pwned"
     with pytest.raises(PolicyError, match="holds no readable weights"):
