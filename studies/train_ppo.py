@@ -7,7 +7,7 @@
 Writes into --out: setup.yaml (everything the run depends on), checkpoints/ (at every
 evaluation and every --checkpoint-every steps: the SB3 zip and, beside it, the normalisation
 statistics as JSON; ledger.json holds their sha256, and --resume loads only a checkpoint that
-matches it, since loading an SB3 zip unpickles it), progress_*.csv (SB3's update log: entropy,
+matches it, reading its tensors and counters, never unpickling), progress_*.csv (SB3's update log: entropy,
 approx_kl, clip fraction, ...), tb/ (TensorBoard), episodes.csv (training episodes) and
 evaluations.csv (the selection evaluations: ``studies/training/ppo_selection.py``), learning_curves.png,
 and at the end policy.pt (the network's tensors only, ``controllers.policy_file``) with its model
@@ -95,6 +95,23 @@ def newest_checkpoint(folder: Path) -> Path | None:
 
 def checkpoint_path(out: Path, timesteps: int) -> Path:
     return out / "checkpoints" / f"ppo_{timesteps}_steps.zip"
+
+
+def _resumed(checkpoint: Path, env: Any, setup: TrainingSetup) -> Any:
+    """The run's model at ``checkpoint`` without unpickling anything: a fresh PPO of the setup, its
+    network and optimiser state from the zip's ``.pth`` tensors (SB3's ``set_parameters`` reads them
+    with ``weights_only=True``), and its step and update counters from the plain JSON of ``data``
+    (whose serialized objects, spaces and schedules, are rebuilt from the setup instead)."""
+    import zipfile
+
+    from stable_baselines3 import PPO
+
+    model = PPO("MlpPolicy", env, seed=setup.seed, device="cpu", verbose=0, **setup.sb3.sb3_kwargs())
+    model.set_parameters(str(checkpoint), exact_match=True, device="cpu")
+    with zipfile.ZipFile(checkpoint) as z:
+        data = json.loads(z.read("data").decode())
+    model.num_timesteps, model._n_updates = int(data["num_timesteps"]), int(data["_n_updates"])
+    return model
 
 
 def _setup_from_args(args: Any) -> TrainingSetup:
@@ -271,7 +288,7 @@ def train(args: Any) -> dict[str, Any]:
     env = make_vec(setup, TRAIN_SEED_BASE + 1000 * setup.seed)
     if checkpoint is not None:
         CheckpointLedger(checkpoint.parent).verify(checkpoint, checkpoint.with_suffix(".json"))
-        model = PPO.load(checkpoint, env=env, device="cpu")
+        model = _resumed(checkpoint, env, setup)
         restore_normalization(env, json.loads(checkpoint.with_suffix(".json").read_text())["normalization"])
         print(f"resuming from {checkpoint} at {model.num_timesteps} steps", flush=True)
     else:

@@ -1,9 +1,9 @@
 """Content hashes: what a result depends on is fingerprinted by content, not by path, and a training
 run resumes only from checkpoints whose hash it recorded when it wrote them.
 
-Resuming unpickles the checkpoint (SB3 keeps its optimiser and schedules that way), so a checkpoint
-is trusted only if it is byte for byte the file this run saved: a file dropped into the folder, or
-one changed after it was written, is refused before anything reads it.
+A resumed run continues from a checkpoint's tensors (read without unpickling), and they must be the
+ones this run saved: a file dropped into the folder, or one changed after it was written, is refused
+before anything reads it, so two runs' weights are never spliced into one learning curve.
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ class CheckpointLedger:
             expected = entries.get(p.name)
             if expected is None:
                 raise ConfigError(f"--resume: {p} was not written by this run (no hash in {self.path}): "
-                                  f"refusing to unpickle it; remove it or start a new run")
+                                  f"refusing to resume from it; remove it or start a new run")
             if sha256_file(p) != expected:
                 raise ConfigError(f"--resume: {p} changed since this run wrote it (sha256 differs from "
-                                  f"{self.path}): refusing to unpickle it")
+                                  f"{self.path}): refusing to resume from it")

@@ -190,3 +190,28 @@ def test_resume_refuses_a_checkpoint_the_run_did_not_write(trained, tmp_path, ta
         needle = "was not written by this run"
     with pytest.raises(ConfigError, match=needle):
         train(_args(run, 12000, resume=True))
+
+
+def test_resume_unpickles_nothing_and_continues_from_the_checkpoint_s_weights(trained, tmp_path, monkeypatch):
+    """SB3's PPO.load would unpickle the zip's data entry; resuming must not need it."""
+    from stable_baselines3 import PPO
+
+    from studies.train_ppo import _resumed
+    from studies.training.ppo_setup import load_setup, make_vec
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("PPO.load unpickles; resume must not call it")
+
+    monkeypatch.setattr(PPO, "load", refuse)
+    run = tmp_path / "run"
+    shutil.copytree(trained, run)
+    checkpoint = checkpoint_path(run, 3072)
+    setup = load_setup(run)
+    env = make_vec(setup, 0)
+    model = _resumed(checkpoint, env, setup)
+    env.close()
+    saved = read_state_dict(checkpoint)
+    assert model.num_timesteps == 3072
+    assert all(torch.equal(model.policy.state_dict()[k], saved[k]) for k in saved)
+    train(_args(run, 4096, resume=True))  # and a whole resumed run, with PPO.load refusing
+    assert json.loads((run / "segments.json").read_text())[-1]["until_timesteps"] == 4096
