@@ -123,7 +123,7 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
     env, info = _reset(task)
     sc = task.env_config.scenario
     maneuver = {k: v for k, v in vars(env.maneuver).items() if isinstance(v, int | float | str)}
-    record = StepRecord(env.intrinsics, env.limits.as_array())
+    record = StepRecord(env.intrinsics, env.limits.as_array(), task.save_trajectory)
     record.add(info, env.t)
     if observer:
         observer(env, info)

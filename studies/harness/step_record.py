@@ -30,10 +30,11 @@ def centering_px(truth: Truth, k: CameraIntrinsics) -> float:
 
 
 class StepRecord:
-    """Appends one row per ``add``; ``log()`` is what the metrics need, ``arrays()`` the trajectory."""
+    """Appends one row per ``add``; ``log()`` is what the metrics need, ``arrays()`` the trajectory,
+    whose other columns are kept only with ``trajectory`` (they cost memory and time every step)."""
 
-    def __init__(self, intrinsics: CameraIntrinsics, limits: np.ndarray) -> None:
-        self.k, self.limits = intrinsics, limits
+    def __init__(self, intrinsics: CameraIntrinsics, limits: np.ndarray, trajectory: bool) -> None:
+        self.k, self.limits, self.trajectory = intrinsics, limits, trajectory
         self.rows: dict[str, list[Any]] = {c: [] for c in (*TRAJECTORY, "detected", "effort")}
         self.act_ms: list[float] = []
         self.frames = (0, 0)
@@ -41,25 +42,26 @@ class StepRecord:
     def add(self, info: dict[str, Any], t: float) -> None:
         m, truth = info["measurement"], info["truth"]
         r = self.rows
-        r["t"].append(t)
-        r["chaser_position"].append(truth.chaser_position)
-        r["target_position"].append(truth.target_position)
-        r["distance"].append(truth.distance)
-        r["box"].append(m.box.as_tuple() if m.box else _NAN4)
-        r["true_box"].append(truth.box.as_tuple() if truth.box else _NAN4)
-        r["source"].append(m.source)
         cmd = info.get("command")
-        r["command"].append(cmd.as_array() if cmd is not None else np.full(4, math.nan))
-        terms = info.get("reward_terms")
-        r["reward_terms"].append((terms.alignment, terms.distance, terms.continuity) if terms else (0.0,) * 3)
+        r["distance"].append(truth.distance)
         r["in_view"].append(truth.in_view)
         r["centering_px"].append(centering_px(truth, self.k))
-        apce = info.get("apce")
-        r["apce"].append(math.nan if apce is None else apce)
         r["age"].append(m.age)
         r["detected"].append(m.box is not None)
         applied = cmd.as_array() / self.limits if cmd is not None else np.zeros(4)
         r["effort"].append(float(applied @ applied))
+        if self.trajectory:
+            r["t"].append(t)
+            r["chaser_position"].append(truth.chaser_position)
+            r["target_position"].append(truth.target_position)
+            r["box"].append(m.box.as_tuple() if m.box else _NAN4)
+            r["true_box"].append(truth.box.as_tuple() if truth.box else _NAN4)
+            r["source"].append(m.source)
+            r["command"].append(cmd.as_array() if cmd is not None else np.full(4, math.nan))
+            terms = info.get("reward_terms")
+            r["reward_terms"].append((terms.alignment, terms.distance, terms.continuity) if terms else (0.0,) * 3)
+            apce = info.get("apce")
+            r["apce"].append(math.nan if apce is None else apce)
         frames = info.get("frames")
         if frames:
             self.frames = (frames["processed"], frames["dropped"])
