@@ -5,6 +5,13 @@
 
 A row: recipe and what was changed from it, seed, steps, wall time, and the selected checkpoint
 (``studies/training/ppo_selection.py``: step, episodes kept of the held-out evaluation, mean |d - d*|).
+With ``--baseline`` (a case study of the PID on the held-out episodes; its ppo rows reproduce the
+shipped policy's selection evaluation to the digit, a check that both fly the same episodes), a
+second table scores each recipe over its seeds and marks the one that the rule of
+``studies/training/recipe_choice.py`` ships.
+
+    python studies/case_study.py --dist nominal --controllers pid,ppo --perception projected \\
+        --seed 10000 --episodes 20 --out docs/results/ppo/heldout_pid
 """
 
 from __future__ import annotations
@@ -19,6 +26,7 @@ from controllers.typed_config import to_dict
 from studies.figures.learning_curves import learning_curves, read_rows, selected
 from studies.harness.cli import OneLineParser, run_cli
 from studies.training.ppo_setup import TrainingSetup, load_setup, recipe
+from studies.training.recipe_choice import MIN_SEEDS, Baseline, read_baseline, recipe_rows
 
 
 def parser() -> OneLineParser:
@@ -26,8 +34,9 @@ def parser() -> OneLineParser:
     p.add_argument("runs", nargs="+", type=Path, help="training run folders (studies/train_ppo.py --out)")
     p.add_argument("--figure", type=Path, help="write the learning curves of every run here (PNG)")
     p.add_argument("--table", type=Path, help="write the table here (Markdown); it is printed either way")
+    p.add_argument("--baseline", type=Path,
+                   help="case-study folder of the PID on the held-out episodes: adds the recipe table")
     return p
-
 
 
 def changes(setup: TrainingSetup) -> str:
@@ -58,15 +67,27 @@ COLUMNS = ("run", "recipe", "changes", "seed", "steps", "wall_min", "evaluations
            "mean_abs_error")
 
 
-def table(rows: list[dict[str, Any]]) -> str:
-    head = "| " + " | ".join(COLUMNS) + " |\n| " + " | ".join("---" for _ in COLUMNS) + " |\n"
-    return head + "".join("| " + " | ".join(str(r[c]) for c in COLUMNS) + " |\n" for r in rows)
+RECIPE_COLUMNS = ("recipe", "changes", "seeds", "median_kept", "median_mean_abs_error", "qualifies", "chosen")
+
+
+def table(rows: list[dict[str, Any]], columns: tuple[str, ...] = COLUMNS) -> str:
+    head = "| " + " | ".join(columns) + " |\n| " + " | ".join("---" for _ in columns) + " |\n"
+    return head + "".join("| " + " | ".join(str(r[c]) for c in columns) + " |\n" for r in rows)
+
+
+def recipe_table(rows: list[dict[str, Any]], baseline: Baseline) -> str:
+    return (f"\nHeld-out bar: the {baseline.controller} keeps {baseline.kept}/{baseline.episodes} episodes "
+            f"(mean |d - d*| {baseline.mean_abs_error:.2f} m); a recipe qualifies with a median kept at or above "
+            f"it over at least {MIN_SEEDS} seeds, and the qualifying one closest to d* is chosen.\n\n"
+            + table(recipe_rows(rows, baseline), RECIPE_COLUMNS))
 
 
 def main() -> int:
     args = parser().parse_args()
     rows = [run_row(folder) for folder in args.runs]
     text = table(rows)
+    if args.baseline:
+        text += recipe_table(rows, read_baseline(args.baseline))
     sys.stdout.write(text)
     if args.table:
         write_text_atomic(args.table, text)

@@ -1,0 +1,75 @@
+"""Choosing the shipped recipe on the held-out seeds, by a rule written down before the runs it judges.
+
+Each run ships its selected checkpoint (``ppo_selection``: most held-out episodes kept, then the
+lowest mean |d - d*|). A recipe (a named recipe plus its ``--set`` changes) scores by the median over
+its seeds of those two numbers. It qualifies when its median kept is at least the PID's on the same
+held-out episodes (the bar a learned tracker has to clear: lose no more targets than the PID) and it
+has at least ``MIN_SEEDS`` seeds; of the qualifying recipes, the one with the lowest median mean
+|d - d*| ships. Keeping more episodes than the PID earns nothing beyond qualifying: a policy that
+keeps every target from 16 m is not tracking at d*. The case-study seeds play no part.
+"""
+
+from __future__ import annotations
+
+import csv
+import statistics
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from controllers.typed_config import ConfigError, load_yaml
+from studies.training.ppo_selection import SELECTION_MAX_STEPS, selection_seeds
+
+MIN_SEEDS = 3
+
+
+@dataclass(frozen=True)
+class Baseline:
+    """A controller's held-out figures, read from a case study flown on the selection seeds."""
+
+    controller: str
+    kept: int
+    episodes: int
+    mean_abs_error: float
+
+
+def read_baseline(folder: Path, controller: str = "pid") -> Baseline:
+    """The ``controller`` rows of ``case_study.py --seed 10000 --episodes 20 --perception projected``.
+
+    Refused unless the study flew exactly the selection's episodes, so the bar and the runs it
+    judges are measured on the same targets.
+    """
+    study = load_yaml(folder / "config.yaml")["study"]
+    wanted = {"distribution": "nominal", "perception": "projected", "hardware": "none",
+              "max_steps": SELECTION_MAX_STEPS, "seed": selection_seeds()[0], "episodes": len(selection_seeds())}
+    wrong = {k: study.get(k) for k, v in wanted.items() if study.get(k) != v}
+    if wrong or study.get("env") or study.get("controller_config"):
+        raise ConfigError(f"{folder} is not a study of the held-out episodes: {wrong or 'it overrides configs'}; "
+                          f"allowed: {wanted} and no --set")
+    with (folder / "episodes.csv").open() as f:
+        rows = [r for r in csv.DictReader(f) if r["controller"] == controller]
+    if sorted(int(r["seed"]) for r in rows) != selection_seeds():
+        raise ConfigError(f"{folder}/episodes.csv has no complete {controller!r} rows for seeds "
+                          f"{selection_seeds()[0]}-{selection_seeds()[-1]}")
+    return Baseline(controller, sum(r["termination"] == "max_steps" for r in rows), len(rows),
+                    statistics.fmean(float(r["mean_range_error"]) for r in rows))
+
+
+def recipe_rows(runs: Sequence[dict[str, Any]], baseline: Baseline) -> list[dict[str, Any]]:
+    """One row per recipe over its runs (``ppo_runs.run_row`` dicts), with the rule's verdict."""
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for run in runs:
+        if run["selected_step"] is not None:
+            groups.setdefault((run["recipe"], run["changes"]), []).append(run)
+    rows = []
+    for (name, changes), members in groups.items():
+        kept = statistics.median(int(r["kept"].split("/")[0]) for r in members)
+        error = statistics.median(r["mean_abs_error"] for r in members)
+        qualifies = kept >= baseline.kept and len(members) >= MIN_SEEDS
+        rows.append({"recipe": name, "changes": changes, "seeds": ",".join(str(r["seed"]) for r in members),
+                     "median_kept": kept, "median_mean_abs_error": error, "qualifies": qualifies, "chosen": False})
+    qualifying = [r for r in rows if r["qualifies"]]
+    if qualifying:
+        min(qualifying, key=lambda r: r["median_mean_abs_error"])["chosen"] = True
+    return rows

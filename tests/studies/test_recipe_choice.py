@@ -1,0 +1,46 @@
+"""The recipe rule: judged on the held-out episodes against the PID measured there, never on the case studies."""
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from controllers.typed_config import ConfigError
+from studies.training.recipe_choice import Baseline, read_baseline, recipe_rows
+
+COMMITTED = Path(__file__).resolve().parents[2] / "docs" / "results" / "ppo" / "heldout_pid"
+
+
+def run(recipe: str, changes: str, seed: int, kept: int, error: float) -> dict:
+    return {"recipe": recipe, "changes": changes, "seed": seed, "selected_step": 50_000, "kept": f"{kept}/20",
+            "mean_abs_error": error}
+
+
+def test_committed_baseline_is_the_pid_on_the_selection_episodes():
+    base = read_baseline(COMMITTED)
+    # 12 of 20 and 1.18 m: the committed episodes.csv; the study is deterministic, so exact.
+    assert (base.kept, base.episodes) == (12, 20)
+    assert base.mean_abs_error == pytest.approx(1.1836, abs=1e-4)
+
+
+def test_a_study_of_other_episodes_is_refused(tmp_path):
+    folder = tmp_path / "study"
+    shutil.copytree(COMMITTED, folder)
+    config = folder / "config.yaml"
+    config.write_text(config.read_text().replace("seed: 10000", "seed: 0", 1))
+    with pytest.raises(ConfigError, match="not a study of the held-out episodes.*'seed': 0"):
+        read_baseline(folder)
+
+
+def test_the_closest_qualifying_recipe_is_chosen_and_keeping_more_earns_nothing_beyond_the_bar():
+    bar = Baseline("pid", 12, 20, 1.2)
+    runs = ([run("authors", "-", s, 20, 7.0 + s / 10) for s in range(3)]
+            + [run("authors", "shaping=2", s, k, e) for s, k, e in [(0, 17, 4.4), (1, 12, 3.7), (2, 19, 4.8)]]
+            + [run("authors", "shaping=8", s, k, 2.0) for s, k in [(0, 11), (1, 20), (2, 11)]]
+            + [run("shaped", "-", 0, 20, 1.0)])
+    rows = {(r["recipe"], r["changes"]): r for r in recipe_rows(runs, bar)}
+    assert rows[("authors", "shaping=2")]["median_kept"] == 17
+    assert rows[("authors", "shaping=2")]["median_mean_abs_error"] == 4.4
+    assert not rows[("authors", "shaping=8")]["qualifies"]  # median kept 11 < the PID's 12
+    assert not rows[("shaped", "-")]["qualifies"]  # one seed is not a recipe's result
+    assert [k for k, r in rows.items() if r["chosen"]] == [("authors", "shaping=2")]
