@@ -2,15 +2,19 @@
 
     python benchmarks/sim_speed.py [--steps 2000] [--repeats 3]
 
-Modes: projected (no rendering); the FPV frame rendered every step on top of it (what a
-frame-based front-end costs before its own work); the full pipeline (rendered frame + YOLO-KCF,
-one thread). The PID flies (so the tracker sees a tracked target, as in a study); an episode that
-ends is reset, and reset time is excluded. Prints a markdown table (median of the repeats).
+Modes: projected (no rendering); the whole FPV frame rendered every step on top of it (what a
+frame-based front-end costs before its own work); the full pipeline (YOLO-KCF, one thread) with
+whole frames (``env.camera.roi=false``) and with the default region rendering, where only the
+pixels the tracker reads are drawn. The PID flies (so the tracker sees a tracked target, as in a
+study); an episode that ends is reset, and reset time is excluded. Prints a markdown table (median
+of the repeats, every mode measured in each repeat, interleaved) with each mode's steps/s as a
+fraction of projected perception's.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import statistics
 import time
 
@@ -19,8 +23,9 @@ from controllers.registry import make
 from sim import ActiveTrackingEnv, EnvConfig
 
 
-def measure(perception: str, render: bool, steps: int, seed: int) -> float:
-    env = ActiveTrackingEnv(EnvConfig(perception=perception))
+def measure(perception: str, render: bool, roi: bool, steps: int, seed: int) -> float:
+    config = EnvConfig(perception=perception)
+    env = ActiveTrackingEnv(dataclasses.replace(config, camera=dataclasses.replace(config.camera, roi=roi)))
     sc = env.config.scenario
     ctl = make("pid")
 
@@ -54,14 +59,21 @@ def main() -> None:
     env.close()
     print(f"control {1 / sc.dt:.0f} Hz, physics {sc.physics_hz:.0f} Hz, camera {cam.width}x{cam.height} "
           f"{cam.hfov_deg:.0f} deg, {args.steps} steps x {args.repeats} repeats (median)\n")
-    print("| mode | steps/s | ms/step | real-time factor |")
-    print("| --- | --- | --- | --- |")
-    modes = (("projected", "projected", False), ("rendered frame (projected + frame)", "projected", True),
-             ("full pipeline (frame + YOLO-KCF)", "yolo_kcf", False))
-    for name, perception, render in modes:
-        n = args.steps if perception == "projected" and not render else args.steps // 4
-        rate = statistics.median(measure(perception, render, n, seed) for seed in range(args.repeats))
-        print(f"| {name} | {rate:.0f} | {1e3 / rate:.2f} | {rate * sc.dt:.1f}x |")
+    print("| mode | steps/s | ms/step | real-time factor | of projected |")
+    print("| --- | --- | --- | --- | --- |")
+    modes = (("projected", "projected", False, True),
+             ("whole frame rendered (projected + frame)", "projected", True, True),
+             ("full pipeline, whole frames (roi off)", "yolo_kcf", False, False),
+             ("full pipeline, regions (roi on, default)", "yolo_kcf", False, True))
+    rates: dict[str, list[float]] = {name: [] for name, *_ in modes}
+    for seed in range(args.repeats):
+        for name, perception, render, roi in modes:
+            n = args.steps if perception == "projected" and not render else args.steps // 4
+            rates[name].append(measure(perception, render, roi, n, seed))
+    base = statistics.median(rates["projected"])
+    for name, *_ in modes:
+        rate = statistics.median(rates[name])
+        print(f"| {name} | {rate:.0f} | {1e3 / rate:.2f} | {rate * sc.dt:.1f}x | {rate / base:.3f} |")
 
 
 if __name__ == "__main__":

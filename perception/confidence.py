@@ -46,10 +46,19 @@ def psr(response: np.ndarray, exclude: int = 11) -> float:
     return (float(response.flat[flat]) - mean) / np.sqrt(var) if var > 0 else 0.0
 
 
+def _patch_size(box: BoundingBox, pad: int) -> tuple[int, int]:
+    return max(4, round(box.width) + 2 * pad), max(4, round(box.height) + 2 * pad)
+
+
+def patch_rect(box: BoundingBox, pad: int = 2) -> tuple[float, float, float, float]:
+    """The frame pixels ``box_patch`` reads (before its bilinear margin)."""
+    (w, h), (cx, cy) = _patch_size(box, pad), box.center
+    return cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2
+
+
 def box_patch(frame: np.ndarray, box: BoundingBox, pad: int = 2) -> np.ndarray:
     """The grayscale float32 pixels of ``box`` grown by ``pad`` px a side (sub-pixel centred)."""
-    size = (max(4, round(box.width) + 2 * pad), max(4, round(box.height) + 2 * pad))
-    patch = cv2.getRectSubPix(frame, size, box.center)
+    patch = cv2.getRectSubPix(frame, _patch_size(box, pad), box.center)
     if patch.ndim == 3:
         patch = cv2.cvtColor(patch, cv2.COLOR_RGB2GRAY)
     return patch.astype(np.float32)

@@ -93,14 +93,30 @@ class Kcf:
         self.config = config or KcfConfig()
         self.box: BoundingBox | None = None
 
-    def init(self, frame: np.ndarray, box: BoundingBox) -> None:
-        """Train a fresh filter on ``box`` of an RGB or grayscale frame."""
+    def _geometry(self, box: BoundingBox) -> tuple[float, int, int]:
+        """(scale, template width, template height) of a filter trained on ``box``."""
         c = self.config
         win_w = max(c.min_window, int(np.ceil(box.width * (1 + c.padding))))
         win_h = max(c.min_window, int(np.ceil(box.height * (1 + c.padding))))
-        self._scale = min(1.0, c.max_window / max(win_w, win_h))
-        self._tw = cv2.getOptimalDFTSize(max(8, round(win_w * self._scale)))
-        self._th = cv2.getOptimalDFTSize(max(8, round(win_h * self._scale)))
+        scale = min(1.0, c.max_window / max(win_w, win_h))
+        return (scale, cv2.getOptimalDFTSize(max(8, round(win_w * scale))),
+                cv2.getOptimalDFTSize(max(8, round(win_h * scale))))
+
+    def read_rect(self, center: tuple[float, float], box: BoundingBox | None = None
+                  ) -> tuple[float, float, float, float]:
+        """The frame pixels a window around ``center`` reads: the current filter's, or the one
+        ``init`` on ``box`` would train (what a caller renders before ``init``/``detect``/``update``)."""
+        if box is None:
+            w, h = round(self._win[0]), round(self._win[1])
+        else:
+            scale, tw, th = self._geometry(box)
+            w, h = round(tw / scale), round(th / scale)
+        return center[0] - w / 2, center[1] - h / 2, center[0] + w / 2, center[1] + h / 2
+
+    def init(self, frame: np.ndarray, box: BoundingBox) -> None:
+        """Train a fresh filter on ``box`` of an RGB or grayscale frame."""
+        c = self.config
+        self._scale, self._tw, self._th = self._geometry(box)
         self._win = (self._tw / self._scale, self._th / self._scale)  # window size in frame pixels
         self._cos = np.outer(np.hanning(self._th), np.hanning(self._tw)).astype(np.float32)
         sigma = np.sqrt(box.width * box.height) * self._scale * c.output_sigma_factor

@@ -21,6 +21,12 @@ Thresholds (``PipelineConfig``): ``P_T = max(physics_px, physics_box_factor * bo
 was set, on the development sequences only, and what was measured on the way:
 ``docs/perception_tuning.md``.
 A KCF result's confidence is ``min(1, APCE / running mean)``.
+
+It reads frames through ``perception.pixels`` (``update_pixels``): before each read it names the
+rectangle, and on a KCF frame it first names one rectangle that holds every read an accepted KCF
+result makes (the window at the search centre, and the windows around every centre the physics
+check accepts), so a region renderer draws one region on most frames. Only a whole-frame search
+asks for the whole frame.
 """
 
 from __future__ import annotations
@@ -32,9 +38,10 @@ from typing import Any, cast
 import numpy as np
 
 from perception.box import BoundingBox, Detection
-from perception.confidence import box_patch, ncc
+from perception.confidence import box_patch, ncc, patch_rect
 from perception.detector import DETECTION_THRESHOLD, Detector
 from perception.kcf import Kcf, KcfConfig, KcfResult
+from perception.pixels import Pixels, WholeFrame
 from perception.tracking import Tracker
 
 ROI_ALIGN = 16  # the detector's input is padded to a multiple of its largest stride
@@ -91,7 +98,7 @@ class YoloKcfTracker(Tracker):
         super().__init__()
         self.detector = detector
         self.config = config or PipelineConfig()
-        # any object with init/detect/update, or a Kcf built from a config
+        # any object with Kcf's init/detect/update/read_rect and box, or a Kcf built from a config
         self.kcf: Kcf = cast(Kcf, kcf) if hasattr(kcf, "detect") else Kcf(cast(KcfConfig | None, kcf))
         self.last_result: KcfResult | None = None
         self.reset()
@@ -124,11 +131,21 @@ class YoloKcfTracker(Tracker):
         """``u_P``: the last accepted centre moved on by the velocity estimate."""
         return None if self._anchor is None else self._anchor + self._velocity * self._gap
 
-    def appearance(self, frame: np.ndarray, box: BoundingBox) -> float:
+    def appearance(self, frame: np.ndarray | Pixels, box: BoundingBox) -> float:
         """NCC of ``box`` against the box YOLO last accepted (1 when the check is off)."""
         if self.config.appearance_min <= -1 or self._template is None:
             return 1.0
-        return ncc(box_patch(frame, box, self.config.appearance_pad), self._template)
+        px = WholeFrame(frame) if isinstance(frame, np.ndarray) else frame
+        px.need(*patch_rect(box, self.config.appearance_pad))
+        return ncc(box_patch(px.rgb, box, self.config.appearance_pad), self._template)
+
+    def _kcf_rect(self, center: tuple[float, float], u_p: np.ndarray) -> tuple[float, float, float, float]:
+        """One rectangle for every read of a KCF frame whose result is accepted: the search window at
+        ``center`` and the update window at any point within the physics threshold of ``u_p``."""
+        x0, y0, x1, y1 = self.kcf.read_rect(center)
+        r = self.physics_threshold()
+        a0, b0, a1, b1 = self.kcf.read_rect((float(u_p[0]), float(u_p[1])))
+        return min(x0, a0 - r), min(y0, b0 - r), max(x1, a1 + r), max(y1, b1 + r)
 
     # ------------------------------------------------------------------ state updates
     def _accept(self, box: BoundingBox) -> None:
@@ -150,22 +167,29 @@ class YoloKcfTracker(Tracker):
 
     # ------------------------------------------------------------------ the flowchart
     def update(self, frame: np.ndarray) -> Detection | None:
+        return self.update_pixels(WholeFrame(frame))
+
+    def update_pixels(self, px: Pixels) -> Detection | None:
         self._gap += 1
         self.last_result = None
         self.last_apce = self.last_appearance = math.nan
         if not self._active:
-            return self._detect(frame, None)
+            return self._detect(px, None)
         u_p = self.prediction()
-        assert u_p is not None  # an active filter has an accepted position to predict from
-        res = self.kcf.detect(frame, center=u_p if self.config.search_at_prediction else None)
+        assert u_p is not None and self.kcf.box is not None  # an active filter has a position to predict from
+        center = (float(u_p[0]), float(u_p[1])) if self.config.search_at_prediction else self.kcf.box.center
+        px.need(*self._kcf_rect(center, u_p))
+        px.need(*self.kcf.read_rect(center))
+        res = self.kcf.detect(px.rgb, center=center)
         self.last_result = res
         self.last_apce = res.apce
         physics_ok = float(np.linalg.norm(np.array(res.box.center) - u_p)) < self.physics_threshold()
         apce_ok = res.apce > self.apce_threshold()
-        self.last_appearance = self.appearance(frame, res.box)
+        self.last_appearance = self.appearance(px, res.box)
         appearance_ok = self.last_appearance >= self.config.appearance_min
         if physics_ok and apce_ok and appearance_ok:
-            self.kcf.update(frame, res.box)
+            px.need(*self.kcf.read_rect(res.box.center))
+            self.kcf.update(px.rgb, res.box)
             self._accept(res.box)
             self._since_init += 1
             if self._since_init > 1:
@@ -180,7 +204,7 @@ class YoloKcfTracker(Tracker):
         self.stats[f"rejected_{failed[0]}"] += 1
         if len(failed) > 1:
             self.stats["rejected_several"] += 1
-        return self._detect(frame, u_p)
+        return self._detect(px, u_p)
 
     def redetect_region(self, frame_shape: tuple[int, ...], center: np.ndarray) -> tuple[int, int, int] | None:
         """(x0, y0, side) of the square YOLO searches first after a rejection, inside the frame;
@@ -195,10 +219,12 @@ class YoloKcfTracker(Tracker):
         y0 = int(min(max(center[1] - side / 2, 0), h - side) + 0.5)
         return x0, y0, side
 
-    def _best_in_region(self, frame: np.ndarray, region: tuple[int, int, int]) -> Detection | None:
+    def _best_in_region(self, px: Pixels, region: tuple[int, int, int]) -> Detection | None:
         """YOLO on the region; its box in frame pixels, None if absent or cut by the region's edge."""
         x0, y0, side = region
         self.stats["yolo_region_calls"] += 1
+        px.need(x0, y0, x0 + side - 1, y0 + side - 1)
+        frame = px.rgb
         det = self.detector.best(np.ascontiguousarray(frame[y0:y0 + side, x0:x0 + side]), self.config.threshold)
         if det is None:
             return None
@@ -210,23 +236,25 @@ class YoloKcfTracker(Tracker):
             return None
         return Detection(BoundingBox(b.xmin + x0, b.ymin + y0, b.xmax + x0, b.ymax + y0), det.confidence, det.source)
 
-    def _detect(self, frame: np.ndarray, near: np.ndarray | None) -> Detection | None:
+    def _detect(self, px: Pixels, near: np.ndarray | None) -> Detection | None:
         self.stats["yolo_calls"] += 1
-        region = None if near is None else self.redetect_region(frame.shape, near)
-        det = None if region is None else self._best_in_region(frame, region)
+        region = None if near is None else self.redetect_region(px.rgb.shape, near)
+        det = None if region is None else self._best_in_region(px, region)
         if det is None:
             self.stats["yolo_frame_calls"] += 1
-            det = self.detector.best(frame, self.config.threshold)
+            det = self.detector.best(px.whole(), self.config.threshold)
         if det is None:
             self.stats["misses"] += 1
             self._active = False
             self._propagate()
             return None
         self.stats["yolo_accepts"] += 1
-        self.kcf.init(frame, det.box)
+        px.need(*self.kcf.read_rect(det.box.center, det.box))
+        px.need(*patch_rect(det.box, self.config.appearance_pad))
+        self.kcf.init(px.rgb, det.box)
         self._active = True
         self._since_init = 0
         self._apce_mean, self._apce_n = 0.0, 0
-        self._template = box_patch(frame, det.box, self.config.appearance_pad)
+        self._template = box_patch(px.rgb, det.box, self.config.appearance_pad)
         self._accept(det.box)
         return det

@@ -18,6 +18,7 @@ import numpy as np
 from perception.box import Detection
 from perception.detector import DETECTION_THRESHOLD, Detector
 from perception.kcf import Kcf, KcfConfig
+from perception.pixels import Pixels
 
 
 class Tracker(ABC):
@@ -35,6 +36,11 @@ class Tracker(ABC):
     @abstractmethod
     def update(self, frame: np.ndarray) -> Detection | None:
         """The target in this RGB frame, or None when there is no valid detection."""
+
+    def update_pixels(self, pixels: Pixels) -> Detection | None:
+        """``update`` on a frame rendered where it is read: this default asks for the whole frame; a
+        tracker that names the regions it reads overrides it (``perception.pixels``)."""
+        return self.update(pixels.whole())
 
 
 class YoloTracker(Tracker):

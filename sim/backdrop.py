@@ -51,23 +51,36 @@ class Backdrop:
         self._zenith = np.asarray(config.sky_zenith, dtype=np.float32)
 
     def paint(self, rgb: np.ndarray, seg: np.ndarray, cam_pos: np.ndarray, r_wc: np.ndarray,
-              xn: np.ndarray, yn: np.ndarray) -> None:
+              xn: np.ndarray, yn: np.ndarray, origin: tuple[int, int] = (0, 0)) -> None:
         """Fill pixels with ``seg < 0`` in place; ground pixels get ``seg = ground_id``.
 
-        Colours are computed at half resolution and upsampled (the backdrop is smooth: haze and a
-        blurred far field), which is 4x less arithmetic; the ground/sky split of the
-        segmentation is exact at full resolution.
+        ``xn``, ``yn`` are the whole frame's normalised ray coordinates; ``rgb`` and ``seg`` may be a
+        region of that frame with its top-left pixel at ``origin``. Colours are computed at half
+        resolution and upsampled (the backdrop is smooth: haze and a blurred far field), which is 4x
+        less arithmetic; a region computes only the half-resolution pixels its upsampling reads, so
+        its colours are the whole frame's to the bit. The ground/sky split of the segmentation is
+        exact at full resolution.
         """
         bg = seg < 0
         if not bg.any():
             return
         h, w = seg.shape
+        x0, y0 = origin
         xs, ys = self._half_grid(xn, yn)
-        small = self._colours(cam_pos, r_wc.astype(np.float32), xs, ys)
-        full = cv2.resize(small, (w, h), interpolation=cv2.INTER_LINEAR)
-        np.copyto(rgb, full, where=bg[..., None])
+        full_h, full_w = xn.shape
+        if full_w % 2 or full_h % 2 or (w, h) == (full_w, full_h):
+            small = self._colours(cam_pos, r_wc.astype(np.float32), xs, ys)
+            up = cv2.resize(small, (full_w, full_h), interpolation=cv2.INTER_LINEAR)[y0:y0 + h, x0:x0 + w]
+        else:  # an exact 2x upsampling is local: the half pixels around the region suffice
+            hx0, hy0 = max(x0 // 2 - 1, 0), max(y0 // 2 - 1, 0)
+            hx1, hy1 = min((x0 + w + 1) // 2 + 1, full_w // 2), min((y0 + h + 1) // 2 + 1, full_h // 2)
+            small = self._colours(cam_pos, r_wc.astype(np.float32), xs[hy0:hy1, hx0:hx1], ys[hy0:hy1, hx0:hx1])
+            up = cv2.resize(small, (2 * (hx1 - hx0), 2 * (hy1 - hy0)), interpolation=cv2.INTER_LINEAR)
+            up = up[y0 - 2 * hy0:y0 - 2 * hy0 + h, x0 - 2 * hx0:x0 - 2 * hx0 + w]
+        np.copyto(rgb, up, where=bg[..., None])
         if cam_pos[2] > 0:
-            dz = r_wc[2, 0] * xn + r_wc[2, 1] * yn + r_wc[2, 2]
+            xr, yr = xn[y0:y0 + h, x0:x0 + w], yn[y0:y0 + h, x0:x0 + w]
+            dz = r_wc[2, 0] * xr + r_wc[2, 1] * yr + r_wc[2, 2]
             seg[bg & (dz < 0)] = self.ground_id
 
     def _half_grid(self, xn: np.ndarray, yn: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -11,6 +11,10 @@ keeps the chaser's own rotors out of the image.
 
 One projection serves both the renderer (an OpenGL matrix built from the intrinsics) and the
 projected perception, so the two agree to the pixel.
+
+A region of the frame renders on its own (``render(..., rect=...)``) through an off-axis projection:
+the whole frame's matrix with its clip-space x and y mapped onto the region, so the region's pixels
+are the whole frame's but for a few on body edges (``tests/sim/test_region_render.py``).
 """
 
 from __future__ import annotations
@@ -31,6 +35,8 @@ from sim.bullet import pybullet as p
 _R_BODY_FROM_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
 
 
+Rect = tuple[int, int, int, int]  # x0, y0, x1, y1 in pixels, x1 and y1 exclusive
+
 MAX_SIDE_PX = 4096  # a 4096 x 4096 RGBA frame is 64 MiB; a larger one is a typo, not a camera
 
 
@@ -44,6 +50,7 @@ class CameraConfig:
     near: float = 0.3
     far: float = 1500.0
     renderer: Literal["tiny", "egl"] = "tiny"
+    roi: bool = True
 
     def __post_init__(self) -> None:
         if not 0.0 < self.hfov_deg < 180.0:
@@ -123,6 +130,38 @@ class FpvCamera:
         ])
         return m.T.reshape(-1).tolist()  # column-major for OpenGL
 
+    def _region_projection(self, rect: Rect) -> list[float]:
+        """The whole frame's projection with NDC x, y rescaled so that ``rect`` fills the viewport."""
+        x0, y0, x1, y1 = rect
+        w, h = self.config.width, self.config.height
+        full = np.array(self._projection).reshape(4, 4).T
+        m = full.copy()
+        rw, rh = x1 - x0, y1 - y0
+        m[0] = (w / rw) * full[0] + ((w - 2 * x0) / rw - 1.0) * full[3]  # NDC x = 2 u / w - 1
+        m[1] = (h / rh) * full[1] + (1.0 - (h - 2 * y0) / rh) * full[3]  # NDC y = 1 - 2 v / h
+        return m.T.reshape(-1).tolist()
+
+    def sees(self, corners: np.ndarray, cam_pos: np.ndarray, r_wc: np.ndarray, rect: Rect | None = None) -> np.ndarray:
+        """Which boxes, (T, 8, 3) world corners each, may cover a pixel of ``rect`` (default the frame).
+
+        Conservative: a box reaching behind the near plane counts as seen unless it lies wholly
+        behind; otherwise the bounding rectangle of its projected corners (which holds its image,
+        the box being convex) must meet the rect, with a pixel of margin.
+        """
+        if len(corners) == 0:
+            return np.zeros(0, dtype=bool)
+        x0, y0, x1, y1 = rect or (0, 0, self.config.width, self.config.height)
+        pc = (corners - cam_pos) @ r_wc
+        z = pc[..., 2]
+        near = self.config.near
+        front = z > near
+        k = self.intrinsics
+        zs = np.where(front, z, 1.0)
+        u, v = k.fx * pc[..., 0] / zs + k.cx, k.fy * pc[..., 1] / zs + k.cy
+        meets = ((u.min(axis=1) <= x1 + 1) & (u.max(axis=1) >= x0 - 1)
+                 & (v.min(axis=1) <= y1 + 1) & (v.max(axis=1) >= y0 - 1))
+        return np.where(front.all(axis=1), meets, front.any(axis=1))
+
     @staticmethod
     def _gl_view(cam_pos: np.ndarray, r_wc: np.ndarray) -> list[float]:
         r_gl = r_wc * np.array([1.0, -1.0, -1.0])  # optical -> OpenGL camera axes (y up, z back)
@@ -144,15 +183,22 @@ class FpvCamera:
         return p.ER_BULLET_HARDWARE_OPENGL
 
     def render(self, client: int, cam_pos: np.ndarray, r_wc: np.ndarray, backdrop: Backdrop,
-               lighting: Lighting | None = None) -> Frame:
-        """Render the bodies seen from ``cam_pos`` (orientation ``r_wc``) over ground and sky."""
+               lighting: Lighting | None = None, rect: Rect | None = None) -> Frame:
+        """Render the bodies seen from ``cam_pos`` (orientation ``r_wc``) over ground and sky: the
+        whole frame, or only the pixels of ``rect`` (a frame of the rect's size)."""
         cfg = self.config
         extra = lighting.kwargs() if lighting is not None else {}
+        whole = rect is None or rect == (0, 0, cfg.width, cfg.height)
+        x0, y0, x1, y1 = (0, 0, cfg.width, cfg.height) if rect is None else rect
+        if not (0 <= x0 < x1 <= cfg.width and 0 <= y0 < y1 <= cfg.height):
+            raise ValueError(f"rect {rect} is not inside the {cfg.width}x{cfg.height} frame")
+        w, h = x1 - x0, y1 - y0
+        projection = self._projection if whole else self._region_projection((x0, y0, x1, y1))
         _, _, rgba, _, seg = p.getCameraImage(
-            cfg.width, cfg.height, self._gl_view(cam_pos, r_wc), self._projection,
+            w, h, self._gl_view(cam_pos, r_wc), projection,
             shadow=0, renderer=self._renderer(client), physicsClientId=client, **extra,
         )
-        rgb = np.array(np.reshape(rgba, (cfg.height, cfg.width, 4))[:, :, :3], dtype=np.uint8)
-        segm = np.array(np.reshape(seg, (cfg.height, cfg.width)), dtype=np.int32)
-        backdrop.paint(rgb, segm, cam_pos, r_wc, self._xn, self._yn)
+        rgb = np.array(np.reshape(rgba, (h, w, 4))[:, :, :3], dtype=np.uint8)
+        segm = np.array(np.reshape(seg, (h, w)), dtype=np.int32)
+        backdrop.paint(rgb, segm, cam_pos, r_wc, self._xn, self._yn, (x0, y0))
         return Frame(rgb, segm)

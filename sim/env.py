@@ -26,11 +26,12 @@ from controllers.base import Measurement, VelocityCommand
 from controllers.observation import ObservationBuilder
 from perception.box import BoundingBox, Detection
 from sim.backdrop import Backdrop
-from sim.camera import FpvCamera, Frame
+from sim.camera import FpvCamera, Frame, Rect
 from sim.compute import ComputeModel
 from sim.compute import profile as compute_profile
 from sim.config import EnvConfig
 from sim.frontends import make_front_end
+from sim.lazy_frame import LazyFrame
 from sim.maneuvers import Maneuver, distribution
 from sim.quadrotor import Quadrotor, QuadrotorModel, hull_points, ray_points
 from sim.reward import RewardTerms, reward_terms
@@ -109,7 +110,7 @@ class ActiveTrackingEnv(gym.Env):
         self.observation_space = gym.spaces.Box(self._obs.low_flat, self._obs.high_flat, dtype=np.float32)
         self.world = World(sc.physics_hz)
         self.maneuver: Maneuver | None = None
-        self._frame: Frame | None = None
+        self._frame: LazyFrame | None = None
 
     # ------------------------------------------------------------------ episode
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -237,15 +238,15 @@ class ActiveTrackingEnv(gym.Env):
         front-end's own draws (same generator) are skipped on a dropped frame, so there it does not."""
         compute = self._compute
         if compute.hardware.bypass:
-            det = self._perception.perceive(view, self.frame)
+            det = self._perception.perceive(view, self.pixels)
             return det, self._range(det, view), 0.0
         if compute.accepts(self.t):
-            if self._perception.needs_frame:
-                self.frame()  # rendering is the camera's time, not perception's: outside the timed call
             before = self._perception.calls()
+            rendering = self.pixels().render_s
             t0 = time.perf_counter()
-            det = self._perception.perceive(view, self.frame)
-            wall = time.perf_counter() - t0
+            det = self._perception.perceive(view, self.pixels)
+            # rendering is the camera's time, not perception's
+            wall = time.perf_counter() - t0 - (self.pixels().render_s - rendering)
             after = self._perception.calls()
             calls = (after[0] - before[0], after[1] - before[1], after[2] - before[2])
             cost = compute.hardware.cost(calls, wall)
@@ -268,13 +269,23 @@ class ActiveTrackingEnv(gym.Env):
         )
 
     # ------------------------------------------------------------------ frames
-    def frame(self) -> Frame:
-        """The FPV frame of the current step (rendered once per step, on demand)."""
+    def pixels(self) -> LazyFrame:
+        """The FPV frame of the current step, rendered on demand (by regions with ``camera.roi``)."""
         if self._frame is None:
-            cam_pos, r_wc = self._cam
-            self.world.ensure_visuals()
-            self._frame = self.camera.render(self.world.client, cam_pos, r_wc, self._backdrop)
+            cam = self.config.camera
+            self._frame = LazyFrame(self._render, cam.width, cam.height, cam.roi)
         return self._frame
+
+    def frame(self) -> Frame:
+        """The whole FPV frame of the current step (rendered once per step, on demand)."""
+        return self.pixels().frame()
+
+    def _render(self, rect: Rect | None) -> Frame:
+        cam_pos, r_wc = self._cam
+        world = self.world
+        world.ensure_visuals()
+        world.show_tiles(self.camera.sees(world.tile_corners, cam_pos, r_wc, rect))
+        return self.camera.render(world.client, cam_pos, r_wc, self._backdrop, rect=rect)
 
     def render(self):
         if self.render_mode == "rgb_array":

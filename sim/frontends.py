@@ -2,8 +2,10 @@
 
 - ``projected``: the detector error model on the true view (``sim.sensing``), no rendering;
 - ``yolo``, ``kcf``, ``yolo_kcf``, or a tracker plugin (``perception.registry``): the FPV frame is
-  rendered every step and handed to the tracker of that name, which sees pixels only. Its detector
-  is ``detector.name`` (the shipped YOLO by default, or a plugin built with ``detector.options``).
+  rendered every step and handed to the tracker of that name, which sees pixels only: only the
+  regions it reads, for a tracker that names them (``Tracker.update_pixels``), the whole frame
+  otherwise. Its detector is ``detector.name`` (the shipped YOLO by default, or a plugin
+  built with ``detector.options``).
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.registry import make_detector, tracker_class
 from perception.tracking import Tracker
 from perception.yolo import DEFAULT_WEIGHTS, load_model
-from sim.camera import Frame
+from sim.lazy_frame import LazyFrame
 from sim.sensing import DetectorErrorModel, ProjectedPerception, TargetView
 
 FRONT_ENDS = ("projected", "yolo", "kcf", "yolo_kcf")
@@ -82,7 +84,8 @@ class FrontEnd:
 
     def reset(self, rng: np.random.Generator) -> None: ...
 
-    def perceive(self, view: TargetView, frame: Callable[[], Frame]) -> Detection | None:
+    def perceive(self, view: TargetView, pixels: Callable[[], LazyFrame]) -> Detection | None:
+        """This step's detection; ``pixels()`` is the step's frame, rendered only where it is read."""
         raise NotImplementedError
 
     def calls(self) -> tuple[int, int, int]:
@@ -101,7 +104,7 @@ class ProjectedFrontEnd(FrontEnd):
         self.model.reset(rng)
         self._calls = 0
 
-    def perceive(self, view: TargetView, frame: Callable[[], Frame]) -> Detection | None:
+    def perceive(self, view: TargetView, pixels: Callable[[], LazyFrame]) -> Detection | None:
         self._calls += 1
         return self.model.detect(view)
 
@@ -119,8 +122,8 @@ class TrackerFrontEnd(FrontEnd):
     def reset(self, rng: np.random.Generator) -> None:
         self.tracker.reset()
 
-    def perceive(self, view: TargetView, frame: Callable[[], Frame]) -> Detection | None:
-        return self.tracker.update(frame().rgb)
+    def perceive(self, view: TargetView, pixels: Callable[[], LazyFrame]) -> Detection | None:
+        return self.tracker.update_pixels(pixels())
 
     @property
     def apce(self) -> float:

@@ -66,6 +66,26 @@ class Mesh:
     def empty(self) -> bool:
         return len(self.indices) == 0
 
+    def tiles(self, size: float) -> list[Mesh]:
+        """The mesh cut into square ground tiles of ``size`` metres, by triangle centroid.
+
+        A renderer that draws a region of the frame skips the tiles it cannot see: TinyRenderer
+        pays for every triangle of a visible body, whatever the region's size (measured: 5.5 ms of
+        a 6.3 ms 48 x 48 region went to the 38k scenery triangles).
+        """
+        if self.empty:
+            return []
+        tris = self.indices.reshape(-1, 3)
+        centroid = self.vertices[tris].mean(axis=1)
+        keys = np.floor(centroid[:, :2] / size).astype(np.int64)
+        _, tile_of = np.unique(keys, axis=0, return_inverse=True)
+        out = []
+        for t in range(int(tile_of.max()) + 1):
+            mine = tris[tile_of.reshape(-1) == t]
+            used, local = np.unique(mine.reshape(-1), return_inverse=True)
+            out.append(Mesh(self.vertices[used], local.astype(np.int64), self.uvs[used], self.normals[used]))
+        return out
+
 
 def _swatch_uv(index: int, rng: np.random.Generator) -> tuple[float, float]:
     row, col = divmod(index, ATLAS_CELLS)

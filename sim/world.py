@@ -9,10 +9,15 @@ or a reconnect is tried). So the world creates each scenery mesh only when somet
 the visual mesh before the first rendered frame, the collision mesh when a ray or a body comes
 within reach of the scenery's top. An episode at altitude then creates neither, and its results
 are exactly those of a world that created both (a segment above a mesh's top cannot hit it).
+
+The visual mesh is cut into ground tiles (``VISUAL_TILE_M``), each its own body, so a render of part
+of the frame can hide the tiles outside its view (``show_tiles``): TinyRenderer skips a fully
+transparent body, and otherwise pays for every triangle of it.
 """
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,6 +26,8 @@ from sim.bullet import pybullet as p
 from sim.scenery import Mesh, SceneryConfig, atlas_texture, savannah_mesh
 
 GROUND_Z = 0.0
+VISUAL_TILE_M = 80.0  # 59 tiles over the default 320 m disc
+_SHOWN, _HIDDEN = (1.0, 1.0, 1.0, 1.0), (1.0, 1.0, 1.0, 0.0)
 
 
 class SimulationError(RuntimeError):
@@ -54,6 +61,9 @@ class World:
         self._untouched = None if mesh.empty else mesh
         self.scenery_top = float(mesh.vertices[:, 2].max()) if not mesh.empty else GROUND_Z
         self.scenery_body: int | None = None
+        self.tile_bodies: list[int] = []
+        self.tile_corners = np.zeros((0, 8, 3))
+        self._tile_shown = np.zeros(0, dtype=bool)
         self.bodies = SceneBodies(ground)
         return self.bodies
 
@@ -74,13 +84,28 @@ class World:
             return
         mesh, self._unseen = self._unseen, None
         cid = self.client
-        visual = p.createVisualShape(p.GEOM_MESH, vertices=mesh.vertices.tolist(), indices=mesh.indices.tolist(),
-                                     uvs=mesh.uvs.tolist(), normals=mesh.normals.tolist(), physicsClientId=cid)
-        if visual < 0:
-            raise SimulationError(f"PyBullet refused the scenery mesh ({len(mesh.vertices)} vertices)")
-        body = p.createMultiBody(0, -1, visual, (0, 0, 0), useMaximalCoordinates=True, physicsClientId=cid)
         tex = p.loadTexture(atlas_texture(), physicsClientId=cid)
-        p.changeVisualShape(body, -1, textureUniqueId=tex, rgbaColor=(1, 1, 1, 1), physicsClientId=cid)
+        corners = []
+        for tile in mesh.tiles(VISUAL_TILE_M):
+            visual = p.createVisualShape(p.GEOM_MESH, vertices=tile.vertices.tolist(),
+                                         indices=tile.indices.tolist(), uvs=tile.uvs.tolist(),
+                                         normals=tile.normals.tolist(), physicsClientId=cid)
+            if visual < 0:
+                raise SimulationError(f"PyBullet refused a scenery tile ({len(tile.vertices)} vertices)")
+            body = p.createMultiBody(0, -1, visual, (0, 0, 0), useMaximalCoordinates=True, physicsClientId=cid)
+            p.changeVisualShape(body, -1, textureUniqueId=tex, rgbaColor=_SHOWN, physicsClientId=cid)
+            self.tile_bodies.append(body)
+            corners.append(list(itertools.product(*zip(tile.vertices.min(axis=0), tile.vertices.max(axis=0),
+                                                          strict=True))))
+        self.tile_corners = np.array(corners, dtype=np.float64).reshape(-1, 8, 3)
+        self._tile_shown = np.ones(len(self.tile_bodies), dtype=bool)
+
+    def show_tiles(self, shown: np.ndarray) -> None:
+        """Make the scenery tiles with ``shown`` True visible to the cameras and the rest not."""
+        for i in np.flatnonzero(shown != self._tile_shown):
+            p.changeVisualShape(self.tile_bodies[i], -1, rgbaColor=_SHOWN if shown[i] else _HIDDEN,
+                                physicsClientId=self.client)
+        self._tile_shown = shown.copy()
 
     def _ground(self, scenery: SceneryConfig) -> int:
         """The ground's collision plane; its pixels are painted by ``sim.backdrop``."""

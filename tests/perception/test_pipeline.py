@@ -37,8 +37,14 @@ class ScriptedKcf:
         self.script = list(script)
         self.inits, self.updates, self.detects = [], [], 0
 
+        self.box = None
+
     def init(self, gray, box):
         self.inits.append(box)
+        self.box = box
+
+    def read_rect(self, center, box=None):
+        return center[0] - 24, center[1] - 24, center[0] + 24, center[1] + 24
 
     def detect(self, gray, center=None):
         self.detects += 1
@@ -47,6 +53,7 @@ class ScriptedKcf:
 
     def update(self, gray, box):
         self.updates.append(box)
+        self.box = box
 
 
 def test_every_branch_of_the_flowchart():

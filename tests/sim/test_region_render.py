@@ -1,0 +1,116 @@
+"""Rendering part of the frame: a region alone gives the whole frame's pixels, and culled scenery
+tiles change nothing they could not show."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from sim import ActiveTrackingEnv
+from sim.config import EnvConfig
+from sim.lazy_frame import LazyFrame
+from sim.scenery import SceneryConfig, savannah_mesh
+
+# The issue's bound on pixels that differ between a region rendered alone and the same pixels of
+# the whole frame: the off-axis projection moves vertices by float rounding, which flips the
+# coverage of a few pixels on body edges (measured: about 0.01 %).
+MAX_DIFFERING = 0.005
+
+RECTS = [(150, 100, 250, 200), (0, 0, 64, 48), (336, 252, 400, 300), (7, 131, 118, 196), (201, 3, 203, 299)]
+
+
+@pytest.fixture(scope="module")
+def env():
+    e = ActiveTrackingEnv(EnvConfig(perception="projected"))
+    e.reset(seed=3)
+    for _ in range(5):
+        e.step(np.zeros(4, dtype=np.float32))
+    e.world.ensure_visuals()
+    yield e
+    e.close()
+
+
+def poses(env):
+    """The chaser's own view (target ahead, horizon), and views down into the trees from 15 m."""
+    cam_pos, r_wc = env._cam
+    yield cam_pos, r_wc
+    for yaw, pitch in ((0.3, 0.5), (2.0, 0.9), (-1.2, 0.25)):
+        body = Rotation.from_euler("ZY", [yaw, pitch]).as_matrix()
+        yield env.camera.pose(np.array([60.0, 10.0, 15.0]), body)
+
+
+def whole_unculled(env, cam_pos, r_wc):
+    env.world.show_tiles(np.ones(len(env.world.tile_bodies), dtype=bool))
+    return env.camera.render(env.world.client, cam_pos, r_wc, env._backdrop)
+
+
+def test_a_region_rendered_alone_has_the_whole_frames_pixels(env):
+    seen_scenery = False
+    for cam_pos, r_wc in poses(env):
+        whole = whole_unculled(env, cam_pos, r_wc)
+        for rect in RECTS:
+            x0, y0, x1, y1 = rect
+            env.world.show_tiles(env.camera.sees(env.world.tile_corners, cam_pos, r_wc, rect))
+            part = env.camera.render(env.world.client, cam_pos, r_wc, env._backdrop, rect=rect)
+            ref_rgb, ref_seg = whole.rgb[y0:y1, x0:x1], whole.segmentation[y0:y1, x0:x1]
+            differs = (part.rgb != ref_rgb).any(axis=2) | (part.segmentation != ref_seg)
+            assert differs.mean() <= MAX_DIFFERING, (rect, differs.mean())
+            seen_scenery |= bool(np.isin(ref_seg, env.world.tile_bodies).any())
+    assert seen_scenery, "no region showed scenery: the test would not see a wrongly culled tile"
+
+
+def test_the_backdrop_of_a_region_is_the_whole_frames_to_the_bit(env):
+    """Ground and sky are painted, not rasterised: a region's colours are the same arithmetic."""
+    for cam_pos, r_wc in poses(env):
+        full_rgb = np.zeros((300, 400, 3), np.uint8)
+        full_seg = np.full((300, 400), -1, np.int32)
+        cam = env.camera
+        env._backdrop.paint(full_rgb, full_seg, cam_pos, r_wc, cam._xn, cam._yn)
+        for x0, y0, x1, y1 in RECTS:
+            rgb = np.zeros((y1 - y0, x1 - x0, 3), np.uint8)
+            seg = np.full((y1 - y0, x1 - x0), -1, np.int32)
+            env._backdrop.paint(rgb, seg, cam_pos, r_wc, cam._xn, cam._yn, (x0, y0))
+            np.testing.assert_array_equal(rgb, full_rgb[y0:y1, x0:x1])
+            np.testing.assert_array_equal(seg, full_seg[y0:y1, x0:x1])
+
+
+def test_culling_whole_frames_changes_no_pixel(env):
+    for cam_pos, r_wc in poses(env):
+        shown = env.camera.sees(env.world.tile_corners, cam_pos, r_wc)
+        whole = whole_unculled(env, cam_pos, r_wc)
+        env.world.show_tiles(shown)
+        culled = env.camera.render(env.world.client, cam_pos, r_wc, env._backdrop)
+        np.testing.assert_array_equal(culled.rgb, whole.rgb)
+        np.testing.assert_array_equal(culled.segmentation, whole.segmentation)
+    assert 0 < shown.sum() < len(shown), "the down-looking view should hide some tiles and show others"
+
+
+def test_tiles_partition_the_scenery_mesh():
+    mesh = savannah_mesh(SceneryConfig(), np.random.default_rng(2))
+    tiles = mesh.tiles(80.0)
+    whole = {tuple(np.round(mesh.vertices[t].ravel(), 9)) for t in mesh.indices.reshape(-1, 3)}
+    parts = [tuple(np.round(m.vertices[t].ravel(), 9)) for m in tiles for t in m.indices.reshape(-1, 3)]
+    assert len(parts) == len(whole) and set(parts) == whole
+
+
+def test_lazy_frame_renders_each_region_once_and_the_whole_frame_on_request():
+    calls = []
+
+    def render(rect):
+        calls.append(rect)
+        x0, y0, x1, y1 = rect or (0, 0, 40, 30)
+        rgb = np.full((y1 - y0, x1 - x0, 3), len(calls), np.uint8)
+        return dataclasses.make_dataclass("F", ["rgb", "segmentation"])(rgb, np.zeros(rgb.shape[:2], np.int32))
+
+    lazy = LazyFrame(render, 40, 30, roi=True)
+    lazy.need(10.2, 5.0, 20.7, 15.0)
+    lazy.need(11, 6, 19, 14)  # inside the first: no render
+    assert calls == [(9, 4, 23, 17)]  # a pixel of margin each side for bilinear reads
+    assert (lazy.rgb[4:17, 9:23] == 1).all() and (lazy.rgb[:4] == 0).all()
+    lazy.whole()
+    lazy.need(0, 0, 5, 5)
+    assert calls[1:] == [None] and (lazy.rgb == 2).all()
+    off = LazyFrame(render, 40, 30, roi=False)
+    off.need(10, 5, 20, 15)
+    assert calls[2:] == [None]  # roi off: the first read renders the whole frame, as before regions
