@@ -140,9 +140,46 @@ class _MeshBuilder:
                     np.vstack(self.uv), np.vstack(self.n))
 
 
+class SceneryPlan:
+    """A scenery's prisms as drawn from its seed; the mesh is built the first time it is asked for.
+
+    Building the mesh was 80 % of an env reset (110 of 138 ms, profiled), and an episode at
+    altitude with projected perception (PPO training) never needs it: only its top height.
+    """
+
+    def __init__(self) -> None:
+        self._prisms: list[tuple] = []
+        self._mesh: Mesh | None = None
+
+    def prism(self, x: float, y: float, z0: float, z1: float, r0: float, r1: float,
+              sides: int, uv: tuple[float, float], squash: float = 1.0) -> None:
+        self._prisms.append((x, y, z0, z1, r0, r1, sides, uv, squash))
+
+    @property
+    def empty(self) -> bool:
+        return not self._prisms
+
+    @property
+    def top(self) -> float:
+        """The highest vertex's height (a prism's top ring and cap centre lie at its z1)."""
+        return max(prism[3] for prism in self._prisms)
+
+    def mesh(self) -> Mesh:
+        if self._mesh is None:
+            builder = _MeshBuilder()
+            for x, y, z0, z1, r0, r1, sides, uv, squash in self._prisms:
+                builder.prism(x, y, z0, z1, r0, r1, sides, uv, squash=squash)
+            self._mesh = builder.build()
+        return self._mesh
+
+
 def savannah_mesh(config: SceneryConfig, rng: np.random.Generator) -> Mesh:
+    return savannah_plan(config, rng).mesh()
+
+
+def savannah_plan(config: SceneryConfig, rng: np.random.Generator) -> SceneryPlan:
     """Trees (trunk + flat umbrella canopy) and bushes (low domes), uniformly over a disc."""
-    builder = _MeshBuilder()
+    builder = SceneryPlan()
     cx, cy = config.center
 
     def spot() -> tuple[float, float]:
@@ -164,7 +201,7 @@ def savannah_mesh(config: SceneryConfig, rng: np.random.Generator) -> Mesh:
         r = rng.uniform(0.6, 2.0)
         builder.prism(x, y, 0.0, r * rng.uniform(0.6, 1.1), r, 0.5 * r, 7,
                       _swatch_uv(int(rng.integers(8, 16)), rng))
-    return builder.build()
+    return builder
 
 
 def _write_png_cached(name: str, image_rgb: np.ndarray) -> str:

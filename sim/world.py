@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim.bullet import pybullet as p
-from sim.scenery import Mesh, SceneryConfig, atlas_texture, savannah_mesh
+from sim.scenery import Mesh, SceneryConfig, atlas_texture, savannah_plan
 
 GROUND_Z = 0.0
 VISUAL_TILE_M = 80.0  # 59 tiles over the default 320 m disc
@@ -56,10 +56,10 @@ class World:
         p.setGravity(0.0, 0.0, -9.81, physicsClientId=cid)
         p.setTimeStep(1.0 / self.physics_hz, physicsClientId=cid)
         ground = self._ground(scenery)
-        mesh = savannah_mesh(scenery, rng)
-        self._unseen = None if mesh.empty else mesh
-        self._untouched = None if mesh.empty else mesh
-        self.scenery_top = float(mesh.vertices[:, 2].max()) if not mesh.empty else GROUND_Z
+        plan = savannah_plan(scenery, rng)
+        self._unseen = None if plan.empty else plan
+        self._untouched = None if plan.empty else plan
+        self.scenery_top = GROUND_Z if plan.empty else float(plan.top)
         self.scenery_body: int | None = None
         self.tile_bodies: list[int] = []
         self.tile_corners = np.zeros((0, 8, 3))
@@ -71,8 +71,8 @@ class World:
         """Create the scenery's collision mesh if anything reaches down to ``lowest_z``, which must
         bound from below every point a ray test or contact may involve before the next call."""
         if self._untouched is not None and lowest_z <= self.scenery_top:
-            mesh, self._untouched = self._untouched, None
-            self.scenery_body = self._static_collision(mesh)
+            plan, self._untouched = self._untouched, None
+            self.scenery_body = self._static_collision(plan.mesh())
 
     def ensure_visuals(self) -> None:
         """Give the scenery its visual mesh, once per episode, before the first rendered frame.
@@ -82,7 +82,7 @@ class World:
         Collisions and ray tests use the collision mesh made at reset either way."""
         if self._unseen is None:
             return
-        mesh, self._unseen = self._unseen, None
+        mesh, self._unseen = self._unseen.mesh(), None
         cid = self.client
         tex = p.loadTexture(atlas_texture(), physicsClientId=cid)
         corners = []
