@@ -65,7 +65,7 @@ class EkfIbvs(Controller[EkfIbvsConfig]):
         cy, sy = math.cos(m.yaw), math.sin(m.yaw)
         vl = m.velocity
         est = self.estimator
-        est.step_from_odometry(m.box, m.range, vl, m.yaw, m.pitch, m.roll)
+        est.step_from_odometry(m.box, m.range, vl, m.yaw, m.pitch, m.roll, m.age)
         if not est.ready:
             return VelocityCommand(yaw_rate=self._side * c.search_yaw_fraction * ctx.limits.yaw_rate)
         p, v = est.position, est.velocity

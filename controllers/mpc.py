@@ -215,7 +215,7 @@ class Mpc(Controller[MpcConfig]):
         vl = m.velocity
         v_chaser = np.array([cy * vl[0] - sy * vl[1], sy * vl[0] + cy * vl[1], vl[2]])
         est = self.estimator
-        est.step_from_odometry(m.box, m.range, vl, m.yaw, m.pitch, m.roll)
+        est.step_from_odometry(m.box, m.range, vl, m.yaw, m.pitch, m.roll, m.age)
         if not est.ready:
             self._plan = None
             return VelocityCommand(yaw_rate=self._side * c.search_yaw_fraction * ctx.limits.yaw_rate)

@@ -13,12 +13,22 @@ outliers; position variance is capped at ``max_position_var`` (the estimate is t
 ``lost`` and the next detection re-initialises the filter); ``reinit_after`` consecutive gated
 detections also re-initialise it (the target really is elsewhere).
 
+Latency (``age`` of a result, s): a box is fused at the time its frame was taken, not when it
+arrives. The filter keeps the last ``history_steps`` control periods (its prior, the chaser's
+velocity and camera rotation of each), goes back to the frame's period, fuses the box with that
+period's camera rotation, and predicts forward again with the recorded chaser velocities
+(retrodiction over a short state history). A result of age 0 takes exactly the path of a filter
+without history. A result older than the history, or not newer than one already fused (the same
+result delivered again while the next frame is processed, or out of order), is not fused, and
+counted (``too_old``, ``stale``).
+
 filterpy's ``ExtendedKalmanFilter`` does the algebra; this class supplies the models.
 """
 
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +53,7 @@ class EstimatorConfig:
     gate_probability: float = 0.999
     max_position_var: float = 25.0
     reinit_after: int = 3
+    history_steps: int = 20  # control periods a late result may reach back (2 s at 10 Hz)
 
     def __post_init__(self) -> None:
         for name in ("accel_std", "pixel_std", "range_std_frac", "box_range_std_frac", "target_width",
@@ -51,6 +62,19 @@ class EstimatorConfig:
                 raise ValueError(f"estimator.{name}={getattr(self, name)} is invalid: allowed > 0")
         if not 0 < self.gate_probability < 1:
             raise ValueError(f"estimator.gate_probability={self.gate_probability}: allowed (0, 1)")
+        if self.history_steps < 1:
+            raise ValueError(f"estimator.history_steps={self.history_steps} is invalid: allowed >= 1")
+
+
+@dataclass
+class _Period:
+    """One control period as the filter saw it: its prior (None before the first fix) and inputs."""
+
+    prior: tuple[np.ndarray, np.ndarray] | None
+    lost: bool
+    rejected: int
+    v_chaser: np.ndarray
+    r_wc: np.ndarray
 
 
 def camera_rotation(yaw: float, pitch: float = 0.0, roll: float = 0.0) -> np.ndarray:
@@ -84,7 +108,10 @@ class TargetEstimator:
         self.lost = True
         self.last_nis = math.nan
         self.rejected = 0
-        self.stats = {"updates": 0, "predict_only": 0, "gated": 0, "reinits": 0}
+        self.stats = {"updates": 0, "predict_only": 0, "gated": 0, "reinits": 0, "too_old": 0, "stale": 0}
+        self._periods: deque[_Period] = deque(maxlen=self.config.history_steps + 1)
+        self._step = -1  # index of the current period
+        self._fused = -1  # period of the newest frame fused so far
 
     # ------------------------------------------------------------------ models
     def _measurement(self, box: BoundingBox, range_m: float | None) -> tuple[np.ndarray, np.ndarray]:
@@ -113,16 +140,20 @@ class TargetEstimator:
         h[2, :3] = x[:3] / max(float(np.linalg.norm(x[:3])), 1e-6)
         return h
 
-    def _init(self, z: np.ndarray, r: np.ndarray, r_wc: np.ndarray, v_chaser: np.ndarray) -> None:
+    def _new_filter(self) -> ExtendedKalmanFilter:
+        ekf = ExtendedKalmanFilter(dim_x=6, dim_z=3)
+        ekf.F, ekf.Q, ekf.B = self._f, self._q, self._b
+        return ekf
+
+    def _init(self, z: np.ndarray, r: np.ndarray, r_wc: np.ndarray) -> None:
         c = self.config
         ray = r_wc @ self.k.bearing(z[0], z[1])
-        ekf = ExtendedKalmanFilter(dim_x=6, dim_z=3)
+        ekf = self._new_filter()
         ekf.x = np.concatenate((z[2] * ray, np.zeros(3)))
         # position: range variance along the ray, pixel variance across it; velocity: a prior only
         across = (c.pixel_std / self.k.fx * z[2]) ** 2
         p_pos = across * np.eye(3) + (r[2, 2] - across) * np.outer(ray, ray)
         ekf.P = np.block([[p_pos, np.zeros((3, 3))], [np.zeros((3, 3)), c.init_velocity_std**2 * np.eye(3)]])
-        ekf.F, ekf.Q, ekf.B = self._f, self._q, self._b
         self.ekf = ekf
         self.lost = False
         self.rejected = 0
@@ -130,19 +161,60 @@ class TargetEstimator:
 
     # ------------------------------------------------------------------ one control period
     def step(self, box: BoundingBox | None, range_m: float | None, v_chaser_world: np.ndarray,
-             r_wc: np.ndarray) -> None:
-        """Predict over dt with the chaser's velocity, then update with this period's box if any."""
+             r_wc: np.ndarray, age: float = 0.0) -> None:
+        """Predict over dt with the chaser's velocity, then fuse this period's result if any: a box
+        and range taken ``age`` seconds ago, with ``r_wc`` and the velocity those of now."""
         v_chaser_world = np.asarray(v_chaser_world, dtype=np.float64)
+        self._step += 1
         if self.ekf is not None:
             self.ekf.predict(u=v_chaser_world)
-            if np.trace(self.ekf.P[:3, :3]) / 3 > self.config.max_position_var:
-                self.lost = True
+            self._check_lost()
+        prior = None if self.ekf is None else (self.ekf.x.copy(), self.ekf.P.copy())
+        self._periods.append(_Period(prior, self.lost, self.rejected, v_chaser_world, np.asarray(r_wc)))
         if box is None:
             self.stats["predict_only"] += 1
             return
+        back = round(age / self.dt)
+        if back >= len(self._periods):
+            self.stats["too_old"] += 1
+            return
+        if self._step - back <= self._fused:
+            self.stats["stale"] += 1
+            return
+        self._fused = self._step - back
+        if back == 0:
+            self._fuse(box, range_m, r_wc)
+            return
+        periods = list(self._periods)[-1 - back:]
+        self._restore(periods[0])
+        self._fuse(box, range_m, periods[0].r_wc)
+        for period in periods[1:]:  # forward again, with the chaser's recorded motion
+            if self.ekf is not None:
+                self.ekf.predict(u=period.v_chaser)
+                self._check_lost()
+            period.prior = None if self.ekf is None else (self.ekf.x.copy(), self.ekf.P.copy())
+            period.lost, period.rejected = self.lost, self.rejected
+
+    def _check_lost(self) -> None:
+        assert self.ekf is not None
+        if np.trace(self.ekf.P[:3, :3]) / 3 > self.config.max_position_var:
+            self.lost = True
+
+    def _restore(self, period: _Period) -> None:
+        """The filter as it was after ``period``'s prediction."""
+        if period.prior is None:
+            self.ekf = None
+        else:
+            if self.ekf is None:
+                self.ekf = self._new_filter()
+            self.ekf.x, self.ekf.P = period.prior[0].copy(), period.prior[1].copy()
+        self.lost, self.rejected = period.lost, period.rejected
+
+    def _fuse(self, box: BoundingBox, range_m: float | None, r_wc: np.ndarray) -> None:
+        """Initialise on, or gate and fuse, one result seen with camera rotation ``r_wc``."""
         z, r = self._measurement(box, range_m)
         if self.ekf is None or self.lost:
-            self._init(z, r, r_wc, v_chaser_world)
+            self._init(z, r, r_wc)
             return
         h = self._h_jacobian(self.ekf.x, r_wc)
         hx = self._hx(self.ekf.x, r_wc)
@@ -154,7 +226,7 @@ class TargetEstimator:
             self.stats["gated"] += 1
             self.rejected += 1
             if self.rejected >= self.config.reinit_after:
-                self._init(z, r, r_wc, v_chaser_world)
+                self._init(z, r, r_wc)
             return
         self.rejected = 0
         # linearised at the prior, so the Jacobian and prediction computed for the gate are reused
@@ -163,13 +235,13 @@ class TargetEstimator:
 
     def step_from_odometry(self, box: BoundingBox | None, range_m: float | None,
                            velocity_level: tuple[float, float, float], yaw: float, pitch: float,
-                           roll: float) -> None:
+                           roll: float, age: float = 0.0) -> None:
         """``step`` from what a controller's measurement carries: the chaser's level-frame velocity
-        and attitude (the camera on the body axis, without up-tilt)."""
+        and attitude (the camera on the body axis, without up-tilt), and the result's age."""
         cy, sy = math.cos(yaw), math.sin(yaw)
         vx, vy, vz = velocity_level
         v_world = np.array([cy * vx - sy * vy, sy * vx + cy * vy, vz])
-        self.step(box, range_m, v_world, camera_rotation(yaw, pitch, roll))
+        self.step(box, range_m, v_world, camera_rotation(yaw, pitch, roll), age)
 
     # ------------------------------------------------------------------ outputs
     @property
