@@ -20,7 +20,8 @@ period's camera rotation, and predicts forward again with the recorded chaser ve
 (retrodiction over a short state history). A result of age 0 takes exactly the path of a filter
 without history. A result older than the history, or not newer than one already fused (the same
 result delivered again while the next frame is processed, or out of order), is not fused, and
-counted (``too_old``, ``stale``).
+counted (``too_old``, ``stale``). ``latency = "as_current"`` is the filter as it was before the
+history, fusing every result as current: an ablation, for the control analysis.
 
 filterpy's ``ExtendedKalmanFilter`` does the algebra; this class supplies the models.
 """
@@ -30,6 +31,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
@@ -54,6 +56,7 @@ class EstimatorConfig:
     max_position_var: float = 25.0
     reinit_after: int = 3
     history_steps: int = 20  # control periods a late result may reach back (2 s at 10 Hz)
+    latency: Literal["retrodiction", "as_current"] = "retrodiction"
 
     def __post_init__(self) -> None:
         for name in ("accel_std", "pixel_std", "range_std_frac", "box_range_std_frac", "target_width",
@@ -64,6 +67,8 @@ class EstimatorConfig:
             raise ValueError(f"estimator.gate_probability={self.gate_probability}: allowed (0, 1)")
         if self.history_steps < 1:
             raise ValueError(f"estimator.history_steps={self.history_steps} is invalid: allowed >= 1")
+        if self.latency not in ("retrodiction", "as_current"):
+            raise ValueError(f"estimator.latency={self.latency!r} is invalid: allowed retrodiction, as_current")
 
 
 @dataclass
@@ -174,7 +179,7 @@ class TargetEstimator:
         if box is None:
             self.stats["predict_only"] += 1
             return
-        back = round(age / self.dt)
+        back = round(age / self.dt) if self.config.latency == "retrodiction" else 0
         if back >= len(self._periods):
             self.stats["too_old"] += 1
             return

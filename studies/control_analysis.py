@@ -6,12 +6,14 @@
 Loads the identified autopilot (controllers/data/autopilot_model.yaml, from
 studies/identify_autopilot.py), builds the PID and EKF-IBVS loops (controllers/linear), and writes
 into --out: Bode, Nyquist and step-response plots, a PD design from specifications, the predicted
-(A, f) boundary over simulated episode lengths (XY-plane sines, projected perception), report.md
-and summary.json.
+(A, f) boundary over simulated episode lengths (XY-plane sines, projected perception), the
+one-step-latency check (the EKF-IBVS loop with its estimator's latency handling and fusing late
+bearings as current, against episodes flown at ``--hardware rpi5``), report.md and summary.json.
 """
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import os
@@ -38,6 +40,10 @@ from studies.harness.spec import StudySpec
 
 AMPLITUDES = np.arange(1.0, 13.0, 1.0)
 FREQUENCIES = np.array([0.05, 0.1, 0.15, 0.2, 0.25, 0.3])
+LATENCY_SEEDS = range(600, 606)  # the latency check's low_amp episodes
+# (label, controller, controller config): the EKF-IBVS with each latency handling of its estimator
+LATENCY_VARIANTS: tuple[tuple[str, str, dict[str, Any]], ...] = (("pid", "pid", {}), ("ekf_ibvs", "ekf_ibvs", {}),
+                    ("ekf_ibvs (as_current)", "ekf_ibvs", {"estimator": {"latency": "as_current"}}))
 
 
 def build_loops(model: AutopilotModel, fx: float, setup: LoopSetup) -> list[TrackingLoop]:
@@ -68,6 +74,34 @@ def simulate_grid(max_steps: int, workers: int, seed: int) -> dict[str, dict[str
         if len(beta):
             out[res.controller]["peak_bearing"][i, j] = float(np.percentile(beta, 95))
     return out
+
+
+def latency_margins(model: AutopilotModel, fx: float, setup: LoopSetup) -> dict[str, float]:
+    """Horizontal phase margin with one step of delay, per latency variant."""
+    late = LoopSetup(setup.distance, setup.dt, 1, setup.limits)
+    return {"pid": pid_loop(PidConfig(), model, "horizontal", late).margins()["phase_margin_deg"],
+            "ekf_ibvs": ekf_loop(EkfIbvsConfig(), model, "horizontal", fx, late).margins()["phase_margin_deg"],
+            "ekf_ibvs (as_current)": ekf_loop(EkfIbvsConfig(), model, "horizontal", fx, late,
+                                              "as_current").margins()["phase_margin_deg"]}
+
+
+def simulate_latency(workers: int) -> dict[str, dict[str, int]]:
+    """Episodes kept to the end of 1000 steps on low_amp (projected perception), without latency and
+    at ``rpi5`` (every result one step old), per latency variant."""
+    todo: list[EpisodeTask] = []
+    index: dict[int, tuple[str, str]] = {}
+    for hardware in ("none", "rpi5"):
+        env_config = StudySpec(controllers=("pid",), distribution="low_amp", perception="projected",
+                               hardware=hardware).env_config()
+        for label, name, config in LATENCY_VARIANTS:
+            for seed in LATENCY_SEEDS:
+                index[len(todo)] = (label, hardware)
+                todo.append(EpisodeTask(name, config, env_config, len(todo), seed))
+    kept = {label: {"none": 0, "rpi5": 0} for label, _, _ in LATENCY_VARIANTS}
+    for res in local(todo, workers or os.cpu_count() or 1):
+        label, hardware = index[res.episode]
+        kept[label][hardware] += res.metrics["length"] >= 1000
+    return kept
 
 
 def agreement(sim: dict[str, np.ndarray], b: Boundary, max_steps: int) -> dict[str, Any]:
@@ -140,6 +174,8 @@ def main() -> int:
                                                      bounds, args.max_steps, out / "limits.png")
         summary["grid"] = {n: {k: v.tolist() for k, v in s.items()} for n, s in sim.items()}
         summary["agreement"] = {n: agreement(sim[n], bounds[n], args.max_steps) for n in sim}
+        summary["latency"] = {"phase_margin_deg": latency_margins(model, cam.fx, setup),
+                              "kept": simulate_latency(args.workers or 0), "episodes": len(LATENCY_SEEDS)}
     write_text_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     report = render_report(summary, figures, half_h)
     write_text_atomic(out / "report.md", report)
@@ -188,6 +224,24 @@ def render_report(s: dict[str, Any], figures: dict[str, Path], half_h: float) ->
             lines.append(f"| {n} | " + " | ".join(f"{c[k]['tracked']} tracked / {c[k]['lost']} lost"
                                                   for k in ("in_view", "saturated_in_view", "fov_loss"))
                          + f" | {_fmt(ag['peak_ratio_median'], 2)} (median of {ag['peak_ratio_n']}) |")
+    if "latency" in s:
+        lat = s["latency"]
+        lines += ["", "**One step of latency** (horizontal loop, bearing one step old; simulated: low_amp, "
+                  f"projected perception, seeds 600-{599 + lat['episodes']}, 1000 steps, episodes kept to the end "
+                  "without latency and at `--hardware rpi5`). `as_current` is the EKF fusing a late bearing as if it "
+                  "were current, converted with the current yaw (the estimator before it kept a history):", "",
+                  "| loop | predicted phase margin, 1-step delay (deg) | kept, no latency | kept, rpi5 |",
+                  "| --- | --- | --- | --- |"]
+        for label, pm in lat["phase_margin_deg"].items():
+            k = lat["kept"][label]
+            lines.append(f"| {label} | {pm:.1f} | {k['none']}/{lat['episodes']} | {k['rpi5']}/{lat['episodes']} |")
+        margins = lat["phase_margin_deg"]
+        kept = {n: v["rpi5"] for n, v in lat["kept"].items()}
+        order = sorted(margins, key=lambda n: margins[n])
+        agrees = all(kept[a] <= kept[b] for a, b in itertools.pairwise(order))
+        lines += ["", "Ordered by predicted margin, the loops keep " + ("non-decreasing" if agrees else "not monotone")
+                  + " numbers of episodes at rpi5 (" + ", ".join(f"{n} {margins[n]:.1f} deg: {kept[n]}" for n in order)
+                  + "): the margins " + ("predict" if agrees else "do not predict") + " the simulation's ordering."]
     lines += ["", *(f"![{k}]({p.name})" for k, p in figures.items()), ""]
     return "\n".join(lines)
 

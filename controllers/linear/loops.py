@@ -11,7 +11,12 @@ and acts at once; 1 for a camera pipeline that delivers frame k at k+1, which is
 
 The PID loop is SISO in the bearing: ``L = z^-n (C_psi P_r + C_y P_y)`` (the range in the lateral
 term cancels). The EKF-IBVS loop runs through a steady-state Kalman filter of the target's relative
-position and velocity (the linear EKF at the set-point), with the target velocity fed forward.
+position and velocity (the linear EKF at the set-point), with the target velocity fed forward. Its
+sensor is the bearing, which the filter turns into a position with the chaser's yaw. How it treats a
+late bearing (``latency``) is the EKF's own: ``retrodiction`` (chasebench's estimator) converts it
+with the yaw of the frame's time, filters at that time (position and chaser velocity both ``n``
+steps old) and predicts forward with the chaser's velocities since; ``as_current`` (the estimator
+before it kept a history) converts it with the current yaw and fuses it as a current measurement.
 Both are built by ``control.interconnect`` from named blocks, so each signal can be probed.
 """
 
@@ -31,6 +36,7 @@ from controllers.linear.autopilot import AutopilotModel
 from controllers.pid import PidConfig
 
 Axis = Literal["horizontal", "vertical"]
+Latency = Literal["retrodiction", "as_current"]
 
 
 def discrete_pid(kp: float, ki: float, kd: float, tau: float, dt: float) -> control.TransferFunction:
@@ -178,14 +184,33 @@ def pid_loop(config: PidConfig, model: AutopilotModel, axis: Axis, setup: LoopSe
     return _assemble("pid", axis, setup, blocks, "beta", commands)
 
 
+def forward_prediction(steps: int, dt: float) -> control.StateSpace:
+    """The estimate at the frame's time brought to now: ``phat + n dt vhat - dt sum_{j=1..n} vc(k-j)``
+    (the chaser's recorded velocities), ``vhat`` unchanged. Inputs (phat_d, vhat_d, vc)."""
+    own = control.tf([0] + [-dt] * steps, [1] + [0] * steps, dt) if steps else control.tf([0], [1], dt)
+    gains = control.ss([], [], [], [[1.0, steps * dt], [0.0, 1.0]], dt)
+    moved = control.append(control.ss(gains), control.tf2ss(own))
+    total = control.ss([], [], [], [[1.0, 0.0, 1.0], [0.0, 1.0, 0.0]], dt) * moved
+    return control.ss(total, inputs=["phat_d", "vhat_d", "vc"], outputs=["phat", "vhat"], name="forward")
+
+
 def ekf_loop(config: EkfIbvsConfig, model: AutopilotModel, axis: Axis, fx: float,
-             setup: LoopSetup = LoopSetup()) -> TrackingLoop:
+             setup: LoopSetup = LoopSetup(), latency: Latency = "retrodiction") -> TrackingLoop:
     """``fx`` (px): the lateral measurement noise is ``d * pixel_std / fx`` metres."""
-    dt, d, ff = setup.dt, setup.distance, config.feedforward
+    dt, d, ff, n = setup.dt, setup.distance, config.feedforward, setup.delay_steps
     est = config.estimator
     gain = kalman_gain(dt, est.accel_std, d * est.pixel_std / fx)
-    filt = control.ss(estimator(dt, gain), inputs=["p_m", "vc"], outputs=["phat", "vhat"], name="estimator")
-    blocks = [*_plants(model, axis, dt), _bearing(setup, axis), filt]
+    retro = latency == "retrodiction"
+    # the bearing made a position: with the yaw of the frame's time (retrodiction) or of now
+    to_position = [[d, d]] if axis == "horizontal" else [[d, 0.0]]
+    blocks = [*_plants(model, axis, dt), _bearing(setup, axis),
+              control.ss([], [], [], to_position, dt, inputs=["beta_m", "psi_f"], outputs=["p_m"], name="to_position"),
+              control.ss(delay(n if retro else 0, dt), inputs="psi", outputs="psi_f", name="frame_yaw"),
+              control.ss(delay(n if retro else 0, dt), inputs="vc", outputs="vc_f", name="frame_velocity"),
+              control.ss(estimator(dt, gain), inputs=["p_m", "vc_f"],
+                         outputs=["phat_d", "vhat_d"] if retro else ["phat", "vhat"], name="estimator")]
+    if retro:
+        blocks.append(forward_prediction(n, dt))
     if axis == "horizontal":
         # vy = ff vhat + k_y (phat - psi d);  r = k_psi (phat / d - psi) + ff (vhat - vc) / d
         law = [[config.k_y, ff, -config.k_y * d, 0.0],
@@ -197,7 +222,7 @@ def ekf_loop(config: EkfIbvsConfig, model: AutopilotModel, axis: Axis, fx: float
         blocks.append(control.ss([], [], [], [[config.k_z, ff]], dt, inputs=["phat", "vhat"], outputs=["v_cmd"],
                                  name="ekf_law"))
         commands = ["v_cmd"]
-    return _assemble("ekf_ibvs", axis, setup, blocks, "p", commands)
+    return _assemble("ekf_ibvs", axis, setup, blocks, "beta", commands)
 
 
 def fov_half_angles(width: int, height: int, fx: float, fy: float) -> tuple[float, float]:

@@ -10,7 +10,15 @@ from filterpy.kalman import KalmanFilter
 from controllers.ekf_ibvs import EkfIbvsConfig
 from controllers.linear.autopilot import AutopilotModel, response_error
 from controllers.linear.design import DesignError, axis_plant, pd_for_specs
-from controllers.linear.loops import LoopSetup, discrete_pid, ekf_loop, kalman_gain, loop_margins, pid_loop
+from controllers.linear.loops import (
+    LoopSetup,
+    discrete_pid,
+    ekf_loop,
+    forward_prediction,
+    kalman_gain,
+    loop_margins,
+    pid_loop,
+)
 from controllers.pid import PidConfig
 from controllers.pid_terms import PidTerm
 from sim.step_response import step_response
@@ -94,3 +102,28 @@ def test_feedforward_shrinks_the_predicted_bearing_error():
     assert ekf["beta"] < 0.5 * pid["beta"]
     # both must move the chaser with the target: the lateral command's peak is about A (5 m/s)
     assert ekf["v_cmd"] == pytest.approx(5.0, rel=0.1)
+
+
+def test_forward_prediction_adds_the_targets_motion_and_removes_the_chasers():
+    n = 2
+    fwd = forward_prediction(n, DT)
+    # a constant estimate (phat_d = 1, vhat_d = 0.5) with the chaser at 1 m/s: after n steps of history
+    t = np.arange(6)
+    res = control.forced_response(fwd, T=t * DT, U=np.vstack([np.ones(6), 0.5 * np.ones(6), np.ones(6)]))
+    assert res.outputs[0, n:] == pytest.approx(1.0 + n * DT * 0.5 - n * DT * 1.0)
+    assert res.outputs[1] == pytest.approx(0.5)
+
+
+def test_a_late_bearing_fused_as_current_destabilises_the_ekf_loop_and_retrodiction_keeps_it():
+    """The linear model of the estimator's latency handling: a bearing one step old, turned into a
+    position with the current yaw and fused as current (the estimator before it kept a history),
+    leaves the horizontal loop with about 2 deg of phase margin, the failure the simulation showed;
+    fused at its frame's time and predicted forward, the loop keeps 30 deg (measured 1.9 and 30.3)."""
+    model = AutopilotModel.load()
+    late = LoopSetup(delay_steps=1)
+    naive = ekf_loop(EkfIbvsConfig(), model, "horizontal", 238.4, late, "as_current").margins()
+    retro = ekf_loop(EkfIbvsConfig(), model, "horizontal", 238.4, late, "retrodiction").margins()
+    assert naive["phase_margin_deg"] < 5.0 < 25.0 < retro["phase_margin_deg"]
+    now = [ekf_loop(EkfIbvsConfig(), model, "horizontal", 238.4, LoopSetup(), h).margins() for h in
+           ("as_current", "retrodiction")]
+    assert now[0] == pytest.approx(now[1])  # without delay the two are the same filter

@@ -52,10 +52,9 @@ def _stream(rng: np.random.Generator, steps: int, cfg: EstimatorConfig):
     return out
 
 
-def run_delayed(lag: int, honest: bool = True, runs: int = 60, steps: int = 80):
-    """NEES and NIS per step when every result arrives ``lag`` steps after its frame (``honest``:
-    with its age; otherwise passed as if current, the mistake a filter without history makes)."""
-    cfg = EstimatorConfig(accel_std=0.3, init_velocity_std=2.0)
+def run_delayed(lag: int, latency: str = "retrodiction", runs: int = 60, steps: int = 80):
+    """NEES and NIS per step when every result arrives ``lag`` steps after its frame, with its age."""
+    cfg = EstimatorConfig(accel_std=0.3, init_velocity_std=2.0, latency=latency)
     rng = np.random.default_rng(11)
     nees = np.zeros((runs, steps))
     nis = np.full((runs, steps), np.nan)
@@ -65,7 +64,7 @@ def run_delayed(lag: int, honest: bool = True, runs: int = 60, steps: int = 80):
         for k, (v_c, r_wc, truth, _, _) in enumerate(data):
             _, _, _, box, d = data[k - lag] if k >= lag else (None, None, None, None, None)
             before = est.stats["updates"]
-            est.step(box, d, v_c, r_wc, age=lag * DT if honest else 0.0)
+            est.step(box, d, v_c, r_wc, age=lag * DT)
             if est.stats["updates"] > before:
                 nis[r, k] = est.last_nis
             if est.ready:
@@ -87,9 +86,10 @@ def test_delayed_results_fused_at_their_frames_time_are_consistent(lag):
 
 
 def test_a_filter_that_fuses_late_results_as_current_is_not():
-    """The check above has teeth: two steps of lag, fused as if current while the chaser moves and
-    turns, puts the NEES far outside its band (measured: 192)."""
-    nees, _ = run_delayed(2, honest=False)
+    """The check above has teeth: two steps of lag fused as if current (``latency="as_current"``, the
+    filter before it kept a history) while the chaser moves and turns puts the NEES far outside its
+    band (measured: 192)."""
+    nees, _ = run_delayed(2, "as_current")
     assert nees[:, 30:].mean() > 3 * chi2.ppf(0.995, 6 * nees.shape[0]) / nees.shape[0]
 
 
