@@ -3,6 +3,8 @@ hardware profile x controller, with perception latency and dropped frames in the
 
     python studies/latency_study.py --dist nominal
     python studies/latency_study.py --dist high_amp --front-ends yolo,yolo_kcf --hardware none,rpi5 --episodes 25
+    python studies/latency_study.py --dist low_amp --front-ends projected --controllers pid,ekf_ibvs,mpc \
+        --hardware none,orin_nano,rpi5,slow_detector --episodes 6 --seed 600
 
 Each (front-end, profile) pair is a case study in --out/<dist>/<front-end>__<profile>/ (resumable,
 paired seeds across pairs); the script then writes latency_summary.md (median [IQR] per cell),
@@ -66,7 +68,9 @@ def main() -> int:
     p = OneLineParser(prog="latency_study.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--dist", default="nominal", choices=list(DISTRIBUTIONS), help="maneuver distribution")
     p.add_argument("--controllers", default="pid,ekf_ibvs,mpc,ppo", help="comma-separated controllers")
-    p.add_argument("--front-ends", default="yolo,kcf,yolo_kcf", help="comma-separated rendered front-ends")
+    p.add_argument("--front-ends", default="yolo,kcf,yolo_kcf",
+                   help="comma-separated front-ends: rendered ones, or projected (the detector error model, "
+                        "priced as one whole-frame detector call per frame)")
     p.add_argument("--hardware", default="none,laptop,rpi5,slow_detector",
                    help=f"comma-separated profiles from: {', '.join(PROFILES)}")
     p.add_argument("--episodes", type=int, default=25, help="episodes per cell (default: 25)")
@@ -79,7 +83,7 @@ def main() -> int:
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     for name in controllers:
         resolve(name)
-    front_ends = _names(args.front_ends, [f for f in FRONT_ENDS if f != "projected"], "front-ends")
+    front_ends = _names(args.front_ends, list(FRONT_ENDS), "front-ends")
     profiles = _names(args.hardware, PROFILES, "hardware")
     pairs = [(fe, hw) for fe in front_ends for hw in profiles]
     specs = {f"{fe}__{hw}": StudySpec(controllers=tuple(controllers), distribution=args.dist, episodes=args.episodes,

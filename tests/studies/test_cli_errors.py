@@ -94,7 +94,7 @@ CASES = [
     ("snapshot.py", ["--step", "-1"], "--step=-1"),
     ("case_study.py", ["--hardware", "gpu9000"], "invalid choice: 'gpu9000'"),
     ("latency_study.py", ["--hardware", "none,gpu9000"], "--hardware 'none,gpu9000' is invalid"),
-    ("latency_study.py", ["--front-ends", "projected"], "--front-ends 'projected' is invalid"),
+    ("latency_study.py", ["--front-ends", "projected,sonar"], "--front-ends 'projected,sonar' is invalid"),
     ("latency_study.py", ["--episodes", "0"], "episodes=0 is invalid"),
 ]
 
