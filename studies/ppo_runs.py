@@ -12,11 +12,16 @@ second table scores each recipe over its seeds and marks the one that the rule o
 
     python studies/case_study.py --dist nominal --controllers pid,ppo --perception projected \\
         --seed 10000 --episodes 20 --out docs/results/ppo/heldout_pid
+
+``--ship controllers/data`` then copies the chosen run's policy (``ppo_policy.pt``), its card with the
+choice recorded (``ppo_policy.json``) and its training logs (``ppo_training/``) there.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import shutil
 import sys
 from pathlib import Path
 from typing import Any
@@ -26,7 +31,7 @@ from controllers.typed_config import to_dict
 from studies.figures.learning_curves import learning_curves, read_rows, selected
 from studies.harness.cli import OneLineParser, run_cli
 from studies.training.ppo_setup import TrainingSetup, load_setup, recipe
-from studies.training.recipe_choice import MIN_SEEDS, Baseline, read_baseline, recipe_rows
+from studies.training.recipe_choice import MIN_SEEDS, Baseline, chosen_run, read_baseline, recipe_rows
 
 
 def parser() -> OneLineParser:
@@ -36,7 +41,29 @@ def parser() -> OneLineParser:
     p.add_argument("--table", type=Path, help="write the table here (Markdown); it is printed either way")
     p.add_argument("--baseline", type=Path,
                    help="case-study folder of the PID on the held-out episodes: adds the recipe table")
+    p.add_argument("--ship", type=Path, help="with --baseline: copy the chosen run's policy, card and logs here")
     return p
+
+
+def ship(folder: Path, dest: Path, rows: list[dict[str, Any]], baseline: Baseline) -> None:
+    """The chosen run's policy and card (with the recipe choice recorded), and its logs, into ``dest``."""
+    card = json.loads((folder / "policy.json").read_text())
+    card["training"]["recipe_choice"] = {
+        "rule": "qualify: median held-out episodes kept over >= 3 seeds at least the PID's on the same episodes; "
+                "ship the qualifying recipe with the lowest median mean |d - d*|, and its seed scoring best "
+                "(kept, then mean |d - d*|)",
+        "baseline": dataclasses.asdict(baseline), "recipes": recipe_rows(rows, baseline),
+        "runs": [{k: r[k] for k in COLUMNS} for r in rows]}
+    logs = dest / "ppo_training"
+    logs.mkdir(parents=True, exist_ok=True)
+    for old in logs.iterdir():
+        old.unlink()
+    for name in ("episodes.csv", "evaluations.csv", "segments.json", "setup.yaml"):
+        shutil.copyfile(folder / name, logs / name)
+    for progress in sorted(folder.glob("progress_*/progress.csv")):
+        shutil.copyfile(progress, logs / f"{progress.parent.name}.csv")
+    shutil.copyfile(folder / "policy.pt", dest / "ppo_policy.pt")
+    write_text_atomic(dest / "ppo_policy.json", json.dumps(card, indent=2) + "\n")
 
 
 def changes(setup: TrainingSetup) -> str:
@@ -86,9 +113,18 @@ def main() -> int:
     args = parser().parse_args()
     rows = [run_row(folder) for folder in args.runs]
     text = table(rows)
-    if args.baseline:
-        text += recipe_table(rows, read_baseline(args.baseline))
+    baseline = read_baseline(args.baseline) if args.baseline else None
+    if baseline:
+        text += recipe_table(rows, baseline)
     sys.stdout.write(text)
+    if args.ship:
+        if baseline is None:
+            raise ValueError("--ship needs --baseline: the recipe is chosen against the PID's held-out figures")
+        run = chosen_run(rows, baseline)
+        if run is None:
+            raise ValueError("--ship: no recipe qualifies, so nothing is shipped")
+        ship(args.runs[rows.index(run)], args.ship, rows, baseline)
+        sys.stdout.write(f"shipped {run['run']} into {args.ship}\n")
     if args.table:
         write_text_atomic(args.table, text)
     if args.figure:

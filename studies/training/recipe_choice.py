@@ -5,8 +5,9 @@ lowest mean |d - d*|). A recipe (a named recipe plus its ``--set`` changes) scor
 its seeds of those two numbers. It qualifies when its median kept is at least the PID's on the same
 held-out episodes (the bar a learned tracker has to clear: lose no more targets than the PID) and it
 has at least ``MIN_SEEDS`` seeds; of the qualifying recipes, the one with the lowest median mean
-|d - d*| ships. Keeping more episodes than the PID earns nothing beyond qualifying: a policy that
-keeps every target from 16 m is not tracking at d*. The case-study seeds play no part.
+|d - d*| ships, and of its seeds the one whose selected checkpoint scores best by the run's own rule
+(kept, then mean |d - d*|). Keeping more episodes than the PID earns nothing beyond qualifying: a
+policy that keeps every target from 16 m is not tracking at d*. The case-study seeds play no part.
 """
 
 from __future__ import annotations
@@ -73,3 +74,13 @@ def recipe_rows(runs: Sequence[dict[str, Any]], baseline: Baseline) -> list[dict
     if qualifying:
         min(qualifying, key=lambda r: r["median_mean_abs_error"])["chosen"] = True
     return rows
+
+
+def chosen_run(runs: Sequence[dict[str, Any]], baseline: Baseline) -> dict[str, Any] | None:
+    """The run that ships: the chosen recipe's seed with the best held-out score (None: no recipe qualifies)."""
+    chosen = [r for r in recipe_rows(runs, baseline) if r["chosen"]]
+    if not chosen:
+        return None
+    members = [r for r in runs if (r["recipe"], r["changes"]) == (chosen[0]["recipe"], chosen[0]["changes"])
+               and r["selected_step"] is not None]
+    return max(members, key=lambda r: (int(r["kept"].split("/")[0]), -r["mean_abs_error"], -r["seed"]))

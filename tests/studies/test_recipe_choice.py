@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 from controllers.typed_config import ConfigError
-from studies.training.recipe_choice import Baseline, read_baseline, recipe_rows
+from studies.training.recipe_choice import Baseline, chosen_run, read_baseline, recipe_rows
 
 COMMITTED = Path(__file__).resolve().parents[2] / "docs" / "results" / "ppo" / "heldout_pid"
 
@@ -44,3 +44,8 @@ def test_the_closest_qualifying_recipe_is_chosen_and_keeping_more_earns_nothing_
     assert not rows[("authors", "shaping=8")]["qualifies"]  # median kept 11 < the PID's 12
     assert not rows[("shaped", "-")]["qualifies"]  # one seed is not a recipe's result
     assert [k for k, r in rows.items() if r["chosen"]] == [("authors", "shaping=2")]
+    shipped = chosen_run(runs, bar)
+    assert (shipped["changes"], shipped["seed"]) == ("shaping=2", 2)  # its seed with most kept (19/20)
+    # a bar of 20/20: only the recipe that keeps every held-out episode on every seed still qualifies
+    assert chosen_run(runs, Baseline("pid", 20, 20, 1.2))["changes"] == "-"
+    assert chosen_run(runs, Baseline("pid", 21, 20, 1.2)) is None
