@@ -1,6 +1,6 @@
 perception: projected
 distribution: nominal
-seed: 0
+seed: 2
 n_envs: 2
 vec_env: dummy
 recipe: authors
@@ -18,8 +18,8 @@ ppo:
   - 128
   target_kl: 0.0
 training:
-  max_steps: 500
-  shaping: 0.0
+  max_steps: 1000
+  shaping: 2.0
   normalize_observation: false
   normalize_reward: false
 env: {}
