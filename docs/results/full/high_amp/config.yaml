@@ -3,14 +3,13 @@ study:
   - pid
   - ekf_ibvs
   - mpc
-  - ppo
   distribution: high_amp
   episodes: 25
   max_steps: 1000
   perception: yolo_kcf
   hardware: none
   seed: 0
-  workers: 0
+  workers: 1
   env: {}
   controller_config: {}
   save_episodes: none
@@ -45,6 +44,7 @@ env:
     near: 0.3
     far: 1500.0
     renderer: tiny
+    roi: true
   wind:
     enabled: true
     mean:
@@ -161,6 +161,8 @@ controllers:
         gate_probability: 0.999
         max_position_var: 25.0
         reinit_after: 3
+        history_steps: 20
+        latency: retrodiction
   mpc:
     class: controllers.mpc:Mpc
     config:
@@ -192,8 +194,5 @@ controllers:
         gate_probability: 0.999
         max_position_var: 25.0
         reinit_after: 3
-  ppo:
-    class: controllers.ppo:PpoPolicy
-    config:
-      policy: ''
-      sample: false
+        history_steps: 20
+        latency: retrodiction

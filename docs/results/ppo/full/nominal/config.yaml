@@ -5,8 +5,9 @@ study:
   episodes: 25
   max_steps: 1000
   perception: yolo_kcf
+  hardware: none
   seed: 0
-  workers: 0
+  workers: 1
   env: {}
   controller_config: {}
   save_episodes: none
@@ -41,6 +42,7 @@ env:
     near: 0.3
     far: 1500.0
     renderer: tiny
+    roi: true
   wind:
     enabled: true
     mean:
@@ -94,10 +96,12 @@ env:
     range_scale: 50.0
   perception: yolo_kcf
   detector:
+    name: yolo
     weights: ''
     backend: torch
     threads: 1
     threshold: 0.75
+    options: {}
   pipeline:
     threshold: 0.75
     physics_px: 16.0
