@@ -111,15 +111,15 @@ def recipe_table(rows: list[dict[str, Any]], baseline: Baseline) -> str:
 
 def main() -> int:
     args = parser().parse_args()
+    if args.ship and not args.baseline:
+        raise ValueError("--ship needs --baseline: the recipe is chosen against the PID's held-out figures")
     rows = [run_row(folder) for folder in args.runs]
     text = table(rows)
     baseline = read_baseline(args.baseline) if args.baseline else None
     if baseline:
         text += recipe_table(rows, baseline)
     sys.stdout.write(text)
-    if args.ship:
-        if baseline is None:
-            raise ValueError("--ship needs --baseline: the recipe is chosen against the PID's held-out figures")
+    if args.ship and baseline:
         run = chosen_run(rows, baseline)
         if run is None:
             raise ValueError("--ship: no recipe qualifies, so nothing is shipped")
