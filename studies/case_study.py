@@ -3,8 +3,10 @@
     python studies/case_study.py --dist high_amp
     python studies/case_study.py --dist nominal --controllers pid,my_pkg.ctl:MyController --episodes 50
 
-Writes episodes.csv, summary.json, config.yaml and box plots (PNG and PDF) of episode length and
-average distance into --out, prints a median [IQR] table and where the files went.
+Writes episodes.csv, summary.json (medians with bootstrap intervals, kept to the end with Wilson
+intervals, paired tests between every two controllers), config.yaml, box plots (PNG and PDF) of
+episode length and average distance and the survival curves into --out; prints a median [IQR] table,
+the paired tests and where the files went.
 """
 
 from __future__ import annotations
@@ -15,11 +17,11 @@ from controllers.registry import BUILTINS, resolve
 from sim.compute import PROFILES
 from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
-from studies.figures.box_plots import study_box_plots
+from studies.figures.case_figures import case_figures
 from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
 from studies.harness.episode_log import SAVE_CHOICES
 from studies.harness.executors import EXECUTORS
-from studies.harness.results import summary_table
+from studies.harness.results import comparisons_table, summary_table
 from studies.harness.run import run_study
 from studies.harness.spec import StudySpec
 
@@ -55,7 +57,7 @@ def parser() -> OneLineParser:
     p.add_argument("--save-episodes", default="none", choices=list(SAVE_CHOICES),
                    help="keep per-step logs (episodes/*.npz, for studies/episode.py --from): the worst or best "
                         "episode of each controller, all, or none (default: none)")
-    p.add_argument("--no-plots", action="store_true", help="skip the box plots")
+    p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     add_override_args(p)
     return p
@@ -78,13 +80,17 @@ def main() -> int:
     results = run_study(spec, out, progress=not args.quiet)
     if not args.no_plots:
         title = f"{spec.distribution}, {spec.episodes} episodes, {spec.perception} perception"
-        results.paths.update(study_box_plots(results.episodes, spec.controllers, title, out,
-                                             spec.env_config().scenario.desired_distance))
+        scenario = spec.env_config().scenario
+        results.paths.update(case_figures(results.episodes, spec.controllers, results.summary, title, out,
+                                          scenario.desired_distance, scenario.dt))
     if results.resumed:
         print(f"resumed: {results.resumed} episodes were already in {out}")
     print(f"\n{args.dist}: {args.episodes} episodes x {len(controllers)} controllers, "
           f"{args.max_steps} max steps, {args.perception} perception (median [q1, q3])\n")
     print(summary_table(results.summary, TABLE_METRICS))
+    if len(controllers) > 1:
+        print("\npaired on the same seeds (Wilcoxon, exact McNemar, log-rank; p Holm-corrected over the table)\n")
+        print(comparisons_table(results.summary))
     print("\nwrote:")
     for key, path in results.paths.items():
         print(f"  {key:<14} {path}")

@@ -42,7 +42,7 @@ def _names(raw: str, allowed: Any, what: str) -> list[str]:
 
 def cell(summary: dict[str, Any], controller: str, metric: str) -> dict[str, float]:
     """The study summary's median and quartiles of one metric (``studies.harness.results``)."""
-    entry = summary[controller]["metrics"][metric]
+    entry = summary["controllers"][controller]["metrics"][metric]
     if entry is None:
         return {"median": math.nan, "q1": math.nan, "q3": math.nan}
     return {k: entry[k] for k in ("median", "q1", "q3")}

@@ -15,8 +15,11 @@ import yaml
 
 from controllers.atomic_files import write_text_atomic
 from controllers.typed_config import to_dict
+from studies.harness.intervals import median_ci, proportion
 from studies.harness.metrics import METRICS
+from studies.harness.paired_tests import compare
 from studies.harness.rollout import EpisodeResult
+from studies.harness.survival import kept_to_end
 
 MANEUVER_COLUMNS = ("amplitude", "frequency", "plane")
 CSV_COLUMNS = ("controller", "episode", "seed", *MANEUVER_COLUMNS, *METRICS, "termination", "failed", "error")
@@ -39,31 +42,50 @@ def episodes_csv(results: Sequence[EpisodeResult]) -> str:
     return buf.getvalue()
 
 
-def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str]) -> dict[str, Any]:
-    """Per controller: median, quartiles, mean of each metric over non-failed episodes; failures."""
+def read_episodes(path: Path) -> list[EpisodeResult]:
+    """The rows of an ``episodes.csv`` (no per-episode stats or trajectories: the CSV does not keep them)."""
+    with path.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows or set(CSV_COLUMNS) - set(rows[0]):
+        raise ValueError(f"{path} is not an episodes.csv: it needs the columns {', '.join(CSV_COLUMNS)}")
+    out = []
+    for row in rows:
+        maneuver = {"amplitude": float(row["amplitude"]), "frequency": float(row["frequency"]), "plane": row["plane"]}
+        out.append(EpisodeResult(row["controller"], int(row["episode"]), int(row["seed"]), maneuver,
+                                 {k: float(row[k]) for k in METRICS}, row["termination"],
+                                 failed=row["failed"] == "1", error=row["error"]))
+    return out
+
+
+def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str], seed: int = 0) -> dict[str, Any]:
+    """``controllers``: per controller, each metric's median with a bootstrap 95 % interval (seeded by
+    ``seed``), quartiles and mean over non-failed episodes, the episodes kept to the end with a Wilson
+    interval, and failures. ``comparisons``: every pair on the same seeds (``paired_tests.compare``)."""
     out: dict[str, Any] = {}
-    for name in controllers:
+    for index, name in enumerate(controllers):
         mine = [r for r in results if r.controller == name]
         ok = [r for r in mine if not r.failed]
         entry: dict[str, Any] = {"episodes": len(mine), "failed": len(mine) - len(ok),
                                  "terminations": {}, "metrics": {}}
         entry["failures"] = {}
+        if mine:
+            entry["kept_to_end"] = proportion(sum(kept_to_end(r) for r in mine), len(mine))
         for r in mine:
             entry["terminations"][r.termination] = entry["terminations"].get(r.termination, 0) + 1
             if r.failed:
                 reason = r.error.split(":")[0] or "unknown"
                 entry["failures"][reason] = entry["failures"].get(reason, 0) + 1
-        for metric in METRICS:
+        for m, metric in enumerate(METRICS):
             vals = np.array([r.metrics[metric] for r in ok], dtype=np.float64)
             vals = vals[~np.isnan(vals)]
             if len(vals) == 0:
                 entry["metrics"][metric] = None
                 continue
             q1, med, q3 = np.percentile(vals, [25, 50, 75])
-            entry["metrics"][metric] = {"median": float(med), "q1": float(q1), "q3": float(q3),
-                                        "mean": float(vals.mean()), "n": len(vals)}
+            entry["metrics"][metric] = {"median": float(med), "median_ci": list(median_ci(vals, [seed, index, m])),
+                                        "q1": float(q1), "q3": float(q3), "mean": float(vals.mean()), "n": len(vals)}
         out[name] = entry
-    return out
+    return {"controllers": out, "comparisons": compare(results, controllers)}
 
 
 def write_outputs(out: Path, results: Sequence[EpisodeResult], summary: dict[str, Any],
@@ -77,14 +99,48 @@ def write_outputs(out: Path, results: Sequence[EpisodeResult], summary: dict[str
     return paths
 
 
+def kept_cell(entry: dict[str, Any]) -> str:
+    """``14/25 (0.37-0.73)``: the count kept to the end and its Wilson 95 % interval."""
+    k = entry.get("kept_to_end")
+    if k is None:
+        return "n/a"
+    low, high = k["ci95"]
+    return f"{k['count']}/{k['episodes']} ({low:.2f}-{high:.2f})"
+
+
 def summary_table(summary: dict[str, Any], metrics: Sequence[str]) -> str:
-    """Markdown table: median [q1, q3] per controller and metric."""
-    header = "| controller | " + " | ".join(metrics) + " | failed |"
-    lines = [header, "|" + " --- |" * (len(metrics) + 2)]
-    for name, entry in summary.items():
+    """Markdown table: median [q1, q3] per controller and metric, then kept to the end and failures."""
+    header = "| controller | " + " | ".join(metrics) + " | kept to end (95 % CI) | failed |"
+    lines = [header, "|" + " --- |" * (len(metrics) + 3)]
+    for name, entry in summary["controllers"].items():
         cells = []
         for m in metrics:
             s = entry["metrics"].get(m)
             cells.append("n/a" if s is None else f"{s['median']:.4g} [{s['q1']:.4g}, {s['q3']:.4g}]")
-        lines.append(f"| {name} | " + " | ".join(cells) + f" | {entry['failed']}/{entry['episodes']} |")
+        failed = f"{entry['failed']}/{entry['episodes']}"
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {kept_cell(entry)} | {failed} |")
     return "\n".join(lines)
+
+
+def comparisons_table(summary: dict[str, Any]) -> str:
+    """Markdown table of the paired tests: the difference b - a and its Holm-corrected p-value."""
+    lines = ["| a | b | pairs | length: median b - a (rank-biserial r), p | avg distance (m): median b - a (r), p "
+             "| kept: only a / only b, p | log-rank p |", "|" + " --- |" * 7]
+    for c in summary["comparisons"]:
+        if "length" not in c:
+            lines.append(f"| {c['a']} | {c['b']} | 0 | n/a | n/a | n/a | n/a |")
+            continue
+        ln, dist, kept = c["length"], c["avg_distance"], c["kept_to_end"]
+        lines.append(f"| {c['a']} | {c['b']} | {c['episodes']} | {_signed_rank(ln, '.4g')} "
+                     f"| {_signed_rank(dist, '.3g')} | {kept['a_only']} / {kept['b_only']}, {_p(kept)} "
+                     f"| {_p(c['survival'])} |")
+    return "\n".join(lines)
+
+
+def _signed_rank(test: dict[str, Any], fmt: str) -> str:
+    return f"{test['median_difference']:+{fmt}} (r {test['rank_biserial']:+.2f}), {_p(test)}"
+
+
+def _p(test: dict[str, Any]) -> str:
+    p = test["p_holm"]
+    return "<0.001" if p < 0.001 else f"{p:.3f}"

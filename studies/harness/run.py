@@ -104,7 +104,7 @@ def _run(spec: StudySpec, out: str | Path | None, todo: list[EpisodeTask], journ
     check_unchanged(files)  # a file swapped during the last episodes would mix two versions
     order = {name: i for i, name in enumerate(spec.controllers)}
     results.sort(key=lambda r: (order[r.controller], r.episode))
-    summary = summarize(results, spec.controllers)
+    summary = summarize(results, spec.controllers, spec.seed)
     paths: dict[str, Path] = {}
     if out is not None:
         out = Path(out)

@@ -31,9 +31,9 @@ def test_hang_solver_failure_and_lost_physics_fail_their_episodes_only(tmp_path)
     assert all(r.failed and "physics server" in r.error.lower() for r in lost)
     assert all(not r.failed and r.metrics["length"] == 30 for r in pid)  # a fresh env after each loss
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert summary[names[0]]["failures"] == {"StepBudgetError": 2}
-    assert summary[names[1]]["failures"] == {"SolverFailureError": 2}
-    assert summary["pid"]["failed"] == 0 and summary["pid"]["failures"] == {}
+    assert summary["controllers"][names[0]]["failures"] == {"StepBudgetError": 2}
+    assert summary["controllers"][names[1]]["failures"] == {"SolverFailureError": 2}
+    assert summary["controllers"]["pid"]["failed"] == 0 and summary["controllers"]["pid"]["failures"] == {}
 
 
 SMALL = dict(controllers=("pid", "sample_controllers:Hover"), distribution="high_amp", episodes=3, max_steps=40)

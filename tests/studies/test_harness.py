@@ -27,8 +27,9 @@ def test_user_controller_runs_next_to_pid_and_outputs_are_written(tmp_path):
         assert (a["seed"], a["amplitude"], a["frequency"], a["plane"]) == (
             b["seed"], b["amplitude"], b["frequency"], b["plane"])
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert set(summary) == {"pid", "sample_controllers:Hover"}
-    assert summary["pid"]["metrics"]["length"]["n"] == 2
+    assert set(summary["controllers"]) == {"pid", "sample_controllers:Hover"}
+    assert [(c["a"], c["b"]) for c in summary["comparisons"]] == [("pid", "sample_controllers:Hover")]
+    assert summary["controllers"]["pid"]["metrics"]["length"]["n"] == 2
     assert not list(tmp_path.glob("*.png"))  # the harness is headless: the command lines draw
     study_box_plots(res.episodes, spec.controllers, "t", tmp_path, 8.0)
     for name in ("box_length", "box_distance"):
@@ -59,8 +60,8 @@ def test_faulty_controllers_fail_their_episodes_and_the_study_goes_on(tmp_path):
     assert all(r.failed and "finite" in r.error for r in nan)
     assert all(not r.failed for r in pid)
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert summary[spec.controllers[0]]["failed"] == 2
-    assert summary["pid"]["failed"] == 0
+    assert summary["controllers"][spec.controllers[0]]["failed"] == 2
+    assert summary["controllers"]["pid"]["failed"] == 0
     rows = _rows(tmp_path / "episodes.csv")
     assert len(rows) == 6 and sum(r["failed"] == "1" for r in rows) == 4
 

@@ -1,0 +1,80 @@
+"""A finished study folder read back, and studies flown separately on the same episodes merged.
+
+A controller added later (a new policy, say) can be flown on the same seeds as an earlier study and
+merged with it, so its comparisons are paired as if they had run together. Merging is refused
+unless the two studies flew exactly the same episodes: every field of the study but its controllers
+and how it was run, the whole env config, and the same content for every file both read.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from controllers.typed_config import ConfigError, load_yaml
+from studies.harness.results import read_episodes
+from studies.harness.rollout import EpisodeResult
+
+HOW_RUN = ("controllers", "controller_config", "workers", "executor", "ray_address", "save_episodes")
+
+
+def load_study(folder: Path) -> tuple[dict[str, Any], list[EpisodeResult]]:
+    """``config.yaml`` and the episodes of ``episodes.csv``, in the study's controller order."""
+    for name in ("config.yaml", "episodes.csv"):
+        if not (folder / name).is_file():
+            raise ConfigError(f"{folder} is not a study folder: {name} is missing")
+    config = load_yaml(folder / "config.yaml")
+    if not isinstance(config, dict) or not {"study", "env", "controllers"} <= set(config):
+        raise ConfigError(f"{folder}/config.yaml is not a study's config: it needs study, env and controllers")
+    episodes = read_episodes(folder / "episodes.csv")
+    controllers = list(config["study"]["controllers"])
+    unknown = sorted({r.controller for r in episodes} - set(controllers))
+    if unknown:
+        raise ConfigError(f"{folder}/episodes.csv has controller {unknown[0]!r}, not in config.yaml's {controllers}")
+    order = {c: i for i, c in enumerate(controllers)}
+    return config, sorted(episodes, key=lambda r: (order[r.controller], r.episode))
+
+
+def _episodes_flown(study: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in study.items() if k not in HOW_RUN}
+
+
+def _first_difference(a: Any, b: Any, key: str) -> tuple[str, Any, Any]:
+    """The dotted path of the first differing leaf, and its two values."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in sorted(set(a) | set(b)):
+            if a.get(k) != b.get(k):
+                return _first_difference(a.get(k), b.get(k), f"{key}.{k}")
+    return key, a, b
+
+
+def merge(studies: Sequence[tuple[Path, dict[str, Any], list[EpisodeResult]]]) -> tuple[dict[str, Any],
+                                                                                         list[EpisodeResult]]:
+    """One study of every source's controllers; the sources' own study sections are kept in ``merged``."""
+    (first_path, first, _), rest = studies[0], studies[1:]
+    config = copy.deepcopy(first)
+    episodes = list(studies[0][2])
+    for path, other, more in rest:
+        for section, a, b in (("study", _episodes_flown(first["study"]), _episodes_flown(other["study"])),
+                              ("env", first["env"], other["env"])):
+            if a != b:
+                key, here, there = _first_difference(a, b, section)
+                raise ConfigError(f"{path} flew other episodes than {first_path}: {key} is "
+                                  f"{there!r} there, {here!r} here; only the controllers may differ")
+        twice = sorted(set(config["controllers"]) & set(other["controllers"]))
+        if twice:
+            raise ConfigError(f"{path} and {first_path} both hold controller {twice[0]!r}: merge each once")
+        for file, digest in other.get("files", {}).items():
+            if config.setdefault("files", {}).setdefault(file, digest) != digest:
+                raise ConfigError(f"{path} read another {file} than {first_path} (content hash differs)")
+        config["study"]["controllers"] = list(config["study"]["controllers"]) + list(other["study"]["controllers"])
+        config["study"]["controller_config"] = {**config["study"].get("controller_config", {}),
+                                                **other["study"].get("controller_config", {})}
+        config["controllers"].update(other["controllers"])
+        episodes += more
+    config["merged"] = [s[1]["study"] for s in studies] if rest else first.get("merged", [])
+    if not config["merged"]:
+        config.pop("merged")
+    return config, episodes

@@ -1,0 +1,77 @@
+"""Study folders read back and merged: the summary is a function of the episodes alone."""
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+import yaml
+from cli_scripts import ROOT, command
+
+from controllers.typed_config import ConfigError
+from studies.harness.results import episodes_csv, read_episodes, summarize
+from studies.harness.study_folder import load_study, merge
+
+# a committed 30-episode study of three controllers (pid, ekf_ibvs, mpc; 10 seeds each)
+STUDY = ROOT / "docs/results/latency/nominal/projected__none"
+
+
+def _split(tmp_path: Path, name: str, controllers: list[str]) -> Path:
+    """A copy of STUDY holding only ``controllers``, as if they had been flown on their own."""
+    out = tmp_path / name
+    out.mkdir()
+    config = yaml.safe_load((STUDY / "config.yaml").read_text())
+    config["study"]["controllers"] = controllers
+    config["controllers"] = {c: v for c, v in config["controllers"].items() if c in controllers}
+    (out / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+    rows = [r for r in read_episodes(STUDY / "episodes.csv") if r.controller in controllers]
+    (out / "episodes.csv").write_text(episodes_csv(rows))
+    return out
+
+
+def test_episodes_csv_reads_back_to_the_byte():
+    assert episodes_csv(read_episodes(STUDY / "episodes.csv")) == (STUDY / "episodes.csv").read_text()
+
+
+def test_a_study_split_and_merged_summarizes_as_the_whole(tmp_path):
+    a, b = _split(tmp_path, "a", ["pid"]), _split(tmp_path, "b", ["ekf_ibvs", "mpc"])
+    config, episodes = merge([(p, *load_study(p)) for p in (a, b)])
+    whole_config, whole = load_study(STUDY)
+    assert config["study"]["controllers"] == whole_config["study"]["controllers"]
+    assert [(r.controller, r.seed) for r in episodes] == [(r.controller, r.seed) for r in whole]
+    assert summarize(episodes, config["study"]["controllers"], 600) == json.loads(
+        (STUDY / "summary.json").read_text())
+    assert [s["controllers"] for s in config["merged"]] == [["pid"], ["ekf_ibvs", "mpc"]]
+
+
+def test_merging_other_episodes_or_the_same_controller_twice_is_refused(tmp_path):
+    a, b = _split(tmp_path, "a", ["pid"]), _split(tmp_path, "b", ["pid", "mpc"])
+    with pytest.raises(ConfigError, match="both hold controller 'pid'"):
+        merge([(p, *load_study(p)) for p in (a, b)])
+    c = _split(tmp_path, "c", ["mpc"])
+    config = yaml.safe_load((c / "config.yaml").read_text())
+    config["env"]["scenario"]["altitude"] = 60.0
+    (c / "config.yaml").write_text(yaml.safe_dump(config))
+    with pytest.raises(ConfigError, match="env.scenario.altitude is 60.0 there, 50.0 here"):
+        merge([(p, *load_study(p)) for p in (a, c)])
+    d = _split(tmp_path, "d", ["mpc"])
+    config = yaml.safe_load((d / "config.yaml").read_text())
+    config["study"]["hardware"] = "rpi5"
+    (d / "config.yaml").write_text(yaml.safe_dump(config))
+    with pytest.raises(ConfigError, match="study.hardware is 'rpi5' there, 'none' here"):
+        merge([(p, *load_study(p)) for p in (a, d)])
+
+
+def test_summarize_study_rewrites_a_folder_and_refuses_a_non_study(tmp_path):
+    folder = tmp_path / "s"
+    shutil.copytree(STUDY, folder)
+    (folder / "summary.json").write_text("{}")
+    proc = subprocess.run(command("summarize_study.py", str(folder), "--no-plots"), capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert (folder / "summary.json").read_text() == (STUDY / "summary.json").read_text()
+    proc = subprocess.run(command("summarize_study.py", str(tmp_path / "nothing")), capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert "is not a study folder: config.yaml is missing" in proc.stderr
