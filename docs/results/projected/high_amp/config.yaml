@@ -1,24 +1,25 @@
 study:
   controllers:
+  - pid
+  - ekf_ibvs
+  - mpc
   - ppo
-  distribution: low_amp
-  episodes: 25
+  distribution: high_amp
+  episodes: 100
   max_steps: 1000
   perception: projected
   hardware: none
   seed: 0
   workers: 2
   env: {}
-  controller_config:
-    ppo:
-      policy: runs/ppo_shape2_s0/policy.pt
+  controller_config: {}
   save_episodes: none
   step_budget_s: 1.0
   executor: local
   ray_address: null
 env:
   scenario:
-    distribution: low_amp
+    distribution: high_amp
     altitude: 50.0
     target_ahead: 8.0
     desired_distance: 8.0
@@ -44,6 +45,7 @@ env:
     near: 0.3
     far: 1500.0
     renderer: tiny
+    roi: true
   wind:
     enabled: true
     mean:
@@ -120,8 +122,83 @@ env:
   airframe: x450
   hardware: none
 controllers:
+  pid:
+    class: controllers.pid:IbvsPid
+    config:
+      k_psi: 1.29
+      ki_psi: 0.1
+      kd_psi: 0.0458
+      k_y: 2.38
+      ki_y: 0.05
+      kd_y: 0.1
+      k_z: 2.47
+      ki_z: 0.05
+      kd_z: 0.0623
+      k_x: 0.82
+      ki_x: 0.05
+      kd_x: 0.0912
+      derivative_tau: 0.2
+      hold_steps: 3
+      search_yaw_fraction: 0.5
+      search_climb_fraction: 0.5
+      target_width: 0.57
+  ekf_ibvs:
+    class: controllers.ekf_ibvs:EkfIbvs
+    config:
+      k_psi: 1.5
+      k_y: 0.8
+      k_z: 1.5
+      k_x: 0.8
+      feedforward: 1.0
+      search_yaw_fraction: 0.5
+      estimator:
+        accel_std: 2.5
+        pixel_std: 1.0
+        range_std_frac: 0.03
+        range_std_min: 0.1
+        box_range_std_frac: 0.12
+        target_width: 0.57
+        init_velocity_std: 4.0
+        gate_probability: 0.999
+        max_position_var: 25.0
+        reinit_after: 3
+        history_steps: 20
+        latency: retrodiction
+  mpc:
+    class: controllers.mpc:Mpc
+    config:
+      horizon: 15
+      step: 0.1
+      tau_velocity: 0.32
+      w_range: 1.0
+      w_bearing: 20.0
+      w_elevation: 20.0
+      w_effort: 0.05
+      w_rate: 0.5
+      w_slack: 1000.0
+      fov_margin: 0.8
+      solver: fatrop
+      max_iter: 30
+      tolerance: 0.001
+      mu_init: 0.001
+      budget_ms: 50.0
+      realtime: false
+      search_yaw_fraction: 0.5
+      estimator:
+        accel_std: 2.5
+        pixel_std: 1.0
+        range_std_frac: 0.03
+        range_std_min: 0.1
+        box_range_std_frac: 0.12
+        target_width: 0.57
+        init_velocity_std: 4.0
+        gate_probability: 0.999
+        max_position_var: 25.0
+        reinit_after: 3
+        history_steps: 20
+        latency: retrodiction
   ppo:
     class: controllers.ppo:PpoPolicy
     config:
-      policy: runs/ppo_shape2_s0/policy.pt
+      policy: ''
       sample: false
