@@ -35,6 +35,17 @@ def median_ci(values: ArrayLike, seed: int | Sequence[int], level: float = LEVEL
     return _interval(res)
 
 
+def mean_ci(values: ArrayLike, seed: int | Sequence[int], level: float = LEVEL) -> tuple[float, float]:
+    """Percentile-bootstrap interval of the mean (over sequences, say, when frames within one are not
+    independent)."""
+    v = np.asarray(values, dtype=np.float64)
+    if v.size < 2 or np.all(v == v[0]):
+        raise ValueError("mean_ci needs two or more values that are not all equal")
+    res = stats.bootstrap((v,), np.mean, confidence_level=level, n_resamples=RESAMPLES, method="percentile",
+                          rng=np.random.default_rng(seed))
+    return _interval(res)
+
+
 def wilson(count: int, n: int, level: float = LEVEL) -> tuple[float, float]:
     """Wilson score interval of ``count`` successes in ``n`` (it stays inside [0, 1] at 0/n and n/n)."""
     if n <= 0 or not 0 <= count <= n:

@@ -1,0 +1,1 @@
+"""The README's results, generated: every table between report markers comes from committed results."""

@@ -1,0 +1,118 @@
+"""The case-study tables: per controller with intervals, the paired comparisons, and what the
+episode counts can resolve."""
+
+from __future__ import annotations
+
+import statistics
+from pathlib import Path
+
+from studies.harness.paired_tests import holm, mcnemar_exact
+from studies.harness.power import episodes_needed, smallest_detectable
+from studies.harness.study_folder import load_study
+from studies.harness.survival import kept_to_end
+from studies.reporting.formats import duration_ms, kept, median_ci, median_iqr, pvalue, table
+from studies.reporting.sources import study_summary
+
+DISCORDANCE = (0.2, 0.3, 0.4)
+PLANES = ("xy", "yz")
+DIFFERENCE = 0.15
+
+
+def case_table(folders: dict[str, Path]) -> str:
+    """One row per distribution and controller."""
+    rows = []
+    for dist, folder in folders.items():
+        for name, e in study_summary(folder)["controllers"].items():
+            m = e["metrics"]
+            rows.append([dist, name, kept(e), median_iqr(m["length"]), median_ci(m["avg_distance"]),
+                         median_iqr(m["in_view_fraction"]), duration_ms(m["act_median_ms"]["median"])])
+    return table(["distribution", "controller", "kept to the end (95 % CI)", "episode length, median [IQR]",
+                  "average distance (m), median (95 % CI)", "in-view fraction, median [IQR]", "act() median"], rows)
+
+
+def comparison_table(folders: dict[str, Path]) -> str:
+    """Every pair on the same seeds; p-values Holm-corrected within each distribution's study."""
+    rows = []
+    for dist, folder in folders.items():
+        for c in study_summary(folder)["comparisons"]:
+            if "length" not in c:
+                continue
+            k, d, s = c["kept_to_end"], c["avg_distance"], c["survival"]
+            rows.append([dist, f"{c['a']} vs {c['b']}", f"{k['a_only']} / {k['b_only']}", pvalue(k["p_holm"]),
+                         pvalue(s["p_holm"]), f"{d['median_difference']:+.2f} (r {d['rank_biserial']:+.2f})",
+                         pvalue(d["p_holm"])])
+    return table(["distribution", "a vs b", "kept by only a / only b", "McNemar p", "log-rank p",
+                  "avg distance b - a (m), median (rank-biserial r)", "Wilcoxon p"], rows)
+
+
+def plane_table(folders: dict[str, Path]) -> str:
+    """Episodes kept to the end per maneuver plane (a sine in the horizontal XY or the vertical YZ plane)."""
+    rows = []
+    for dist, folder in folders.items():
+        config, episodes = load_study(folder)
+        for name in config["study"]["controllers"]:
+            cells = []
+            for plane in PLANES:
+                mine = [r for r in episodes if r.controller == name and r.maneuver["plane"] == plane]
+                cells.append(f"{sum(kept_to_end(r) for r in mine)}/{len(mine)}" if mine else "-")
+            rows.append([dist, name, *cells])
+    return table(["distribution", "controller", *(f"kept, {p.upper()} sines" for p in PLANES)], rows)
+
+
+def ablation_table(variant: Path, default: Path, label: str) -> str:
+    """Kept to the end by each controller of ``variant`` against the same controller in ``default``,
+    paired by seed (exact McNemar, Holm over the controllers)."""
+    config, varied = load_study(variant)
+    _, base = load_study(default)
+    rows, tests = [], []
+    for name in config["study"]["controllers"]:
+        a = {r.seed: r for r in varied if r.controller == name}
+        b = {r.seed: r for r in base if r.controller == name}
+        seeds = sorted(set(a) & set(b))
+        t = mcnemar_exact([kept_to_end(a[s]) for s in seeds], [kept_to_end(b[s]) for s in seeds])
+        tests.append(t)
+        rows.append([name, f"{sum(kept_to_end(a[s]) for s in seeds)}/{len(seeds)}",
+                     f"{sum(kept_to_end(b[s]) for s in seeds)}/{len(seeds)}", f"{t['a_only']} / {t['b_only']}"])
+    for row, p in zip(rows, holm([t["p"] for t in tests]), strict=True):
+        row.append(pvalue(p))
+    return table(["controller", f"kept, {label}", "kept, default", "kept by only one: variant / default",
+                  "McNemar p (Holm)"], rows)
+
+
+def discordance(folders: dict[str, Path]) -> list[float]:
+    """Per pair: the fraction of paired episodes that only one of the two kept."""
+    out = []
+    for folder in folders.values():
+        for c in study_summary(folder)["comparisons"]:
+            if c.get("kept_to_end") and c["episodes"]:
+                out.append((c["kept_to_end"]["a_only"] + c["kept_to_end"]["b_only"]) / c["episodes"])
+    return out
+
+
+def _detectable(episodes: int, psi: float) -> str:
+    d = smallest_detectable(episodes, psi)
+    return f"none up to {psi:.2f}" if d != d else f"{d:.2f}"
+
+
+def tests_per_study(folder: Path) -> int:
+    """How many p-values one study's Holm correction covers."""
+    return sum(isinstance(t, dict) and "p_holm" in t for c in study_summary(folder)["comparisons"] for t in c.values())
+
+
+def power_table(folders: dict[str, Path]) -> str:
+    """Episodes a 15-point kept-to-end difference needs at 80 % power, and the smallest difference 25
+    and 100 episodes detect, at the discordance the studies show."""
+    seen = discordance(folders)
+    tests = max(tests_per_study(f) for f in folders.values())
+    rows = []
+    for psi in DISCORDANCE:
+        rows.append([f"{psi:.1f}", str(episodes_needed(DIFFERENCE, psi)),
+                     str(episodes_needed(DIFFERENCE, psi, alpha=0.05 / tests)),
+                     _detectable(25, psi), _detectable(100, psi)])
+    header = ["only one kept (fraction of pairs)", "episodes for a 15-point difference, one test",
+              f"the same, Holm's first step over {tests} tests",
+              "smallest difference 25 episodes detect", "the same, 100 episodes"]
+    note = (f"\nThe pairs of the studies above: only one controller kept the target in a median "
+            f"{statistics.median(seen):.2f} of paired episodes (range {min(seen):.2f}-{max(seen):.2f}, "
+            f"{len(seen)} pairs).\n")
+    return table(header, rows) + note

@@ -1,0 +1,119 @@
+"""The PPO tables: the training runs and the recipe rule (from the shipped card), and the shipped
+recipe's training seeds against the PID, with intervals over seeds x episodes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from studies.harness.intervals import iqm_ci, probability_of_improvement
+from studies.harness.results import read_episodes
+from studies.harness.rollout import EpisodeResult
+from studies.reporting.formats import kept, num, table
+from studies.reporting.sources import SourceError, read_json, study_summary
+
+RUN_COLUMNS = ("run", "recipe", "changes", "seed", "steps", "wall_min", "evaluations", "selected_step", "kept",
+               "mean_abs_error")
+
+
+def _choice(card: Path) -> dict[str, Any]:
+    training = read_json(card).get("training", {})
+    if "recipe_choice" not in training:
+        raise SourceError(f"{card} records no recipe choice (studies/ppo_runs.py --ship writes it)")
+    return training["recipe_choice"]
+
+
+def runs_table(card: Path) -> str:
+    """Every training run the recipe rule judged, as ``ppo_runs.py`` recorded them in the card."""
+    return table(list(RUN_COLUMNS), [[str(r[c]) for c in RUN_COLUMNS] for r in _choice(card)["runs"]])
+
+
+def recipe_table(card: Path) -> str:
+    """The rule's verdict per recipe, and the bar it was held to."""
+    choice = _choice(card)
+    rows = []
+    for r in choice["recipes"]:
+        seeds = len(r["seeds"].split(","))
+        qualifies = "yes" if r["qualifies"] else ("no (1 seed)" if seeds == 1 and r["median_kept"] >= choice[
+            "baseline"]["kept"] else "no")
+        rows.append([r["recipe"], r["changes"], r["seeds"], num(r["median_kept"]), num(r["median_mean_abs_error"]),
+                     qualifies, "**yes**" if r["chosen"] else "no"])
+    b = choice["baseline"]
+    note = (f"\nThe bar: the {b['controller']} kept {b['kept']}/{b['episodes']} of the same held-out episodes "
+            f"(mean \\|d - d*\\| {b['mean_abs_error']:.2f} m).\n")
+    return table(["recipe", "changes", "seeds", "median kept", "median mean |d - d*| (m)", "qualifies", "chosen"],
+                 rows) + note
+
+
+def seed_rows_table(runs: dict[str, Path], baseline: dict[str, Path], card: Path, shipped: str) -> str:
+    """One row per training seed of the shipped recipe, and the PID: held-out score, then per
+    distribution the episodes kept (Wilson 95 % interval) and the median average distance."""
+    choice = _choice(card)
+    held = {r["run"]: r for r in choice["runs"]}
+    rows = []
+    for name, run in runs.items():
+        r = _held_out(held, run)
+        label = f"**{name} (shipped)**" if name == shipped else name
+        rows.append([label, f"{r['kept']}, {r['mean_abs_error']:.2f} m",
+                     *(_kept_and_distance(run / "projected" / d, "ppo") for d in baseline)])
+    b = choice["baseline"]
+    rows.append([b["controller"], f"{b['kept']}/{b['episodes']}, {b['mean_abs_error']:.2f} m",
+                 *(_kept_and_distance(folder, "pid") for folder in baseline.values())])
+    return table(["policy", "held-out kept, mean |d - d*|",
+                  *(f"{d}: kept (95 % CI), median avg distance" for d in baseline)], rows)
+
+
+def _held_out(held: dict[str, dict[str, Any]], run: Path) -> dict[str, Any]:
+    """The card's row of the run whose folder name ends like ``run`` (``shape2/s2`` -> ``ppo_shape2_s2``)."""
+    name = f"ppo_{run.parent.name}_{run.name}"
+    if name not in held:
+        raise SourceError(f"the shipped card records no run {name!r} for {run}")
+    return held[name]
+
+
+def _kept_and_distance(folder: Path, controller: str) -> str:
+    e = study_summary(folder)["controllers"][controller]
+    return f"{kept(e)}, {num(e['metrics']['avg_distance']['median'])} m"
+
+
+def _by_seed(results: list[EpisodeResult], controller: str) -> dict[int, EpisodeResult]:
+    return {r.seed: r for r in results if r.controller == controller and not r.failed}
+
+
+def seed_table(runs: dict[str, Path], baseline: dict[str, Path], seed: int = 0) -> str:
+    """Per distribution, over the training seeds' episodes: the interquartile mean of episode length
+    and of mean |d - d*| (stratified bootstrap interval), and the probability that the policy does
+    better than the PID on the same episode seed (outlasts it; stays closer to d*)."""
+    rows = []
+    for i, (dist, pid_folder) in enumerate(baseline.items()):
+        pid = _by_seed(read_episodes(pid_folder / "episodes.csv"), "pid")
+        lengths, errors, longer, closer = [], [], [], []
+        seeds: list[int] = []
+        for run in runs.values():
+            mine = _by_seed(read_episodes(run / "projected" / dist / "episodes.csv"), "ppo")
+            if not set(mine) <= set(pid) or (seeds and sorted(mine) != seeds):
+                raise SourceError(f"{run}/projected/{dist} flew other seeds than the PID study {pid_folder} "
+                                  "or the other training seeds")
+            seeds = sorted(mine)
+            lengths.append([mine[s].metrics["length"] for s in seeds])
+            errors.append([mine[s].metrics["mean_range_error"] for s in seeds])
+            longer.append([mine[s].metrics["length"] - pid[s].metrics["length"] for s in seeds])
+            closer.append([pid[s].metrics["mean_range_error"] - mine[s].metrics["mean_range_error"] for s in seeds])
+        pid_len = [[pid[s].metrics["length"] for s in seeds]]
+        pid_err = [[pid[s].metrics["mean_range_error"] for s in seeds]]
+        rows.append([dist, f"{len(runs)} x {len(lengths[0])}", _iqm(lengths, [seed, i, 0]), _iqm(pid_len, [seed, i, 1]),
+                     _iqm(errors, [seed, i, 2]), _iqm(pid_err, [seed, i, 3]), _poi(longer, [seed, i, 4]),
+                     _poi(closer, [seed, i, 5])])
+    return table(["distribution", "seeds x episodes", "IQM length, ppo (95 % CI)", "IQM length, pid",
+                  "IQM mean |d - d*| (m), ppo", "IQM mean |d - d*|, pid", "P(ppo outlasts pid)",
+                  "P(ppo closer to d*)"], rows)
+
+
+def _iqm(per_seed: list[list[float]], seed: list[int]) -> str:
+    r = iqm_ci(per_seed, seed)
+    return f"{num(r['iqm'])} ({num(r['ci95'][0])}-{num(r['ci95'][1])})"
+
+
+def _poi(per_seed: list[list[float]], seed: list[int]) -> str:
+    r = probability_of_improvement(per_seed, seed)
+    return f"{r['probability']:.2f} ({r['ci95'][0]:.2f}-{r['ci95'][1]:.2f})"

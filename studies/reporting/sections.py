@@ -1,0 +1,68 @@
+"""Which generator fills which README block, and from which committed results.
+
+Each entry maps a block name to a function of the repository root. The README's prose around a block
+says what the table means; the table itself is only ever written by ``studies/report.py``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+from studies.reporting.analysis_tables import (
+    benchmark_table,
+    front_end_latency_table,
+    latency_check_table,
+    latency_kept_table,
+    margins_table,
+)
+from studies.reporting.case_tables import ablation_table, case_table, comparison_table, plane_table, power_table
+from studies.reporting.perception_tables import detector_table, perception_table
+from studies.reporting.ppo_tables import recipe_table, runs_table, seed_rows_table, seed_table
+
+DISTRIBUTIONS = ("nominal", "low_amp", "high_amp")
+FULL = Path("docs/results/full")
+PROJECTED = Path("docs/results/projected")
+CARD = Path("controllers/data/ppo_policy.json")
+PPO_SEEDS = {k: Path(f"docs/results/ppo/shape2/s{k}") for k in range(3)}
+SHIPPED = "shape2 seed 2"
+CONTROL = Path("docs/control_analysis/summary.json")
+LATENCY = Path("docs/results/latency")
+
+
+def per_dist(root: Path, base: Path) -> dict[str, Path]:
+    return {d: root / base / d for d in DISTRIBUTIONS}
+
+
+SECTIONS: dict[str, Callable[[Path], str]] = {
+    "sim_speed": lambda root: benchmark_table(root / "docs/results/sim_speed.txt"),
+    "controller_latency": lambda root: benchmark_table(root / "docs/results/controller_latency.txt"),
+    "case_full": lambda root: case_table(per_dist(root, FULL)),
+    "case_projected": lambda root: case_table(per_dist(root, PROJECTED)),
+    "flowchart": lambda root: ablation_table(root / "docs/results/full_flowchart/nominal", root / FULL / "nominal",
+                                             "paper's flowchart"),
+    "planes": lambda root: plane_table({**{f"full {d}": f for d, f in per_dist(root, FULL).items()},
+                                        **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
+    "compare_full": lambda root: comparison_table(per_dist(root, FULL)),
+    "compare_projected": lambda root: comparison_table(per_dist(root, PROJECTED)),
+    "power": lambda root: power_table({**{f"full {d}": f for d, f in per_dist(root, FULL).items()},
+                                       **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
+    "ppo_runs": lambda root: runs_table(root / CARD),
+    "ppo_recipes": lambda root: recipe_table(root / CARD),
+    "ppo_seed_rows": lambda root: seed_rows_table({f"shape2 seed {k}": root / v for k, v in PPO_SEEDS.items()},
+                                                  per_dist(root, PROJECTED), root / CARD, SHIPPED),
+    "ppo_seeds": lambda root: seed_table({f"s{k}": root / v for k, v in PPO_SEEDS.items()}, per_dist(root, PROJECTED)),
+    "margins": lambda root: margins_table(root / CONTROL),
+    "latency_check": lambda root: latency_check_table(root / CONTROL),
+    "latency_kept": lambda root: latency_kept_table(per_dist(root, LATENCY)),
+    "latency_front_ends": lambda root: front_end_latency_table(root / "docs/results/latency_rendered/nominal"
+                                                               / "latency_summary.json"),
+    "reward_breakdown": lambda root: benchmark_table(root / "docs/results/reward_breakdown.txt"),
+    "detector": lambda root: detector_table(root / "docs/results/detector/detector_eval.json"),
+    "perception": lambda root: perception_table(root / "docs/results/perception"),
+}
+
+
+def figure_studies(root: Path) -> list[Path]:
+    """The case-study folders whose figures the README shows (``studies/summarize_study.py`` draws them)."""
+    return [*per_dist(root, FULL).values(), *per_dist(root, PROJECTED).values()]

@@ -1,0 +1,47 @@
+"""The README's results tables are the committed results: ``report.py --check`` holds them together."""
+
+import subprocess
+
+import pytest
+from cli_scripts import ROOT, command
+
+from studies.reporting.readme_blocks import BlockError, block_text, replace_blocks
+
+
+def _check(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(command("report.py", "--check", *args), capture_output=True, text=True, timeout=600)
+
+
+def test_the_readme_matches_the_committed_results():
+    proc = _check()
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "generated blocks match" in proc.stdout
+
+
+def test_a_number_typed_into_a_table_is_caught_and_named(tmp_path):
+    readme = (ROOT / "README.md").read_text()
+    body = block_text(readme)["case_full"]
+    row = next(line for line in body.splitlines() if line.startswith("| nominal | pid |"))
+    edited = row.replace("| nominal | pid | ", "| nominal | pid | 1", 1)  # a count typed by hand
+    (tmp_path / "README.md").write_text(replace_blocks(readme, {"case_full": body.replace(row, edited)}))
+    proc = _check("--readme", str(tmp_path / "README.md"), "--root", str(ROOT))
+    assert proc.returncode == 1
+    assert "README block 'case_full' differs" in proc.stdout and edited in proc.stdout
+
+
+def test_unknown_or_missing_blocks_are_refused(tmp_path):
+    readme = (ROOT / "README.md").read_text()
+    (tmp_path / "README.md").write_text(readme + "\n<!-- report:nosuch -->\n| x |\n<!-- /report:nosuch -->\n")
+    proc = _check("--readme", str(tmp_path / "README.md"), "--root", str(ROOT))
+    assert proc.returncode == 2 and "block 'nosuch' has no generator" in proc.stderr
+    assert proc.stderr.count("\n") == 1
+
+
+def test_block_markers():
+    text = "a\n<!-- report:t -->\nold\n<!-- /report:t -->\nb\n"
+    assert block_text(text) == {"t": "old\n"}
+    assert replace_blocks(text, {"t": "new\nrows\n"}) == "a\n<!-- report:t -->\nnew\nrows\n<!-- /report:t -->\nb\n"
+    with pytest.raises(BlockError, match="no closing"):
+        block_text("<!-- report:t -->\nx\n")
+    with pytest.raises(BlockError, match="appears twice"):
+        block_text(text + text)
