@@ -34,6 +34,7 @@ from perception.detector import DETECTION_THRESHOLD
 from perception.evaluation import iou
 from perception.yolo import YoloDetector
 from studies.harness.cli import OneLineParser, run_cli
+from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
 from studies.training.detector_data import add_labelled_set_args, load_rgb, read_labels
 
 THRESHOLD = DETECTION_THRESHOLD
@@ -72,6 +73,9 @@ def main() -> int:
     p = OneLineParser(prog="calibrate_sensing.py", description=__doc__.split("\n\n")[0])
     add_labelled_set_args(p, "--data", "data/detector/val", "runs/calibration")
     args = p.parse_args()
+    for folder in (args.data, args.empty):
+        if folder in DEFAULT_SETS:
+            ensure_set(folder)
     det = YoloDetector(args.weights, threads=1)
     labels = read_labels(args.data) + (read_labels(args.empty) if args.empty else [])
     size, visible, hit, err_size, abs_err = [], [], [], [], []

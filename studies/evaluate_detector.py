@@ -28,6 +28,7 @@ from perception.evaluation import evaluate, iou
 from perception.yolo import YoloDetector
 from studies.figures import pyplot as plt
 from studies.harness.cli import OneLineParser, run_cli
+from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
 from studies.training.detector_data import add_labelled_set_args, load_rgb, read_labels
 
 SIZE_BINS = (0, 4, 6, 8, 10, 12, 16, 24, 48, 1000)
@@ -38,6 +39,9 @@ def main() -> int:
     p = OneLineParser(prog="evaluate_detector.py", description=__doc__.split("\n\n")[0])
     add_labelled_set_args(p, "--eval", "data/detector/eval", "runs/detector_eval")
     args = p.parse_args()
+    for folder in (args.eval, args.empty):
+        if folder in DEFAULT_SETS:
+            ensure_set(folder)
     det = YoloDetector(args.weights, threads=1)
     labels = read_labels(args.eval)
     empty = read_labels(args.empty) if args.empty else []

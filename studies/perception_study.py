@@ -22,7 +22,6 @@ import io
 import json
 import math
 import os
-import shutil
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -39,10 +38,10 @@ from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.registry import tracker_class
 from perception.tracking import Tracker
 from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
-from sim.datasets import BACKGROUNDS, MANEUVERS, EvalSetConfig, generate_evaluation_set
 from studies.figures import pyplot as plt
 from studies.figures.axes import dress
 from studies.harness.cli import OneLineParser, fail, run_cli
+from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
 from studies.training.detector_data import load_rgb, read_labels
 
 TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf")
@@ -88,23 +87,6 @@ def run_sequence(tracker: Tracker, frames: list[np.ndarray]) -> tuple[list[Detec
 DEFAULT_DATA = Path("data/detector/eval")
 
 
-def ensure_evaluation_set(folder: Path) -> None:
-    """Render the seeded evaluation set into ``folder`` unless it holds one; a run cut short leaves only
-    ``<folder>.partial``, which the next run starts over."""
-    if (folder / "manifest.json").is_file():
-        return
-    if folder.exists():
-        raise ValueError(f"--data {folder} exists without a manifest.json: remove it to have it rendered again")
-    partial = folder.with_name(folder.name + ".partial")
-    shutil.rmtree(partial, ignore_errors=True)
-    config = EvalSetConfig()
-    total = len(MANEUVERS) * len(BACKGROUNDS) * config.sequences_per_case * config.frames_per_sequence
-    print(f"{folder} is absent: rendering the evaluation set (seed {config.seed}, {total} frames) there once")
-    with tqdm(total=total, unit="frame", desc="evaluation set") as bar:
-        generate_evaluation_set(partial, config, progress=bar.update)
-    partial.rename(folder)
-
-
 def main() -> int:
     p = OneLineParser(prog="perception_study.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--data", type=Path, default=DEFAULT_DATA,
@@ -113,8 +95,8 @@ def main() -> int:
     p.add_argument("--backend", choices=["torch", "onnx"], default="torch")
     p.add_argument("--out", type=Path, default=Path("runs/perception_study"))
     args = p.parse_args()
-    if args.data == DEFAULT_DATA:
-        ensure_evaluation_set(args.data)
+    if args.data in DEFAULT_SETS:
+        ensure_set(args.data)
     elif not args.data.is_dir():
         fail("perception_study.py", f"--data {args.data} is not a folder: give one made by make_dataset.py eval")
     seqs = load_sequences(args.data)

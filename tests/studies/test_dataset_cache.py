@@ -1,11 +1,12 @@
-"""The perception study's evaluation set is a cache: rendered where absent, refused where half there."""
+"""The held-out detector sets are caches: rendered where absent at their default path, refused where
+half there or not a default."""
 
 import subprocess
 
 import pytest
 from cli_scripts import ROOT, command
 
-from studies.perception_study import ensure_evaluation_set
+from studies.training.dataset_cache import ensure_set
 
 
 def test_a_folder_without_a_manifest_is_refused_not_overwritten(tmp_path):
@@ -13,7 +14,7 @@ def test_a_folder_without_a_manifest_is_refused_not_overwritten(tmp_path):
     folder.mkdir()
     (folder / "labels.csv").write_text("someone's own data\n")
     with pytest.raises(ValueError, match="exists without a manifest.json: remove it"):
-        ensure_evaluation_set(folder)
+        ensure_set(folder)
     assert (folder / "labels.csv").read_text() == "someone's own data\n"
 
 
@@ -21,8 +22,14 @@ def test_a_set_with_its_manifest_is_used_as_it_is(tmp_path):
     folder = tmp_path / "eval"
     folder.mkdir()
     (folder / "manifest.json").write_text("{}")
-    ensure_evaluation_set(folder)  # nothing rendered: the call returns at once
+    ensure_set(folder)  # nothing rendered: the call returns at once
     assert sorted(p.name for p in folder.iterdir()) == ["manifest.json"]
+
+
+def test_a_missing_set_that_is_not_a_default_is_an_error(tmp_path):
+    with pytest.raises(ValueError, match="holds no data set: make one with studies/make_dataset.py"):
+        ensure_set(tmp_path / "mine")
+    assert not (tmp_path / "mine").exists() and not (tmp_path / "mine.partial").exists()
 
 
 def test_a_given_data_folder_that_does_not_exist_is_one_line_and_exit_2(tmp_path):
