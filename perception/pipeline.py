@@ -38,6 +38,7 @@ from typing import Any, cast
 import numpy as np
 
 from perception.box import BoundingBox, Detection
+from perception.camera_motion import CameraMotion
 from perception.confidence import box_patch, ncc, patch_rect
 from perception.detector import DETECTION_THRESHOLD, Detector
 from perception.kcf import Kcf, KcfConfig, KcfResult
@@ -52,7 +53,8 @@ class PipelineConfig:
     """``threshold``: YOLO's confidence threshold (in the env it is ``detector.threshold``).
 
     ``appearance_min = -1`` turns the appearance check off; ``redetect_side = 0`` makes every
-    re-detection search the whole frame. ``PipelineConfig.paper()`` does both.
+    re-detection search the whole frame. ``PipelineConfig.paper()`` does both. ``ego_motion``: the
+    env passes the camera's motion between processed frames (the tracker uses any motion it is given).
     """
 
     threshold: float = DETECTION_THRESHOLD
@@ -68,6 +70,7 @@ class PipelineConfig:
     redetect_factor: float = 3.0
     velocity_smoothing: float = 0.0
     search_at_prediction: bool = False
+    ego_motion: bool = False
 
     def __post_init__(self) -> None:
         if not 0 < self.threshold < 1:
@@ -92,6 +95,7 @@ class PipelineConfig:
 
 class YoloKcfTracker(Tracker):
     name = "yolo_kcf"
+    accepts_motion = True
 
     def __init__(self, detector: Detector, config: PipelineConfig | None = None,
                  kcf: KcfConfig | Kcf | None = None) -> None:
@@ -166,10 +170,29 @@ class YoloKcfTracker(Tracker):
         self.predicted = BoundingBox(u_p[0] - w / 2, u_p[1] - h / 2, u_p[0] + w / 2, u_p[1] + h / 2)
 
     # ------------------------------------------------------------------ the flowchart
-    def update(self, frame: np.ndarray) -> Detection | None:
-        return self.update_pixels(WholeFrame(frame))
+    def update(self, frame: np.ndarray, motion: CameraMotion | None = None) -> Detection | None:
+        return self.update_pixels(WholeFrame(frame), motion)
 
-    def update_pixels(self, px: Pixels) -> Detection | None:
+    def compensate(self, motion: CameraMotion) -> None:
+        """Re-express what the tracker remembers in this frame's pixels: the last accepted centre, the
+        velocity (the target's own image motion, so the physics check no longer sees the camera's) and
+        the filter's position, where KCF searches next."""
+        if self._anchor is not None:
+            anchor = motion.warp(self._anchor)
+            self._velocity = motion.warp(self._anchor + self._velocity) - anchor
+            self._anchor = anchor
+        box = self.kcf.box
+        if self._active and box is not None:
+            cx, cy = motion.warp(np.array(box.center))
+            w, h = box.width, box.height
+            self.kcf.box = BoundingBox(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
+        self.stats["ego_motion_frames"] += 1
+
+    def update_pixels(self, px: Pixels, motion: CameraMotion | None = None) -> Detection | None:
+        """One frame; with ``motion`` (the camera's since the previous frame) the tracker first
+        compensates for it. Without, it is the flowchart exactly."""
+        if motion is not None:
+            self.compensate(motion)
         self._gap += 1
         self.last_result = None
         self.last_apce = self.last_appearance = math.nan

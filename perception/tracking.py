@@ -37,6 +37,9 @@ class Tracker(ABC):
     def update(self, frame: np.ndarray) -> Detection | None:
         """The target in this RGB frame, or None when there is no valid detection."""
 
+    #: whether ``update_pixels`` takes a ``motion`` (a ``perception.camera_motion.CameraMotion``)
+    accepts_motion = False
+
     def update_pixels(self, pixels: Pixels) -> Detection | None:
         """``update`` on a frame rendered where it is read: this default asks for the whole frame; a
         tracker that names the regions it reads overrides it (``perception.pixels``)."""

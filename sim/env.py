@@ -103,7 +103,7 @@ class ActiveTrackingEnv(gym.Env):
         self._obs = ObservationBuilder(config.observation, self.intrinsics, self.limits)
         self._compute = ComputeModel(compute_profile(config.hardware))
         self._perception = make_front_end(config.perception, config.sensing, config.detector, config.pipeline,
-                                          self.intrinsics.width, self.intrinsics.height)
+                                          self.intrinsics)
         self.distribution = distribution(sc.distribution)
         self._limit_array = self.limits.as_array()
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
@@ -238,13 +238,13 @@ class ActiveTrackingEnv(gym.Env):
         front-end's own draws (same generator) are skipped on a dropped frame, so there it does not."""
         compute = self._compute
         if compute.hardware.bypass:
-            det = self._perception.perceive(view, self.pixels)
+            det = self._perception.perceive(view, self.pixels, self._cam)
             return det, self._range(det, view), 0.0
         if compute.accepts(self.t):
             before = self._perception.calls()
             rendering = self.pixels().render_s
             t0 = time.perf_counter()
-            det = self._perception.perceive(view, self.pixels)
+            det = self._perception.perceive(view, self.pixels, self._cam)
             # rendering is the camera's time, not perception's
             wall = time.perf_counter() - t0 - (self.pixels().render_s - rendering)
             after = self._perception.calls()

@@ -20,6 +20,8 @@ import numpy as np
 
 from controllers.typed_config import ConfigError
 from perception.box import Detection
+from perception.camera_model import CameraIntrinsics
+from perception.camera_motion import CameraMotion
 from perception.detector import DETECTION_THRESHOLD, Detector
 from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.registry import make_detector, tracker_class
@@ -84,8 +86,10 @@ class FrontEnd:
 
     def reset(self, rng: np.random.Generator) -> None: ...
 
-    def perceive(self, view: TargetView, pixels: Callable[[], LazyFrame]) -> Detection | None:
-        """This step's detection; ``pixels()`` is the step's frame, rendered only where it is read."""
+    def perceive(self, view: TargetView, pixels: Callable[[], LazyFrame],
+                 pose: tuple[np.ndarray, np.ndarray] | None = None) -> Detection | None:
+        """This step's detection; ``pixels()`` is the step's frame, rendered only where it is read;
+        ``pose`` the camera's (centre, world<-optical rotation) when the frame was taken."""
         raise NotImplementedError
 
     def calls(self) -> tuple[int, int, int]:
@@ -104,7 +108,8 @@ class ProjectedFrontEnd(FrontEnd):
         self.model.reset(rng)
         self._calls = 0
 
-    def perceive(self, view: TargetView, pixels: Callable[[], LazyFrame]) -> Detection | None:
+    def perceive(self, view: TargetView, pixels: Callable[[], LazyFrame],
+                 pose: tuple[np.ndarray, np.ndarray] | None = None) -> Detection | None:
         self._calls += 1
         return self.model.detect(view)
 
@@ -115,15 +120,28 @@ class ProjectedFrontEnd(FrontEnd):
 class TrackerFrontEnd(FrontEnd):
     needs_frame = True
 
-    def __init__(self, tracker: Tracker) -> None:
+    def __init__(self, tracker: Tracker, intrinsics: CameraIntrinsics | None = None) -> None:
+        """With ``intrinsics`` the tracker is given the camera's motion since the frame it last
+        processed (``PipelineConfig.ego_motion``); it must accept one (``Tracker.accepts_motion``)."""
+        if intrinsics is not None and not tracker.accepts_motion:
+            raise ConfigError(f"pipeline.ego_motion is set but tracker {tracker.name!r} takes no camera motion; "
+                              "allowed with yolo_kcf")
         self.tracker = tracker
         self.source = tracker.name
+        self.intrinsics = intrinsics
+        self._last_pose: tuple[np.ndarray, np.ndarray] | None = None
 
     def reset(self, rng: np.random.Generator) -> None:
         self.tracker.reset()
+        self._last_pose = None
 
-    def perceive(self, view: TargetView, pixels: Callable[[], LazyFrame]) -> Detection | None:
-        return self.tracker.update_pixels(pixels())
+    def perceive(self, view: TargetView, pixels: Callable[[], LazyFrame],
+                 pose: tuple[np.ndarray, np.ndarray] | None = None) -> Detection | None:
+        if self.intrinsics is None or pose is None:
+            return self.tracker.update_pixels(pixels())
+        last, self._last_pose = self._last_pose, pose
+        motion = None if last is None else CameraMotion.between(last[1], pose[1], self.intrinsics, last[0], pose[0])
+        return self.tracker.update_pixels(pixels(), motion)  # type: ignore[call-arg]  # accepts_motion
 
     @property
     def apce(self) -> float:
@@ -136,14 +154,15 @@ class TrackerFrontEnd(FrontEnd):
 
 
 def make_front_end(name: str, sensing: DetectorErrorModel, detector: DetectorConfig,
-                   pipeline: PipelineConfig, width: int, height: int) -> FrontEnd:
+                   pipeline: PipelineConfig, intrinsics: CameraIntrinsics) -> FrontEnd:
     if name == "projected":
-        return ProjectedFrontEnd(sensing, width, height)
+        return ProjectedFrontEnd(sensing, intrinsics.width, intrinsics.height)
     cls = tracker_class(name)
     found = detector.build()
+    motion = intrinsics if pipeline.ego_motion else None
     if cls is YoloKcfTracker:
-        return TrackerFrontEnd(YoloKcfTracker(found, replace(pipeline, threshold=detector.threshold)))
-    return TrackerFrontEnd(cls(found, detector.threshold))  # type: ignore[call-arg]  # the plugin contract
+        return TrackerFrontEnd(YoloKcfTracker(found, replace(pipeline, threshold=detector.threshold)), motion)
+    return TrackerFrontEnd(cls(found, detector.threshold), motion)  # type: ignore[call-arg]  # the plugin contract
 
 
 def check_front_end(name: str, detector: DetectorConfig) -> None:

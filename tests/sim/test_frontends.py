@@ -38,3 +38,25 @@ def test_full_pipeline_episode_runs_and_tracks_at_the_start(front_end):
 def test_unknown_front_end_is_refused():
     with pytest.raises(ValueError, match="allowed projected, yolo, kcf, yolo_kcf"):
         EnvConfig(perception="sonar")
+
+
+def test_ego_motion_gives_the_tracker_the_chasers_turn_and_only_yolo_kcf_takes_it():
+    from dataclasses import replace
+
+    from controllers.typed_config import ConfigError
+    from perception.pipeline import PipelineConfig
+
+    config = EnvConfig(perception="yolo_kcf")
+    env = ActiveTrackingEnv(replace(config, pipeline=PipelineConfig(ego_motion=True)))
+    _, info = env.reset(seed=0)
+    ctl = make("pid")
+    sc = env.config.scenario
+    ctl.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits, 0))
+    for _ in range(20):
+        _, _, term, trunc, info = env.step(env.command_to_action(ctl.act(info["measurement"])))
+        assert not (term or trunc)
+    # every frame after the first comes with the camera's motion since the one before
+    assert env._perception.tracker.stats["ego_motion_frames"] == 20
+    env.close()
+    with pytest.raises(ConfigError, match="tracker 'yolo' takes no camera motion"):
+        ActiveTrackingEnv(replace(EnvConfig(perception="yolo"), pipeline=PipelineConfig(ego_motion=True)))
