@@ -17,8 +17,9 @@ Two sets, seeded apart:
 Labels come from the rendered segmentation mask (tight box, pixel count); ``visible`` is the
 fraction of the target inside the image times the fraction of its ray-tested points not occluded.
 Each set folder holds ``images/*.png``, ``masks/*.png`` (target pixels, for background swaps),
-``labels.csv`` and ``manifest.json`` (seed, config, counts), written so that an interrupted run
-leaves no half-written manifest.
+``labels.csv`` (with each frame's camera centre and world<-optical rotation as a quaternion, what a
+phone's or gimbal's IMU would give a tracker) and ``manifest.json`` (seed, config, counts), written
+so that an interrupted run leaves no half-written manifest.
 """
 
 from __future__ import annotations
@@ -46,8 +47,9 @@ from sim.scenery import SceneryConfig
 from sim.sensing import TargetProjector, TargetView
 from sim.world import World
 
+CAMERA_COLUMNS = ("cam_x", "cam_y", "cam_z", "cam_qx", "cam_qy", "cam_qz", "cam_qw")  # world<-optical
 LABEL_COLUMNS = ("image", "sequence", "frame", "present", "xmin", "ymin", "xmax", "ymax", "pixels", "visible",
-                 "distance")
+                 "distance", *CAMERA_COLUMNS)
 
 
 @dataclass(frozen=True)
@@ -179,16 +181,19 @@ class _Writer:
         self.rows: list[dict] = []
 
     def add(self, name: str, sequence: str, index: int, frame: Frame, box: BoundingBox | None,
-            mask: np.ndarray, view: TargetView) -> None:
+            mask: np.ndarray, view: TargetView, camera: tuple[np.ndarray, np.ndarray]) -> None:
+        """``camera``: the centre (world) and world<-optical rotation the frame was taken with."""
         cv2.imwrite(str(self.out / "images" / f"{name}.png"), cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2BGR))
         present = box is not None
         if present:
             cv2.imwrite(str(self.out / "masks" / f"{name}.png"), mask.astype(np.uint8) * 255)
         b = box.as_tuple() if box is not None else ("",) * 4
         visible = view.inside_fraction * view.visible_fraction if present else 0.0
+        pose = (*(round(float(x), 6) for x in camera[0]),
+                *(round(float(q), 12) for q in Rotation.from_matrix(camera[1]).as_quat()))
         self.rows.append(dict(zip(LABEL_COLUMNS, (f"{name}.png", sequence, index, int(present), *b,
-                                                  int(mask.sum()), round(visible, 4), round(view.distance, 3)),
-                                  strict=True)))
+                                                  int(mask.sum()), round(visible, 4), round(view.distance, 3),
+                                                  *pose), strict=True)))
 
     def finish(self, manifest: dict) -> dict:
         buf = io.StringIO()
@@ -236,7 +241,7 @@ def generate_training_set(out: Path, config: TrainSetConfig, camera: CameraConfi
             target_rot = _rotation(rng.uniform(0, 2 * math.pi), rng.normal(0, 0.25), rng.normal(0, 0.25))
             frame, view = rig.shot(cam_pos, r_wc, target_pos, target_rot, _random_lighting(rng))
             box, mask = mask_label(frame, rig.target)
-            writer.add(f"{index:06d}", "train", index, frame, box, mask, view)
+            writer.add(f"{index:06d}", "train", index, frame, box, mask, view, (cam_pos, r_wc))
             index += 1
             if progress:
                 progress(1)
@@ -310,7 +315,7 @@ def generate_evaluation_set(out: Path, config: EvalSetConfig, camera: CameraConf
                     target_rot = _rotation(heading, 0.08 * min(float(np.linalg.norm(vel)), 4.0), 0.0)
                     frame, view = rig.shot(cam_pos, r_wc, target, target_rot)
                     box, mask = mask_label(frame, rig.target)
-                    writer.add(f"{name}_{i:04d}", name, i, frame, box, mask, view)
+                    writer.add(f"{name}_{i:04d}", name, i, frame, box, mask, view, (cam_pos, r_wc))
                     target = target + vel * config.dt
                     rng_now = float(np.linalg.norm(target - cam_pos))
                     if not 6.0 <= rng_now <= 18.0:

@@ -18,7 +18,9 @@ time on one sequence; FPS per tracker).
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
+import itertools
 import json
 import math
 import os
@@ -30,10 +32,13 @@ from typing import Any
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
+import yaml
 from tqdm import tqdm
 
 from controllers.atomic_files import write_text_atomic
 from perception.box import BoundingBox, Detection
+from perception.camera_model import CameraIntrinsics
+from perception.camera_motion import CameraMotion
 from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.registry import tracker_class
 from perception.tracking import Tracker
@@ -44,22 +49,42 @@ from studies.harness.cli import OneLineParser, fail, run_cli
 from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
 from studies.training.detector_data import load_rgb, read_labels
 
-TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf")
+TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf", "yolo_kcf_ego")
 PLOT_SEQUENCE = "random_complex_0"
 
 
-def load_sequences(folder: Path) -> dict[str, list[tuple[Path, BoundingBox | None]]]:
+Sequence = list[tuple[Path, BoundingBox | None, tuple[np.ndarray, np.ndarray] | None]]
+
+
+def load_sequences(folder: Path) -> dict[str, Sequence]:
+    """Per sequence, its frames in order: image, true box, camera pose (centre, world<-optical)."""
     seqs: dict[str, list] = defaultdict(list)
     for label in read_labels(folder):
-        seqs[label.sequence].append((label.frame, label.image, label.box))
-    return {name: [(path, box) for _, path, box in sorted(items, key=lambda x: x[0])] for name, items in seqs.items()}
+        seqs[label.sequence].append((label.frame, label.image, label.box, label.camera))
+    return {name: [item[1:] for item in sorted(items, key=lambda x: x[0])] for name, items in seqs.items()}
 
 
-def make_tracker(name: str, detector: YoloDetector) -> Tracker:
+def camera_motions(items: Sequence, intrinsics: CameraIntrinsics) -> list[CameraMotion | None]:
+    """The camera's motion into each frame from the one before (None for the first)."""
+    poses = [pose for _, _, pose in items]
+    if any(p is None for p in poses):
+        raise ValueError("the evaluation set has no camera poses (rendered by an older release): remove it and "
+                         "rerun to render it again, or leave yolo_kcf_ego out of --trackers")
+    out: list[CameraMotion | None] = [None]
+    for a, b in itertools.pairwise(poses):
+        assert a is not None and b is not None
+        out.append(CameraMotion.between(a[1], b[1], intrinsics, a[0], b[0]))
+    return out
+
+
+def make_tracker(name: str, detector: YoloDetector, ego: PipelineConfig | None = None) -> Tracker:
     """``yolo_kcf_paper`` is the published flowchart (``PipelineConfig.paper()``), ``yolo_kcf``
-    chasebench's default with the appearance check and region re-detection."""
+    chasebench's default with the appearance check and region re-detection, ``yolo_kcf_ego`` the
+    default given the camera's motion between frames (``ego``: its pipeline settings)."""
     if name == "yolo_kcf_paper":
         return YoloKcfTracker(detector, PipelineConfig.paper())
+    if name == "yolo_kcf_ego":
+        return YoloKcfTracker(detector, ego or PipelineConfig(ego_motion=True))
     return tracker_class(name)(detector)  # type: ignore[call-arg]  # trackers take their detector
 
 
@@ -74,17 +99,47 @@ def _rmse(errors: list[float]) -> float:
     return float(np.sqrt(np.mean(e**2))) if len(e) else math.nan
 
 
-def run_sequence(tracker: Tracker, frames: list[np.ndarray]) -> tuple[list[Detection | None], float]:
+def run_sequence(tracker: Tracker, frames: list[np.ndarray], motions: list[CameraMotion | None] | None = None
+                 ) -> tuple[list[Detection | None], float]:
+    """Each frame in order, timed (perception alone); ``motions`` go to a tracker that takes them."""
     tracker.reset()
     out, total = [], 0.0
-    for rgb in frames:
+    for i, rgb in enumerate(frames):
         t0 = time.perf_counter()
-        out.append(tracker.update(rgb))
+        if motions is None:
+            out.append(tracker.update(rgb))
+        else:
+            out.append(tracker.update(rgb, motions[i]))  # type: ignore[call-arg]  # accepts_motion
         total += time.perf_counter() - t0
     return out, total
 
 
 DEFAULT_DATA = Path("data/detector/eval")
+
+
+def _trackers(raw: str) -> list[str]:
+    names = [n.strip() for n in raw.split(",") if n.strip()]
+    bad = [n for n in names if n not in TRACKERS]
+    if bad or not names:
+        raise ValueError(f"--trackers {raw!r} is invalid: allowed a comma-separated subset of {', '.join(TRACKERS)}")
+    return ["yolo", *(n for n in TRACKERS if n in names and n != "yolo")]
+
+
+def _ego_config(settings: list[str]) -> PipelineConfig:
+    fields = {f.name: f.type for f in dataclasses.fields(PipelineConfig)}
+    values: dict[str, Any] = {"ego_motion": True}
+    for item in settings:
+        key, _, raw = item.partition("=")
+        if key not in fields or not raw:
+            raise ValueError(f"--ego-set {item!r} is invalid: allowed KEY=VALUE with KEY one of {', '.join(fields)}")
+        values[key] = yaml.safe_load(raw)
+    return PipelineConfig(**values)
+
+
+def _intrinsics(folder: Path) -> CameraIntrinsics:
+    """The set's camera, from its manifest."""
+    cam = json.loads((folder / "manifest.json").read_text())["camera"]
+    return CameraIntrinsics.from_fov(cam["width"], cam["height"], cam["hfov_deg"])
 
 
 def main() -> int:
@@ -94,7 +149,14 @@ def main() -> int:
     p.add_argument("--weights", type=Path, default=DEFAULT_WEIGHTS)
     p.add_argument("--backend", choices=["torch", "onnx"], default="torch")
     p.add_argument("--out", type=Path, default=Path("runs/perception_study"))
+    p.add_argument("--trackers", default=",".join(TRACKERS),
+                   help=f"comma-separated subset of {','.join(TRACKERS)} (default: all; yolo is always run, "
+                        "the reference of the RMSE vs YOLO)")
+    p.add_argument("--ego-set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a PipelineConfig setting of yolo_kcf_ego, e.g. physics_px=8 (repeat for more)")
     args = p.parse_args()
+    trackers = _trackers(args.trackers)
+    ego = _ego_config(args.ego_set)
     if args.data in DEFAULT_SETS:
         ensure_set(args.data)
     elif not args.data.is_dir():
@@ -104,13 +166,16 @@ def main() -> int:
         fail("perception_study.py", f"{args.data} holds no sequences")
     detector = YoloDetector(args.weights, backend=args.backend, threads=1)
     rows, traces = [], {}
+    intrinsics = _intrinsics(args.data)
     for name, items in tqdm(seqs.items(), desc="sequences", unit="seq"):
-        frames = [load_rgb(path) for path, _ in items]
-        truth = [box for _, box in items]
+        frames = [load_rgb(path) for path, _, _ in items]
+        truth = [box for _, box, _ in items]
+        motions = camera_motions(items, intrinsics) if "yolo_kcf_ego" in trackers else None
         results = {}
-        for tracker_name in TRACKERS:
-            tracker = make_tracker(tracker_name, detector)
-            dets, seconds = run_sequence(tracker, frames)
+        for tracker_name in trackers:
+            tracker = make_tracker(tracker_name, detector, ego)
+            dets, seconds = run_sequence(tracker, frames, motions if tracker.accepts_motion and
+                                         tracker_name == "yolo_kcf_ego" else None)
             results[tracker_name] = (dets, seconds, dict(tracker.stats))
         yolo_boxes = [d.box if d else None for d in results["yolo"][0]]
         for tracker_name, (dets, seconds, stats) in results.items():
@@ -136,9 +201,14 @@ def main() -> int:
     return 0
 
 
+def _present(rows: list[dict] | dict) -> list[str]:
+    names = {r["tracker"] for r in rows} if isinstance(rows, list) else set(rows)
+    return [t for t in TRACKERS if t in names]
+
+
 def summarize(rows: list[dict]) -> dict:
     out: dict[str, Any] = {}
-    for tracker in TRACKERS:
+    for tracker in _present(rows):
         mine = [r for r in rows if r["tracker"] == tracker]
         entry: dict[str, Any] = {}
         for key in ("fps", "rmse_truth_px", "rmse_vs_yolo_px", "yolo_call_rate"):
@@ -152,8 +222,9 @@ def summarize(rows: list[dict]) -> dict:
         entry["mean_ms_per_frame"] = 1e3 * sum(r["frames"] / r["fps"] for r in mine) / frames
         out[tracker] = entry
     yolo_ms = out["yolo"]["mean_ms_per_frame"]
-    out["speedup_yolo_kcf_over_yolo"] = yolo_ms / out["yolo_kcf"]["mean_ms_per_frame"]
-    out["speedup_yolo_kcf_paper_over_yolo"] = yolo_ms / out["yolo_kcf_paper"]["mean_ms_per_frame"]
+    for tracker in _present(rows):
+        if tracker.startswith("yolo_kcf"):
+            out[f"speedup_{tracker}_over_yolo"] = yolo_ms / out[tracker]["mean_ms_per_frame"]
     return out
 
 
@@ -165,14 +236,14 @@ def table_markdown(summary: dict) -> str:
     lines = ["| tracker | FPS min / max / mean | RMSE vs truth px min / max / mean | RMSE vs YOLO px min / max / mean "
              "| YOLO calls per frame | frames lost | false boxes |",
              "| --- | --- | --- | --- | --- | --- | --- |"]
-    for t in TRACKERS:
+    for t in _present(summary):
         e = summary[t]
         lines.append(f"| {t} | {mmm(e, 'fps', '.0f')} | {mmm(e, 'rmse_truth_px', '.2f')} | "
                      f"{mmm(e, 'rmse_vs_yolo_px', '.2f')} | {e['yolo_call_rate']['mean']:.3f} | "
                      f"{e['lost_frames_pct']:.1f} % | {e['false_boxes_pct']:.1f} % |")
-    lines.append(f"\nYOLO-KCF runs {summary['speedup_yolo_kcf_over_yolo']:.1f}x the frames per second of YOLO "
-                 f"alone, the paper's flowchart {summary['speedup_yolo_kcf_paper_over_yolo']:.1f}x (total "
-                 "perception time over all frames).")
+    speedups = ", ".join(f"{k[len('speedup_'):-len('_over_yolo')]} {v:.2f}x" for k, v in summary.items()
+                         if k.startswith("speedup_"))
+    lines.append(f"\nFrames per second over YOLO alone's (total perception time over all frames): {speedups}.")
     return "\n".join(lines)
 
 
@@ -198,8 +269,8 @@ def write_outputs(out: Path, rows: list[dict], summary: dict, traces: dict, dete
     fig.savefig(out / "centre_error.png", dpi=150)
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(4, 3.2))
-    data = [[r["fps"] for r in rows if r["tracker"] == t] for t in TRACKERS]
-    ax.boxplot(data, tick_labels=list(TRACKERS), widths=0.5)
+    data = [[r["fps"] for r in rows if r["tracker"] == t] for t in _present(rows)]
+    ax.boxplot(data, tick_labels=_present(rows), widths=0.5)
     ax.set_ylabel("frames per second (perception only, 1 thread)")
     ax.set_yscale("log")
     ax.grid(axis="y", alpha=0.3)

@@ -10,7 +10,7 @@ from studies.harness.intervals import mean_ci, wilson
 from studies.reporting.formats import num, table
 from studies.reporting.sources import csv_rows, read_json
 
-TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf")
+TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf", "yolo_kcf_ego")
 
 
 def detector_table(path: Path) -> str:
@@ -39,7 +39,8 @@ def perception_table(folder: Path, seed: int = 0) -> str:
     rows = csv_rows(folder / "per_sequence.csv")
     summary = read_json(folder / "summary.json")["trackers"]
     out = []
-    for i, name in enumerate(TRACKERS):
+    present = [t for t in TRACKERS if t in summary]
+    for i, name in enumerate(present):
         mine = [r for r in rows if r["tracker"] == name]
         fps = np.array([float(r["fps"]) for r in mine])
         rmse = np.array([float(r["rmse_truth_px"]) for r in mine])
@@ -51,8 +52,8 @@ def perception_table(folder: Path, seed: int = 0) -> str:
                     "-" if name == "yolo" else f"{vs_yolo['mean']:.2f}",
                     f"{summary[name]['yolo_call_rate']['mean']:.3f}", f"{summary[name]['lost_frames_pct']:.1f} %",
                     f"{summary[name]['false_boxes_pct']:.1f} %"])
-    note = (f"\n{len(rows) // len(TRACKERS)} sequences. Speed-up of yolo_kcf over yolo in perception time: "
-            f"{summary['speedup_yolo_kcf_over_yolo']:.2f}x (the paper's flowchart: "
-            f"{summary['speedup_yolo_kcf_paper_over_yolo']:.2f}x).\n")
+    speedups = "; ".join(f"{t} {summary[f'speedup_{t}_over_yolo']:.2f}x" for t in present if t.startswith("yolo_kcf"))
+    note = (f"\n{len(rows) // len(present)} sequences. Frames per second over YOLO alone's, in total "
+            f"perception time: {speedups}.\n")
     return table(["tracker", "FPS min / max / mean", "RMSE vs truth px, mean (95 % CI)", "RMSE vs YOLO px, mean",
                   "YOLO calls per frame", "frames lost", "false boxes"], out) + note

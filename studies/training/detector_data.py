@@ -9,6 +9,7 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from perception.box import BoundingBox
 from perception.yolo import DEFAULT_WEIGHTS
@@ -22,6 +23,7 @@ class Label:
     box: BoundingBox | None
     visible: float
     distance: float
+    camera: tuple[np.ndarray, np.ndarray] | None = None  # centre (world), world<-optical rotation
 
 
 def read_labels(folder: Path) -> list[Label]:
@@ -33,8 +35,13 @@ def read_labels(folder: Path) -> list[Label]:
         for row in csv.DictReader(fh):
             box = (BoundingBox(*(float(row[k]) for k in ("xmin", "ymin", "xmax", "ymax")))
                    if row["present"] == "1" else None)
+            camera = None
+            if row.get("cam_qw"):
+                camera = (np.array([float(row[k]) for k in ("cam_x", "cam_y", "cam_z")]),
+                          Rotation.from_quat([float(row[k]) for k in ("cam_qx", "cam_qy", "cam_qz", "cam_qw")])
+                          .as_matrix())
             out.append(Label(folder / "images" / row["image"], row["sequence"], int(row["frame"]), box,
-                             float(row["visible"]), float(row["distance"])))
+                             float(row["visible"]), float(row["distance"]), camera))
     return out
 
 
