@@ -87,7 +87,9 @@ def learning_curves(runs: Sequence[tuple[str, Path]], out: Path) -> Path:
         ax.grid(alpha=0.3)
     axes[1].set_ylim(0, 1.03)
     axes[2].set_ylim(-0.03, 1.03)
-    axes[0].legend(fontsize=7, loc="lower right")
+    labelled = next((ax for ax in axes if ax.get_legend_handles_labels()[1]), None)
+    if labelled is not None:  # runs without training logs (committed folders) draw only their evaluations
+        labelled.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=120)

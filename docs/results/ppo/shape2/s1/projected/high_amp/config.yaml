@@ -2,7 +2,7 @@ study:
   controllers:
   - ppo
   distribution: high_amp
-  episodes: 25
+  episodes: 100
   max_steps: 1000
   perception: projected
   hardware: none
@@ -11,7 +11,7 @@ study:
   env: {}
   controller_config:
     ppo:
-      policy: runs/ppo_shape2_s1/policy.pt
+      policy: docs/results/ppo/shape2/s1/policy.pt
   save_episodes: none
   step_budget_s: 1.0
   executor: local
@@ -44,6 +44,7 @@ env:
     near: 0.3
     far: 1500.0
     renderer: tiny
+    roi: true
   wind:
     enabled: true
     mean:
@@ -123,5 +124,5 @@ controllers:
   ppo:
     class: controllers.ppo:PpoPolicy
     config:
-      policy: runs/ppo_shape2_s1/policy.pt
+      policy: docs/results/ppo/shape2/s1/policy.pt
       sample: false
