@@ -57,7 +57,7 @@ def main() -> int:
                 for ds, b in zip(dets, truths, strict=True) if b is not None and lo <= b.size < hi]
         bins.append({"size_px": [lo, hi], "n": len(hits), "recall": float(np.mean(hits)) if hits else None})
     result = {
-        "weights": str(args.weights), "meta": {k: det.meta.get(k) for k in ("command", "seed", "best_epoch")},
+        "weights": _shown(args.weights), "meta": {k: det.meta.get(k) for k in ("command", "seed", "best_epoch")},
         "ap50": overall.ap50, "ap50_12px_and_more": big.ap50, "precision_at_0.75": overall.precision,
         "recall_at_0.75": overall.recall, "recall_at_0.75_12px_and_more": big.recall,
         "false_positives_per_100_target_free_frames": free.false_positives_per_100_empty,
@@ -72,6 +72,15 @@ def main() -> int:
     print(md)
     print(f"\nwrote {args.out}/detector_eval.json, detector_eval.md, recall_vs_size.png")
     return 0
+
+
+def _shown(path: Path) -> str:
+    """The weights as a path relative to the working directory when under it, so a committed result
+    does not carry the machine's folder names."""
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
 
 
 def markdown(r: dict) -> str:
