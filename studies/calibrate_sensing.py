@@ -73,10 +73,10 @@ def main() -> int:
     p = OneLineParser(prog="calibrate_sensing.py", description=__doc__.split("\n\n")[0])
     add_labelled_set_args(p, "--data", "data/detector/val", "runs/calibration")
     args = p.parse_args()
+    det = YoloDetector(args.weights, threads=1)  # bad weights fail before any set is rendered
     for folder in (args.data, args.empty):
         if folder in DEFAULT_SETS:
             ensure_set(folder)
-    det = YoloDetector(args.weights, threads=1)
     labels = read_labels(args.data) + (read_labels(args.empty) if args.empty else [])
     size, visible, hit, err_size, abs_err = [], [], [], [], []
     false_frames = 0

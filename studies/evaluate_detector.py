@@ -39,10 +39,10 @@ def main() -> int:
     p = OneLineParser(prog="evaluate_detector.py", description=__doc__.split("\n\n")[0])
     add_labelled_set_args(p, "--eval", "data/detector/eval", "runs/detector_eval")
     args = p.parse_args()
+    det = YoloDetector(args.weights, threads=1)  # bad weights fail before any set is rendered
     for folder in (args.eval, args.empty):
         if folder in DEFAULT_SETS:
             ensure_set(folder)
-    det = YoloDetector(args.weights, threads=1)
     labels = read_labels(args.eval)
     empty = read_labels(args.empty) if args.empty else []
     dets = [det.detect(load_rgb(lab.image)) for lab in tqdm(labels, desc="eval frames", unit="frame")]

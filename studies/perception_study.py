@@ -157,6 +157,7 @@ def main() -> int:
     args = p.parse_args()
     trackers = _trackers(args.trackers)
     ego = _ego_config(args.ego_set)
+    detector = YoloDetector(args.weights, backend=args.backend, threads=1)  # bad weights fail first
     if args.data in DEFAULT_SETS:
         ensure_set(args.data)
     elif not args.data.is_dir():
@@ -164,7 +165,6 @@ def main() -> int:
     seqs = load_sequences(args.data)
     if not seqs:
         fail("perception_study.py", f"{args.data} holds no sequences")
-    detector = YoloDetector(args.weights, backend=args.backend, threads=1)
     rows, traces = [], {}
     intrinsics = _intrinsics(args.data)
     for name, items in tqdm(seqs.items(), desc="sequences", unit="seq"):

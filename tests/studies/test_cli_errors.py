@@ -97,6 +97,7 @@ CASES = [
     ("latency_study.py", ["--front-ends", "projected,sonar"], "--front-ends 'projected,sonar' is invalid"),
     ("latency_study.py", ["--episodes", "0"], "episodes=0 is invalid"),
     ("perception_study.py", ["--trackers", "yolo,sonar"], "--trackers 'yolo,sonar' is invalid"),
+    ("perception_study.py", ["--weights", "{d}/bad.pt"], "not chasebench YOLO weights"),
     ("perception_study.py", ["--ego-set", "nosuch=1"], "--ego-set 'nosuch=1' is invalid: allowed KEY=VALUE"),
     ("perception_study.py", ["--ego-set", "physics_px=-3"], "physics_px, apce_ratio must be > 0"),
 ]
