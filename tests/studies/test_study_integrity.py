@@ -93,7 +93,7 @@ def test_a_policy_changed_between_runs_is_not_resumed_into_the_old_results(tmp_p
     run_study(_ppo_spec(policy), tmp_path / "out", progress=False)
     fingerprint = json.loads((tmp_path / "out" / "study.json").read_text())
     assert fingerprint["files"] and fingerprint["code"]["sources_sha256"]
-    _policy_copy(tmp_path / "p", ROOT / "docs" / "results" / "ppo" / "seeds" / "s1" / "policy.pt")  # same path
+    _policy_copy(tmp_path / "p", ROOT / "docs" / "results" / "ppo" / "shape2" / "s1" / "policy.pt")  # same path
     with pytest.raises(ConfigError, match=r"different study \(files\."):
         run_study(_ppo_spec(policy), tmp_path / "out", progress=False)
 
@@ -103,7 +103,7 @@ def test_a_policy_swapped_during_a_study_stops_it(tmp_path):
     spec = _ppo_spec(policy)
     first, second = tasks(spec, controller_configs(spec)["files"])
     run_episode(first)
-    _policy_copy(tmp_path / "p", ROOT / "docs" / "results" / "ppo" / "seeds" / "s1" / "policy.pt")
+    _policy_copy(tmp_path / "p", ROOT / "docs" / "results" / "ppo" / "shape2" / "s1" / "policy.pt")
     with pytest.raises(DependencyChangedError, match=r"p/policy\.(pt|json) changed since the study started"):
         run_episode(second)
 
