@@ -55,6 +55,8 @@ class PipelineConfig:
     ``appearance_min = -1`` turns the appearance check off; ``redetect_side = 0`` makes every
     re-detection search the whole frame. ``PipelineConfig.paper()`` does both. ``ego_motion``: the
     env passes the camera's motion between processed frames (the tracker uses any motion it is given).
+    ``verify_every = N > 0``: every N-th KCF frame after a (re)training that passes the checks is
+    verified by YOLO as if rejected (region first), a bound on how long a drifted filter can go unseen.
     """
 
     threshold: float = DETECTION_THRESHOLD
@@ -71,6 +73,7 @@ class PipelineConfig:
     velocity_smoothing: float = 0.0
     search_at_prediction: bool = False
     ego_motion: bool = False
+    verify_every: int = 0
 
     def __post_init__(self) -> None:
         if not 0 < self.threshold < 1:
@@ -84,6 +87,8 @@ class PipelineConfig:
         if self.redetect_side < 0 or self.redetect_factor <= 0:
             raise ValueError(f"pipeline.redetect_side={self.redetect_side}, redetect_factor="
                              f"{self.redetect_factor}: allowed side >= 0 (0: whole frame) and factor > 0")
+        if self.verify_every < 0:
+            raise ValueError(f"pipeline.verify_every={self.verify_every} is invalid: allowed >= 0 (0: never)")
         if not 0 <= self.velocity_smoothing < 1:
             raise ValueError(f"pipeline.velocity_smoothing={self.velocity_smoothing}: allowed [0, 1)")
 
@@ -210,6 +215,10 @@ class YoloKcfTracker(Tracker):
         apce_ok = res.apce > self.apce_threshold()
         self.last_appearance = self.appearance(px, res.box)
         appearance_ok = self.last_appearance >= self.config.appearance_min
+        n = self.config.verify_every
+        if physics_ok and apce_ok and appearance_ok and n and (self._since_init + 1) % n == 0:
+            self.stats["verifications"] += 1
+            return self._detect(px, np.array(res.box.center))
         if physics_ok and apce_ok and appearance_ok:
             px.need(*self.kcf.read_rect(res.box.center))
             self.kcf.update(px.rgb, res.box)

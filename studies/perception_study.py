@@ -50,6 +50,8 @@ from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
 from studies.training.detector_data import load_rgb, read_labels
 
 TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf", "yolo_kcf_ego")
+# the ego-motion row's settings, chosen on the development sequences (docs/perception_tuning.md)
+EGO = PipelineConfig(ego_motion=True, verify_every=5)
 PLOT_SEQUENCE = "random_complex_0"
 
 
@@ -84,7 +86,7 @@ def make_tracker(name: str, detector: YoloDetector, ego: PipelineConfig | None =
     if name == "yolo_kcf_paper":
         return YoloKcfTracker(detector, PipelineConfig.paper())
     if name == "yolo_kcf_ego":
-        return YoloKcfTracker(detector, ego or PipelineConfig(ego_motion=True))
+        return YoloKcfTracker(detector, ego or EGO)
     return tracker_class(name)(detector)  # type: ignore[call-arg]  # trackers take their detector
 
 
@@ -127,7 +129,7 @@ def _trackers(raw: str) -> list[str]:
 
 def _ego_config(settings: list[str]) -> PipelineConfig:
     fields = {f.name: f.type for f in dataclasses.fields(PipelineConfig)}
-    values: dict[str, Any] = {"ego_motion": True}
+    values: dict[str, Any] = dataclasses.asdict(EGO)
     for item in settings:
         key, _, raw = item.partition("=")
         if key not in fields or not raw:
@@ -153,7 +155,8 @@ def main() -> int:
                    help=f"comma-separated subset of {','.join(TRACKERS)} (default: all; yolo is always run, "
                         "the reference of the RMSE vs YOLO)")
     p.add_argument("--ego-set", action="append", default=[], metavar="KEY=VALUE",
-                   help="a PipelineConfig setting of yolo_kcf_ego, e.g. physics_px=8 (repeat for more)")
+                   help="a PipelineConfig setting of yolo_kcf_ego over its defaults (ego_motion, verify_every=5), "
+                        "e.g. physics_px=8 (repeat for more)")
     args = p.parse_args()
     trackers = _trackers(args.trackers)
     ego = _ego_config(args.ego_set)

@@ -115,3 +115,18 @@ def test_without_a_motion_the_tracker_is_the_flowchart_exactly():
     b.update(FRAME)
     b.update(FRAME, None)
     assert b.stats["kcf_accepts"] == 1 and "ego_motion_frames" not in b.stats
+
+
+def test_verification_hands_every_nth_kcf_frame_to_yolo():
+    truth = [(80.0 + i, 60.0) for i in range(12)]
+    det = TruthDetector(truth)
+    kcf = TruthKcf(det)
+    tracker = YoloKcfTracker(det, PipelineConfig.paper(apce_min=1.0, verify_every=3), kcf=kcf)
+    for i in range(len(truth)):
+        det.now = i
+        tracker.update(FRAME)
+    # frame 0 is YOLO's; then two KCF frames are accepted and the third is verified by YOLO, which
+    # retrains the filter and starts the count again: YOLO on frames 0, 3, 6, 9
+    assert det.calls == 4 and tracker.stats["verifications"] == 3 and tracker.stats["kcf_accepts"] == 8
+    with pytest.raises(ValueError, match="verify_every=-1 is invalid"):
+        PipelineConfig(verify_every=-1)
