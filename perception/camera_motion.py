@@ -50,9 +50,10 @@ class CameraMotion:
         ``depth`` metres along the previous optical axis when that and the translation are known."""
         k = self.intrinsics
         ray = np.array([(u[0] - k.cx) / k.fx, (u[1] - k.cy) / k.fy, 1.0])
-        p = self.rotation @ ray
         if depth is not None and self.translation is not None:
             p = self.rotation @ (ray * depth) - self.translation
+        else:
+            p = self.rotation @ ray
         if p[2] <= 0:
             return np.array(u, dtype=np.float64)  # turned away: leave the point where it was
         return np.array([k.fx * p[0] / p[2] + k.cx, k.fy * p[1] / p[2] + k.cy])

@@ -32,10 +32,10 @@ from typing import Any
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
-import yaml
 from tqdm import tqdm
 
 from controllers.atomic_files import write_text_atomic
+from controllers.typed_config import merge, parse_overrides
 from perception.box import BoundingBox, Detection
 from perception.camera_model import CameraIntrinsics
 from perception.camera_motion import CameraMotion
@@ -128,14 +128,13 @@ def _trackers(raw: str) -> list[str]:
 
 
 def _ego_config(settings: list[str]) -> PipelineConfig:
-    fields = {f.name: f.type for f in dataclasses.fields(PipelineConfig)}
-    values: dict[str, Any] = dataclasses.asdict(EGO)
+    """``EGO`` with the ``--ego-set`` changes, typed and validated as any config override."""
+    fields = {f.name for f in dataclasses.fields(PipelineConfig)}
     for item in settings:
-        key, _, raw = item.partition("=")
-        if key not in fields or not raw:
+        key, sep, raw = item.partition("=")
+        if key not in fields or not sep or not raw:
             raise ValueError(f"--ego-set {item!r} is invalid: allowed KEY=VALUE with KEY one of {', '.join(fields)}")
-        values[key] = yaml.safe_load(raw)
-    return PipelineConfig(**values)
+    return merge(EGO, parse_overrides(settings), "pipeline")
 
 
 def _intrinsics(folder: Path) -> CameraIntrinsics:

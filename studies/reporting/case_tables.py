@@ -8,9 +8,10 @@ from pathlib import Path
 
 from studies.harness.paired_tests import holm, mcnemar_exact
 from studies.harness.power import episodes_needed, smallest_detectable
+from studies.harness.results import kept_cell as kept
 from studies.harness.study_folder import load_study
 from studies.harness.survival import kept_to_end
-from studies.reporting.formats import duration_ms, kept, median_ci, median_iqr, pvalue, table
+from studies.reporting.formats import duration_ms, median_ci, median_iqr, pvalue, table
 from studies.reporting.sources import study_summary
 
 DISCORDANCE = (0.2, 0.3, 0.4)

@@ -28,12 +28,6 @@ def median_ci(m: dict[str, Any] | None) -> str:
     return f"{num(m['median'])} ({num(low)}-{num(high)})"
 
 
-def kept(entry: dict[str, Any]) -> str:
-    """``14/25 (0.37-0.73)``: kept to the end and the Wilson 95 % interval of the fraction."""
-    k = entry["kept_to_end"]
-    return f"{k['count']}/{k['episodes']} ({k['ci95'][0]:.2f}-{k['ci95'][1]:.2f})"
-
-
 def duration_ms(ms: float) -> str:
     """``113 us`` below a millisecond, ``1.52 ms`` above."""
     return f"{ms * 1000:.0f} us" if ms < 1 else f"{num(ms)} ms"

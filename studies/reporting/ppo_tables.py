@@ -7,9 +7,10 @@ from pathlib import Path
 from typing import Any
 
 from studies.harness.intervals import iqm_ci, probability_of_improvement
+from studies.harness.results import kept_cell as kept
 from studies.harness.results import read_episodes
 from studies.harness.rollout import EpisodeResult
-from studies.reporting.formats import kept, num, table
+from studies.reporting.formats import num, table
 from studies.reporting.sources import SourceError, read_json, study_summary
 
 RUN_COLUMNS = ("run", "recipe", "changes", "seed", "steps", "wall_min", "evaluations", "selected_step", "kept",
