@@ -17,8 +17,11 @@ from perception.box import BoundingBox
 
 
 def apce(response: np.ndarray) -> float:
-    r_max, r_min = float(response.max()), float(response.min())
-    denom = float(np.mean(np.square(response - r_min)))
+    """From OpenCV's extrema and moments: mean((R - R_min)^2) = var(R) + (mean(R) - R_min)^2."""
+    r = np.asarray(response, dtype=np.float32)
+    r_min, r_max, _, _ = cv2.minMaxLoc(r)
+    mean, std = (float(v[0, 0]) for v in cv2.meanStdDev(r))
+    denom = std * std + (mean - r_min) ** 2
     return (r_max - r_min) ** 2 / denom if denom > 0 else 0.0
 
 

@@ -16,10 +16,12 @@ Defaults and why:
 - ``interp_factor = 0.075``: the TPAMI value; the model adapts over about 13 frames.
 - ``max_window = 96``: a larger window (a close target) is resampled down to 96 px before the FFTs,
   which bounds the cost (0.4 ms at 100 x 100, measured) without losing the peak.
-- Window sizes come from ``cv2.getOptimalDFTSize``; FFTs are ``scipy.fft.rfft2`` in float32.
+- Window sizes come from ``cv2.getOptimalDFTSize``. Spectra are OpenCV's packed real DFT (CCS) in
+  float32, multiplied and divided by ``cv2.mulSpectrums``/``cv2.divSpectrums``, as OpenCV's own KCF
+  does: ``cv2.dft`` takes half the time of ``scipy.fft.rfft2`` at 100 x 100 (``benchmarks/kcf_speed.py``).
 
-Frames are RGB uint8 or grayscale float32 (0-255). An RGB frame is cut to the search window before
-its conversion to gray, which saves converting the whole 400 x 300 frame (50 us) every frame.
+Frames are RGB uint8 or grayscale (0-255). An RGB frame is cut to the search window before its
+conversion to gray, which saves converting the whole 400 x 300 frame (50 us) every frame.
 
 The box size is fixed between initialisations (no scale search): in the tracking pipeline YOLO
 re-detections refresh it.
@@ -27,14 +29,16 @@ re-detections refresh it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import cv2
 import numpy as np
-import scipy.fft as sfft
 
 from perception.box import BoundingBox
-from perception.confidence import apce, psr
+from perception.confidence import apce
+
+_INVERSE = cv2.DFT_REAL_OUTPUT | cv2.DFT_SCALE  # cv2.idft of a packed spectrum, scaled like numpy's
 
 
 @dataclass(frozen=True)
@@ -62,7 +66,6 @@ class KcfResult:
     response: np.ndarray  # (h, w) response map over the search window (template pixels)
     peak: float
     apce: float
-    psr: float
 
 
 def _gaussian_labels(h: int, w: int, sigma: float) -> np.ndarray:
@@ -120,10 +123,13 @@ class Kcf:
         self._win = (self._tw / self._scale, self._th / self._scale)  # window size in frame pixels
         self._cos = np.outer(np.hanning(self._th), np.hanning(self._tw)).astype(np.float32)
         sigma = np.sqrt(box.width * box.height) * self._scale * c.output_sigma_factor
-        self._yf = sfft.rfft2(_gaussian_labels(self._th, self._tw, max(sigma, 0.5)))
+        self._yf = cv2.dft(_gaussian_labels(self._th, self._tw, max(sigma, 0.5)))
+        delta = np.zeros((self._th, self._tw), dtype=np.float32)
+        delta[0, 0] = c.lambda_
+        self._lambda_f = cv2.dft(delta)  # lambda on the real parts of a packed spectrum only
         self.box = box
         x = self._features(frame, box.center)
-        xf, xx = sfft.rfft2(x), float(np.vdot(x, x))
+        xf, xx = cv2.dft(x), float(np.vdot(x, x))
         self._alphaf = self._solve(xf, xx)
         self._x, self._xf, self._xx = x, xf, xx
 
@@ -133,24 +139,36 @@ class Kcf:
         return self._tw, self._th
 
     def _features(self, frame: np.ndarray, center: tuple[float, float]) -> np.ndarray:
-        """The search window around ``center`` resampled to the template size, normalised and windowed."""
-        patch = cv2.getRectSubPix(frame, (round(self._win[0]), round(self._win[1])), center)
-        if patch.ndim == 3:
-            patch = cv2.cvtColor(patch, cv2.COLOR_RGB2GRAY)
+        """The search window around ``center`` resampled to the template size, normalised and windowed.
+
+        The window's pixels (and a 2 px margin) are cut out and turned gray before the sub-pixel
+        resampling: 4x cheaper than ``cv2.getRectSubPix`` on the RGB frame, and the same pixels
+        (a margin on the frame's border is replicated either way)."""
+        w, h = round(self._win[0]), round(self._win[1])
+        fh, fw = frame.shape[:2]
+        x0, y0 = max(math.floor(center[0] - w / 2) - 2, 0), max(math.floor(center[1] - h / 2) - 2, 0)
+        x1, y1 = min(math.ceil(center[0] + w / 2) + 3, fw), min(math.ceil(center[1] + h / 2) + 3, fh)
+        if x1 - x0 < 2 or y1 - y0 < 2:  # wholly outside the frame: the border pixels, replicated
+            x0, y0, x1, y1 = 0, 0, fw, fh
+        crop = frame[y0:y1, x0:x1]
+        if crop.ndim == 3:
+            crop = cv2.cvtColor(crop, cv2.COLOR_RGB2GRAY)
+        patch = cv2.getRectSubPix(crop, (w, h), (center[0] - x0, center[1] - y0), patchType=cv2.CV_32F)
         if patch.shape != (self._th, self._tw):
             patch = cv2.resize(patch, (self._tw, self._th), interpolation=cv2.INTER_AREA)
-        return (patch.astype(np.float32) * np.float32(1 / 255.0) - np.float32(0.5)) * self._cos
+        return (patch * np.float32(1 / 255.0) - np.float32(0.5)) * self._cos
 
     def _kernel(self, xf: np.ndarray, yf: np.ndarray, xx: float, yy: float) -> np.ndarray:
         """Gaussian kernel correlation of two windows given their spectra (and squared norms)."""
         n = self._th * self._tw
-        xy = sfft.irfft2(xf * np.conj(yf), s=(self._th, self._tw))
-        d = np.maximum(0.0, (xx + yy - 2.0 * xy) / n)
-        return np.exp(-d / self.config.kernel_sigma**2).astype(np.float32)
+        n_xy = cv2.idft(cv2.mulSpectrums(xf, yf, 0, conjB=True), flags=cv2.DFT_REAL_OUTPUT)  # n * <x, y shifted>
+        s = 1.0 / (n * self.config.kernel_sigma**2)
+        e = n_xy * np.float32(2.0 * s / n) - np.float32((xx + yy) * s)  # -|x - y shifted|^2 / (n sigma^2)
+        return cv2.exp(np.minimum(e, np.float32(0.0), out=e))
 
     def _solve(self, xf: np.ndarray, xx: float) -> np.ndarray:
         """Dual coefficients (Fourier domain) of the ridge regression on a window, from its spectrum."""
-        return self._yf / (sfft.rfft2(self._kernel(xf, xf, xx, xx)) + self.config.lambda_)
+        return cv2.divSpectrums(self._yf, cv2.dft(self._kernel(xf, xf, xx, xx)) + self._lambda_f, 0)
 
     def detect(self, frame: np.ndarray, center: tuple[float, float] | np.ndarray | None = None) -> KcfResult:
         """Where the target moved: the response peak in the window around ``center`` (default:
@@ -159,11 +177,10 @@ class Kcf:
             raise RuntimeError("Kcf.detect before init")
         cx, cy = self.box.center if center is None else (float(center[0]), float(center[1]))
         z = self._features(frame, (cx, cy))
-        zf = sfft.rfft2(z)
-        kzf = sfft.rfft2(self._kernel(zf, self._xf, float(np.vdot(z, z)), self._xx))
-        response = sfft.irfft2(self._alphaf * kzf, s=(self._th, self._tw)).astype(np.float32)
-        py, px = np.unravel_index(int(np.argmax(response)), response.shape)
-        sy, sx = _subpixel(response, int(py), int(px))
+        kzf = cv2.dft(self._kernel(cv2.dft(z), self._xf, float(np.vdot(z, z)), self._xx))
+        response = cv2.idft(cv2.mulSpectrums(self._alphaf, kzf, 0), flags=_INVERSE)
+        _, _, _, (px, py) = cv2.minMaxLoc(response)
+        sy, sx = _subpixel(response, py, px)
         if sy > self._th / 2:
             sy -= self._th
         if sx > self._tw / 2:
@@ -171,7 +188,7 @@ class Kcf:
         nx, ny = cx + sx / self._scale, cy + sy / self._scale
         w, h = self.box.width, self.box.height
         box = BoundingBox(nx - w / 2, ny - h / 2, nx + w / 2, ny + h / 2)
-        return KcfResult(box, response, float(response[py, px]), apce(response), psr(response))
+        return KcfResult(box, response, float(response[py, px]), apce(response))
 
     def update(self, frame: np.ndarray, box: BoundingBox) -> None:
         """Move to ``box``'s centre and blend the filter trained there into the model (``interp_factor``).
@@ -183,7 +200,7 @@ class Kcf:
         (cx, cy), w, h = box.center, self.box.width, self.box.height
         self.box = BoundingBox(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
         x = self._features(frame, self.box.center)
-        xf = sfft.rfft2(x)
+        xf = cv2.dft(x)
         self._alphaf = (1 - eta) * self._alphaf + eta * self._solve(xf, float(np.vdot(x, x)))
         self._x = (1 - eta) * self._x + eta * x
         self._xf = (1 - eta) * self._xf + eta * xf

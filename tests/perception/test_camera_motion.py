@@ -74,7 +74,7 @@ class TruthKcf(ScriptedKcf):
     def detect(self, gray, center=None):
         self.detects += 1
         self.centres.append(center)
-        return KcfResult(box_at(*self.detector.truth[self.detector.now]), np.zeros((4, 4)), 1.0, 50.0, 10.0)
+        return KcfResult(box_at(*self.detector.truth[self.detector.now]), np.zeros((4, 4)), 1.0, 50.0)
 
 
 def _shaky_run(use_motion: bool):

@@ -49,7 +49,7 @@ class ScriptedKcf:
     def detect(self, gray, center=None):
         self.detects += 1
         box, apce = self.script.pop(0)
-        return KcfResult(box, np.zeros((4, 4)), 1.0, apce, 10.0)
+        return KcfResult(box, np.zeros((4, 4)), 1.0, apce)
 
     def update(self, gray, box):
         self.updates.append(box)
