@@ -68,14 +68,18 @@ class YoloTiny(nn.Module):
         return [self.head8(self.fuse(torch.cat((p3, up), 1))), self.head16(p4)]
 
 
-def preprocess(image: np.ndarray) -> tuple[np.ndarray, tuple[int, int]]:
-    """RGB uint8 (H, W, 3) -> float32 (1, 3, H', W') padded to a multiple of 16, and the original size."""
+def _scaled_hwc(image: np.ndarray) -> np.ndarray:
+    """RGB uint8 (H, W, 3) -> float32 (H', W', 3) in [0, 1], padded to a multiple of 16 (edge pixels)."""
     h, w = image.shape[:2]
     ph, pw = (-h) % 16, (-w) % 16
     if ph or pw:
         image = cv2.copyMakeBorder(image, 0, ph, 0, pw, cv2.BORDER_REPLICATE)
-    x = image.astype(np.float32).transpose(2, 0, 1)[None] / 255.0
-    return np.ascontiguousarray(x), (h, w)
+    return image.astype(np.float32) / np.float32(255.0)
+
+
+def preprocess(image: np.ndarray) -> tuple[np.ndarray, tuple[int, int]]:
+    """RGB uint8 (H, W, 3) -> float32 (1, 3, H', W') padded to a multiple of 16, and the original size."""
+    return np.ascontiguousarray(_scaled_hwc(image).transpose(2, 0, 1)[None]), image.shape[:2]
 
 
 def decode(maps: list[np.ndarray], score_floor: float = 0.05, max_log_size: float = 3.5,
@@ -205,11 +209,11 @@ def decode_clipped(maps: list[np.ndarray], size: tuple[int, int], score_floor: f
 def raw_boxes(model: YoloTiny, image: np.ndarray, score_floor: float) -> tuple[np.ndarray, np.ndarray]:
     """The torch model's decoded, clipped boxes on an RGB frame (the detector's and a training run's
     validation alike); the caller sets the threads."""
-    x, size = preprocess(image)
     with torch.inference_mode():
-        t = torch.from_numpy(x).contiguous(memory_format=torch.channels_last)
+        # an HWC array seen as NCHW is channels-last memory already: no transpose copy, no reorder
+        t = torch.from_numpy(_scaled_hwc(image)).permute(2, 0, 1)[None]
         maps = [m.numpy() for m in model(t)]
-    return decode_clipped(maps, size, score_floor, model.config.max_log_size)
+    return decode_clipped(maps, image.shape[:2], score_floor, model.config.max_log_size)
 
 
 def detections(boxes: np.ndarray, scores: np.ndarray, iou_threshold: float, source: str) -> list[Detection]:

@@ -43,8 +43,11 @@ class Backdrop:
         self.ground_id = ground_id
         self._sharp, self._blurred = _ground_levels()
         self._n = self._sharp.shape[0]
-        self._sharp_flat = self._sharp.reshape(-1, 3)
-        self._blurred_flat = self._blurred.reshape(-1, 3)
+        self._bits = self._n.bit_length() - 1
+        if self._n != 1 << self._bits:
+            raise ValueError(f"ground texture side {self._n} is not a power of 2")
+        levels = np.concatenate([self._sharp.reshape(-1, 3), self._blurred.reshape(-1, 3)])  # sharp, then blurred
+        self._levels = [np.ascontiguousarray(levels[:, c]) for c in range(3)]
         self._grid_key: tuple[int, ...] | None = None
         self._grid: tuple[np.ndarray, np.ndarray] = (np.zeros(0), np.zeros(0))
         self._horizon = np.asarray(config.sky_horizon, dtype=np.float32)
@@ -61,6 +64,8 @@ class Backdrop:
         its colours are the whole frame's to the bit. The ground/sky split of the segmentation is
         exact at full resolution.
         """
+        if not rgb.flags.c_contiguous:
+            raise ValueError("Backdrop.paint needs a C-contiguous rgb array (it is written in place by OpenCV)")
         bg = seg < 0
         if not bg.any():
             return
@@ -77,7 +82,7 @@ class Backdrop:
             small = self._colours(cam_pos, r_wc.astype(np.float32), xs[hy0:hy1, hx0:hx1], ys[hy0:hy1, hx0:hx1])
             up = cv2.resize(small, (2 * (hx1 - hx0), 2 * (hy1 - hy0)), interpolation=cv2.INTER_LINEAR)
             up = up[y0 - 2 * hy0:y0 - 2 * hy0 + h, x0 - 2 * hx0:x0 - 2 * hx0 + w]
-        np.copyto(rgb, up, where=bg[..., None])
+        cv2.copyTo(up, bg.view(np.uint8), rgb)  # np.copyto(where=) broadcast over RGB is 10x slower
         if cam_pos[2] > 0:
             xr, yr = xn[y0:y0 + h, x0:x0 + w], yn[y0:y0 + h, x0:x0 + w]
             dz = r_wc[2, 0] * xr + r_wc[2, 1] * yr + r_wc[2, 2]
@@ -94,22 +99,31 @@ class Backdrop:
         return self._grid
 
     def _colours(self, cam_pos: np.ndarray, r: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """uint8 colours of the rays (x, y): sky above the horizon, hazed ground below.
+
+        Channel by channel on (H, W) planes, merged at the end: numpy broadcasting over a trailing
+        axis of 3 runs 20x slower than the same arithmetic on planes (measured, 150 x 200). The two
+        texture levels are one table per channel read by ``np.take``, and the tile index wraps with
+        a bit mask (the texture side is a power of 2)."""
         dz = r[2, 0] * x + r[2, 1] * y + r[2, 2]
         norm = np.sqrt(x * x + y * y + 1.0)
-        up = np.sqrt(np.clip(dz / norm, 0.0, 1.0))[..., None]
-        out = self._horizon + (self._zenith - self._horizon) * up
+        up = np.sqrt(np.clip(dz / norm, 0.0, 1.0))
         height = float(cam_pos[2])
         hit = dz < -1e-6
+        channels = zip(self._horizon, self._zenith - self._horizon, strict=True)
+        sky = [h + dh * up for h, dh in channels]
         if height <= 0 or not hit.any():
-            return out.astype(np.uint8)
+            return cv2.merge([c.astype(np.uint8) for c in sky])
         t = np.where(hit, -height / np.where(hit, dz, -1.0), 0.0)
         gx = cam_pos[0] + t * (r[0, 0] * x + r[0, 1] * y + r[0, 2])
         gy = cam_pos[1] + t * (r[1, 0] * x + r[1, 1] * y + r[1, 2])
-        scale = self._n / self.config.ground_tile
-        flat = ((gy * scale).astype(np.int64) % self._n) * self._n + (gx * scale).astype(np.int64) % self._n
+        scale, mask = self._n / self.config.ground_tile, self._n - 1
         dist = t * norm
-        col = np.where((dist > self.config.ground_blur_distance)[..., None],
-                       self._blurred_flat[flat], self._sharp_flat[flat])
-        haze = (1.0 - np.exp(-dist / self.config.haze_distance))[..., None]
-        ground = col + (self._horizon - col) * haze
-        return np.where(hit[..., None], ground, out).astype(np.uint8)
+        far = (dist > self.config.ground_blur_distance).astype(np.int64) << (2 * self._bits)
+        flat = (((gy * scale).astype(np.int64) & mask) << self._bits) | ((gx * scale).astype(np.int64) & mask) | far
+        haze = 1.0 - np.exp(-dist / self.config.haze_distance)
+        planes = []
+        for level, h, s in zip(self._levels, self._horizon, sky, strict=True):
+            col = np.take(level, flat)
+            planes.append(np.where(hit, col + (h - col) * haze, s).astype(np.uint8))
+        return cv2.merge(planes)
