@@ -121,7 +121,8 @@ class Kcf:
         c = self.config
         self._scale, self._tw, self._th = self._geometry(box)
         self._win = (self._tw / self._scale, self._th / self._scale)  # window size in frame pixels
-        self._cos = np.outer(np.hanning(self._th), np.hanning(self._tw)).astype(np.float32)
+        cos = np.outer(np.hanning(self._th), np.hanning(self._tw)).astype(np.float32)
+        self._cos_gain, self._cos_offset = cos * np.float32(1 / 255.0), cos * np.float32(0.5)
         sigma = np.sqrt(box.width * box.height) * self._scale * c.output_sigma_factor
         self._yf = cv2.dft(_gaussian_labels(self._th, self._tw, max(sigma, 0.5)))
         delta = np.zeros((self._th, self._tw), dtype=np.float32)
@@ -156,7 +157,7 @@ class Kcf:
         patch = cv2.getRectSubPix(crop, (w, h), (center[0] - x0, center[1] - y0), patchType=cv2.CV_32F)
         if patch.shape != (self._th, self._tw):
             patch = cv2.resize(patch, (self._tw, self._th), interpolation=cv2.INTER_AREA)
-        return (patch * np.float32(1 / 255.0) - np.float32(0.5)) * self._cos
+        return patch * self._cos_gain - self._cos_offset  # (pixel / 255 - 0.5) * cosine window
 
     def _kernel(self, xf: np.ndarray, yf: np.ndarray, xx: float, yy: float) -> np.ndarray:
         """Gaussian kernel correlation of two windows given their spectra (and squared norms)."""
@@ -201,7 +202,7 @@ class Kcf:
         self.box = BoundingBox(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
         x = self._features(frame, self.box.center)
         xf = cv2.dft(x)
-        self._alphaf = (1 - eta) * self._alphaf + eta * self._solve(xf, float(np.vdot(x, x)))
-        self._x = (1 - eta) * self._x + eta * x
-        self._xf = (1 - eta) * self._xf + eta * xf
+        self._alphaf = cv2.addWeighted(self._alphaf, 1 - eta, self._solve(xf, float(np.vdot(x, x))), eta, 0.0)
+        self._x = cv2.addWeighted(self._x, 1 - eta, x, eta, 0.0)
+        self._xf = cv2.addWeighted(self._xf, 1 - eta, xf, eta, 0.0)
         self._xx = float(np.vdot(self._x, self._x))

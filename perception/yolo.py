@@ -40,7 +40,7 @@ def _block(c_in: int, c_out: int, stride: int) -> nn.Sequential:
 
 
 class YoloTiny(nn.Module):
-    """Outputs a list of (N, 5, H/s, W/s) maps for s in STRIDES: objectness logit, tx, ty, tw, th."""
+    """Outputs a (N, 5, H/s, W/s) map for each s in STRIDES: objectness logit, tx, ty, tw, th."""
 
     def __init__(self, config: YoloConfig | None = None) -> None:
         super().__init__()
@@ -61,11 +61,11 @@ class YoloTiny(nn.Module):
             with torch.no_grad():
                 bias[0] = prior
 
-    def forward(self, x: torch.Tensor) -> list[torch.Tensor]:
+    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         p3 = self.c3(self.stem(x))
         p4 = self.c4(p3)
         up = nn.functional.interpolate(p4, size=p3.shape[-2:], mode="nearest")
-        return [self.head8(self.fuse(torch.cat((p3, up), 1))), self.head16(p4)]
+        return self.head8(self.fuse(torch.cat((p3, up), 1))), self.head16(p4)
 
 
 def _scaled_hwc(image: np.ndarray) -> np.ndarray:
@@ -148,8 +148,11 @@ DEFAULT_WEIGHTS = Path(__file__).resolve().parent / "data" / "yolo_tiny.pt"
 class YoloDetector(Detector):
     """The shipped (or any compatible) YOLO weights on RGB frames.
 
-    ``backend="torch"`` runs eager torch in channels-last memory; ``"onnx"`` exports the model
-    once (to a temporary file) and runs ONNX Runtime, about 1.5x faster on one core.
+    ``backend="torch"`` runs the model traced and frozen by TorchScript (batch norms folded into the
+    convolutions, no Python between layers) in channels-last memory: measured on this project's
+    2-core VM, 0.57 -> 0.32 ms on a 96 px region and 3.5 -> 2.2 ms on a 400 x 304 frame against
+    eager torch, outputs within 3e-5 of eager's (the folding's rounding). ``"onnx"`` exports the
+    model once (to a temporary file) and runs ONNX Runtime.
     ``threads`` sets the intra-op threads (1 beside simulation workers, see measurements).
     """
 
@@ -165,6 +168,13 @@ class YoloDetector(Detector):
         self._threads = threads
         self.model = self.model.to(memory_format=torch.channels_last)  # type: ignore[call-overload]  # stub lacks it
         self._session = self._onnx_session() if backend == "onnx" else None
+        self._frozen = self._freeze() if backend == "torch" else None
+
+    def _freeze(self) -> torch.jit.ScriptModule:
+        """The model traced on a frame-sized input and frozen; convolutions take any size."""
+        example = torch.zeros(1, 3, 304, 400).contiguous(memory_format=torch.channels_last)
+        with torch.inference_mode(False), torch.no_grad():
+            return torch.jit.freeze(torch.jit.trace(self.model, example))
 
     def _onnx_session(self):
         try:
@@ -189,7 +199,8 @@ class YoloDetector(Detector):
                                   self.model.config.max_log_size)
         if torch.get_num_threads() != self._threads:
             torch.set_num_threads(self._threads)
-        return raw_boxes(self.model, image, self.score_floor)
+        assert self._frozen is not None  # the torch backend freezes at construction
+        return raw_boxes(self._frozen, image, self.score_floor, self.model.config.max_log_size)
 
     def detect(self, image: np.ndarray) -> list[Detection]:
         boxes, scores = self.raw(image)
@@ -206,14 +217,17 @@ def decode_clipped(maps: list[np.ndarray], size: tuple[int, int], score_floor: f
     return boxes, scores
 
 
-def raw_boxes(model: YoloTiny, image: np.ndarray, score_floor: float) -> tuple[np.ndarray, np.ndarray]:
-    """The torch model's decoded, clipped boxes on an RGB frame (the detector's and a training run's
-    validation alike); the caller sets the threads."""
+def raw_boxes(model: YoloTiny | torch.jit.ScriptModule, image: np.ndarray, score_floor: float,
+              max_log_size: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """A torch model's decoded, clipped boxes on an RGB frame (the detector's frozen model and a
+    training run's eager one alike); the caller sets the threads. ``max_log_size`` defaults to the
+    eager model's config."""
     with torch.inference_mode():
         # an HWC array seen as NCHW is channels-last memory already: no transpose copy, no reorder
         t = torch.from_numpy(_scaled_hwc(image)).permute(2, 0, 1)[None]
         maps = [m.numpy() for m in model(t)]
-    return decode_clipped(maps, image.shape[:2], score_floor, model.config.max_log_size)
+    limit = model.config.max_log_size if max_log_size is None else max_log_size
+    return decode_clipped(maps, image.shape[:2], score_floor, limit)
 
 
 def detections(boxes: np.ndarray, scores: np.ndarray, iou_threshold: float, source: str) -> list[Detection]:
