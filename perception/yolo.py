@@ -170,10 +170,14 @@ class YoloDetector(Detector):
         self._session = self._onnx_session() if backend == "onnx" else None
         self._frozen = self._freeze() if backend == "torch" else None
 
-    def _freeze(self) -> torch.jit.ScriptModule:
-        """The model traced on a frame-sized input and frozen; convolutions take any size."""
+    def _freeze(self) -> torch.jit.ScriptModule | YoloTiny:
+        """The model traced on a frame-sized input and frozen (convolutions take any size); the
+        eager model where this torch has no TorchScript (deprecated in recent releases; 2.13 has it)."""
+        if not (hasattr(torch.jit, "trace") and hasattr(torch.jit, "freeze")):
+            return self.model
         example = torch.zeros(1, 3, 304, 400).contiguous(memory_format=torch.channels_last)
-        with torch.inference_mode(False), torch.no_grad():
+        with torch.inference_mode(False), torch.no_grad(), warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)
             return torch.jit.freeze(torch.jit.trace(self.model, example))
 
     def _onnx_session(self):
