@@ -53,10 +53,14 @@ class PipelineConfig:
     """``threshold``: YOLO's confidence threshold (in the env it is ``detector.threshold``).
 
     ``appearance_min = -1`` turns the appearance check off; ``redetect_side = 0`` makes every
-    re-detection search the whole frame. ``PipelineConfig.paper()`` does both. ``ego_motion``: the
-    env passes the camera's motion between processed frames (the tracker uses any motion it is given).
+    re-detection search the whole frame. ``ego_motion``: the env passes the camera's motion between
+    processed frames (the tracker uses any motion it is given; a tracker that takes none ignores it).
     ``verify_every = N > 0``: every N-th KCF frame after a (re)training that passes the checks is
     verified by YOLO as if rejected (region first), a bound on how long a drifted filter can go unseen.
+    Both are on by default, as chosen on the development sequences (``docs/perception_tuning.md``).
+    ``PipelineConfig.paper()`` is the published flowchart: no appearance check, whole-frame
+    re-detection, no camera motion, no verification; ``PipelineConfig.previous()`` the default of
+    the release before camera motion (the checks and the region, neither addition).
     """
 
     threshold: float = DETECTION_THRESHOLD
@@ -72,8 +76,8 @@ class PipelineConfig:
     redetect_factor: float = 3.0
     velocity_smoothing: float = 0.0
     search_at_prediction: bool = False
-    ego_motion: bool = False
-    verify_every: int = 0
+    ego_motion: bool = True
+    verify_every: int = 5
 
     def __post_init__(self) -> None:
         if not 0 < self.threshold < 1:
@@ -95,7 +99,12 @@ class PipelineConfig:
     @classmethod
     def paper(cls, **overrides: Any) -> PipelineConfig:
         """The paper's flowchart as published: physics and APCE checks, whole-frame re-detection."""
-        return replace(cls(appearance_min=-1.0, redetect_side=0), **overrides)
+        return replace(cls.previous(appearance_min=-1.0, redetect_side=0), **overrides)
+
+    @classmethod
+    def previous(cls, **overrides: Any) -> PipelineConfig:
+        """The default before camera motion: appearance check and region re-detection only."""
+        return replace(cls(ego_motion=False, verify_every=0), **overrides)
 
 
 class YoloKcfTracker(Tracker):

@@ -122,10 +122,9 @@ class TrackerFrontEnd(FrontEnd):
 
     def __init__(self, tracker: Tracker, intrinsics: CameraIntrinsics | None = None) -> None:
         """With ``intrinsics`` the tracker is given the camera's motion since the frame it last
-        processed (``PipelineConfig.ego_motion``); it must accept one (``Tracker.accepts_motion``)."""
-        if intrinsics is not None and not tracker.accepts_motion:
-            raise ConfigError(f"pipeline.ego_motion is set but tracker {tracker.name!r} takes no camera motion; "
-                              "allowed with yolo_kcf")
+        processed (``PipelineConfig.ego_motion``), if it accepts one (``Tracker.accepts_motion``)."""
+        if not tracker.accepts_motion:
+            intrinsics = None
         self.tracker = tracker
         self.source = tracker.name
         self.intrinsics = intrinsics

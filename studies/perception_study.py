@@ -51,7 +51,7 @@ from studies.training.detector_data import load_rgb, read_labels
 
 TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf", "yolo_kcf_ego")
 # the ego-motion row's settings, chosen on the development sequences (docs/perception_tuning.md)
-EGO = PipelineConfig(ego_motion=True, verify_every=5)
+EGO = PipelineConfig()  # the default: camera motion and verification every 5th KCF frame
 PLOT_SEQUENCE = "random_complex_0"
 
 
@@ -80,11 +80,14 @@ def camera_motions(items: Sequence, intrinsics: CameraIntrinsics) -> list[Camera
 
 
 def make_tracker(name: str, detector: YoloDetector, ego: PipelineConfig | None = None) -> Tracker:
-    """``yolo_kcf_paper`` is the published flowchart (``PipelineConfig.paper()``), ``yolo_kcf``
-    chasebench's default with the appearance check and region re-detection, ``yolo_kcf_ego`` the
-    default given the camera's motion between frames (``ego``: its pipeline settings)."""
+    """``yolo_kcf_paper`` is the published flowchart (``PipelineConfig.paper()``), ``yolo_kcf`` the
+    previous release's default (appearance check and region re-detection, no camera motion:
+    ``PipelineConfig.previous()``), ``yolo_kcf_ego`` today's default, given the camera's motion
+    between frames (``ego``: its pipeline settings)."""
     if name == "yolo_kcf_paper":
         return YoloKcfTracker(detector, PipelineConfig.paper())
+    if name == "yolo_kcf":
+        return YoloKcfTracker(detector, PipelineConfig.previous())
     if name == "yolo_kcf_ego":
         return YoloKcfTracker(detector, ego or EGO)
     return tracker_class(name)(detector)  # type: ignore[call-arg]  # trackers take their detector

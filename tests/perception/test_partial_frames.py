@@ -41,6 +41,15 @@ def test_the_tracker_on_requested_pixels_only_matches_it_on_whole_frames():
     env = ActiveTrackingEnv(dataclasses.replace(config, camera=dataclasses.replace(config.camera, roi=False)))
     ctl = make("pid")
     sc = env.config.scenario
+    live = env._perception.tracker
+    motions = []  # the camera motion the env hands its tracker each frame (the default uses it)
+    live_update = live.update_pixels
+
+    def recording_update(pixels, motion=None):
+        motions.append(motion)
+        return live_update(pixels, motion)
+
+    live.update_pixels = recording_update
     _, info = env.reset(seed=0)
     ctl.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits, 0))
     frames, boxes = [env.frame().rgb.copy()], [info["measurement"].box]
@@ -50,13 +59,13 @@ def test_the_tracker_on_requested_pixels_only_matches_it_on_whole_frames():
         boxes.append(info["measurement"].box)
         if term or trunc:
             break
-    reference = env._perception.tracker.stats
-    tracker = YoloKcfTracker(env._perception.tracker.detector)
+    reference = live.stats
+    tracker = YoloKcfTracker(live.detector, live.config)
     rng = np.random.default_rng(0)
     area = []
-    for frame, box in zip(frames, boxes, strict=True):
+    for frame, box, motion in zip(frames, boxes, motions, strict=True):
         pixels = NoisyPixels(frame, rng)
-        det = tracker.update_pixels(pixels)
+        det = tracker.update_pixels(pixels, motion)
         assert (det.box if det else None) == box
         if pixels.asked:
             area.append(sum((x1 - x0) * (y1 - y0) for x0, y0, x1, y1 in pixels.asked) / frame[..., 0].size)

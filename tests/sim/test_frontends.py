@@ -43,7 +43,6 @@ def test_unknown_front_end_is_refused():
 def test_ego_motion_gives_the_tracker_the_chasers_turn_and_only_yolo_kcf_takes_it():
     from dataclasses import replace
 
-    from controllers.typed_config import ConfigError
     from perception.pipeline import PipelineConfig
 
     config = EnvConfig(perception="yolo_kcf")
@@ -58,5 +57,7 @@ def test_ego_motion_gives_the_tracker_the_chasers_turn_and_only_yolo_kcf_takes_i
     # every frame after the first comes with the camera's motion since the one before
     assert env._perception.tracker.stats["ego_motion_frames"] == 20
     env.close()
-    with pytest.raises(ConfigError, match="tracker 'yolo' takes no camera motion"):
-        ActiveTrackingEnv(replace(EnvConfig(perception="yolo"), pipeline=PipelineConfig(ego_motion=True)))
+    # a tracker that takes no motion (YOLO alone) is given none: the default's ego_motion is YOLO-KCF's
+    yolo = ActiveTrackingEnv(replace(EnvConfig(perception="yolo"), pipeline=PipelineConfig(ego_motion=True)))
+    assert yolo._perception.intrinsics is None
+    yolo.close()
