@@ -106,3 +106,40 @@ def test_kcf_on_rgb_frames_matches_grayscale():
         assert np.allclose(g.box.center, c.box.center, atol=0.05)
         gray_kcf.update(np.clip(f, 0, 255).astype(np.uint8).astype(np.float32), g.box)
         rgb_kcf.update(to_rgb(f), c.box)
+
+
+def _reference_response(kcf: Kcf, x: np.ndarray, z: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The TPAMI 2015 equations with numpy's complex FFT in float64: train on window x with labels
+    y, then the response on window z (Gaussian kernel, lambda added to the kernel's spectrum)."""
+    c, n = kcf.config, x.size
+
+    def k(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        ab = np.real(np.fft.ifft2(np.fft.fft2(a) * np.conj(np.fft.fft2(b))))
+        return np.exp(-np.maximum(0.0, (np.vdot(a, a) + np.vdot(b, b) - 2 * ab) / n) / c.kernel_sigma**2)
+
+    alphaf = np.fft.fft2(y) / (np.fft.fft2(k(x, x)) + c.lambda_)
+    return np.real(np.fft.ifft2(alphaf * np.fft.fft2(k(z, x))))
+
+
+def test_kcf_on_packed_spectra_matches_the_paper_equations_in_float64():
+    # the filter runs on OpenCV's packed real DFT in float32; the same equations on numpy's complex
+    # FFT in float64 must give the same response map to float32 rounding, which the ridge
+    # regression's 1 / lambda amplifies: scipy's float32 FFTs (the previous release) are 9e-4 off
+    # here, this filter 4e-4; 2e-3 of the peak allows that and fails on a wrong formula (a float32
+    # cv2.divSpectrums, whose epsilon regularises again, was 4e-2 off)
+    rng = np.random.default_rng(3)
+    frame = cv2.GaussianBlur(rng.uniform(0, 255, (240, 320)).astype(np.float32), (0, 0), 1.5)
+    kcf = Kcf()
+    box = BoundingBox(150.0, 110.0, 170.0, 130.0)
+    kcf.init(frame, box)
+    x = kcf._features(frame, box.center).astype(np.float64)
+    z_center = (163.4, 118.7)
+    z = kcf._features(frame, z_center).astype(np.float64)
+    sigma = np.sqrt(box.width * box.height) * kcf._scale * kcf.config.output_sigma_factor
+    th, tw = x.shape
+    labels = np.exp(-0.5 * ((np.arange(th) - th // 2)[:, None] ** 2 + (np.arange(tw) - tw // 2)[None, :] ** 2)
+                    / sigma**2)
+    labels = np.roll(labels, (-(th // 2), -(tw // 2)), axis=(0, 1))
+    expected = _reference_response(kcf, x, z, labels)
+    got = kcf.detect(frame, center=z_center).response
+    assert np.abs(got - expected).max() < 2e-3 * np.abs(expected).max()
