@@ -9,11 +9,13 @@ study:
   perception: yolo_kcf
   hardware: none
   seed: 0
-  workers: 2
+  workers: 0
   env:
     pipeline:
       appearance_min: -1
       redetect_side: 0
+      ego_motion: false
+      verify_every: 0
   controller_config: {}
   save_episodes: none
   step_budget_s: 1.0
@@ -122,6 +124,7 @@ env:
     velocity_smoothing: 0.0
     search_at_prediction: false
     ego_motion: false
+    verify_every: 0
   airframe: x450
   hardware: none
 controllers:
