@@ -8,7 +8,7 @@ study:
   perception: yolo
   hardware: slow_detector
   seed: 0
-  workers: 2
+  workers: 0
   env: {}
   controller_config: {}
   save_episodes: none
@@ -117,6 +117,8 @@ env:
     redetect_factor: 3.0
     velocity_smoothing: 0.0
     search_at_prediction: false
+    ego_motion: true
+    verify_every: 5
   airframe: x450
   hardware: slow_detector
 controllers:
