@@ -37,6 +37,8 @@ def per_dist(root: Path, base: Path) -> dict[str, Path]:
 SECTIONS: dict[str, Callable[[Path], str]] = {
     "sim_speed": lambda root: benchmark_table(root / "docs/results/sim_speed.txt"),
     "controller_latency": lambda root: benchmark_table(root / "docs/results/controller_latency.txt"),
+    "kcf_speed": lambda root: benchmark_table(root / "docs/results/kcf_speed.txt"),
+    "detector_speed": lambda root: benchmark_table(root / "docs/results/detector_speed.txt"),
     "case_full": lambda root: case_table(per_dist(root, FULL)),
     "case_projected": lambda root: case_table(per_dist(root, PROJECTED)),
     "flowchart": lambda root: ablation_table(root / "docs/results/full_flowchart/nominal", root / FULL / "nominal",
