@@ -34,3 +34,22 @@ def test_model_card_ships_beside_the_weights():
     assert card["command"].startswith("python studies/train_detector.py")
     assert {"seed", "train_config", "val", "parameters"} <= set(card)
     assert DEFAULT_WEIGHTS.stat().st_size < 5_000_000
+
+
+@pytest.mark.parametrize("name", sorted(BOXES))
+def test_the_frozen_model_gives_the_eager_models_boxes(detector, name):
+    # the torch backend runs the TorchScript-frozen model (batch norms folded into the convolutions);
+    # folding only reorders float32 arithmetic, so every box above the floor must be the eager model's
+    # to 1e-3 px and its score to 1e-4 (measured: 3e-5), on the frame and on a 96 px region of it
+    from perception.yolo import raw_boxes
+
+    assert detector._frozen is not detector.model  # torch 2.13 has TorchScript: the frozen path runs
+    image = cv2.cvtColor(cv2.imread(str(DATA / name)), cv2.COLOR_BGR2RGB)
+    x, y = (int(v) for v in np.array(BOXES[name][:2]))
+    x0, y0 = max(0, min(x - 40, image.shape[1] - 96)), max(0, min(y - 40, image.shape[0] - 96))
+    for crop in (image, np.ascontiguousarray(image[y0:y0 + 96, x0:x0 + 96])):
+        frozen_boxes, frozen_scores = detector.raw(crop)
+        eager_boxes, eager_scores = raw_boxes(detector.model, crop, detector.score_floor)
+        assert len(frozen_boxes) == len(eager_boxes) > 0
+        np.testing.assert_allclose(frozen_boxes, eager_boxes, atol=1e-3)
+        np.testing.assert_allclose(frozen_scores, eager_scores, atol=1e-4)
