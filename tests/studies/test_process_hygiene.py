@@ -63,7 +63,9 @@ def test_a_killed_parent_leaves_no_workers(tmp_path):
     kids = _workers_started(proc, 2)
     proc.kill()
     proc.wait(timeout=10)
-    assert _wait_gone(kids, timeout=10) == []  # they poll their parent every 0.5 s
+    # they poll their parent every 0.5 s once started; a worker still importing when the parent dies
+    # (seen with the machine three times oversubscribed) notices only after its imports: 30 s
+    assert _wait_gone(kids, timeout=30) == []
 
 
 @pytest.mark.parametrize("signum, code, word", [(signal.SIGTERM, 143, "terminated (SIGTERM)"),
