@@ -25,8 +25,11 @@ Defaults and why:
 Frames are RGB uint8 or grayscale (0-255). An RGB frame is cut to the search window before its
 conversion to gray, which saves converting the whole 400 x 300 frame (50 us) every frame.
 
-The box size is fixed between initialisations (no scale search): in the tracking pipeline YOLO
-re-detections refresh it.
+By default the box size is fixed between initialisations: in the tracking pipeline YOLO
+re-detections refresh it. ``scale_step > 1`` searches three scales per detection (the window and
+the box times 1/step, 1 and step; the off-unit peaks weighted by ``scale_weight``, as in the
+multi-scale KCF of Li and Zhu 2014); measured on the development sequences in
+``docs/perception_tuning.md``, it is off.
 """
 
 from __future__ import annotations
@@ -52,8 +55,13 @@ class KcfConfig:
     interp_factor: float = 0.075
     min_window: int = 48
     max_window: int = 96
+    scale_step: float = 1.0
+    scale_weight: float = 0.95
 
     def __post_init__(self) -> None:
+        if not (self.scale_step >= 1 and 0 < self.scale_weight <= 1):
+            raise ValueError(f"kcf.scale_step={self.scale_step}, scale_weight={self.scale_weight}: allowed "
+                             "scale_step >= 1 (1: no scale search) and 0 < scale_weight <= 1")
         if not self.padding >= 0:
             raise ValueError(f"kcf.padding={self.padding} is invalid: allowed >= 0")
         if not 0 < self.interp_factor <= 1:
@@ -112,7 +120,7 @@ class Kcf:
         """The frame pixels a window around ``center`` reads: the current filter's, or the one
         ``init`` on ``box`` would train (what a caller renders before ``init``/``detect``/``update``)."""
         if box is None:
-            w, h = round(self._win[0]), round(self._win[1])
+            w, h = round(self._win[0] * self.config.scale_step), round(self._win[1] * self.config.scale_step)
         else:
             scale, tw, th = self._geometry(box)
             w, h = round(tw / scale), round(th / scale)
@@ -141,13 +149,13 @@ class Kcf:
         """(width, height) of the filter's template, in template pixels (the FFT size)."""
         return self._tw, self._th
 
-    def _features(self, frame: np.ndarray, center: tuple[float, float]) -> np.ndarray:
+    def _features(self, frame: np.ndarray, center: tuple[float, float], zoom: float = 1.0) -> np.ndarray:
         """The search window around ``center`` resampled to the template size, normalised and windowed.
 
         The window's pixels (and a 2 px margin) are cut out and turned gray before the sub-pixel
         resampling: 4x cheaper than ``cv2.getRectSubPix`` on the RGB frame, and the same pixels
-        (a margin on the frame's border is replicated either way)."""
-        w, h = round(self._win[0]), round(self._win[1])
+        (a margin on the frame's border is replicated either way). ``zoom`` scales the window read."""
+        w, h = round(self._win[0] * zoom), round(self._win[1] * zoom)
         fh, fw = frame.shape[:2]
         x0, y0 = max(math.floor(center[0] - w / 2) - 2, 0), max(math.floor(center[1] - h / 2) - 2, 0)
         x1, y1 = min(math.ceil(center[0] + w / 2) + 3, fw), min(math.ceil(center[1] + h / 2) + 3, fh)
@@ -184,17 +192,25 @@ class Kcf:
         if self.box is None:
             raise RuntimeError("Kcf.detect before init")
         cx, cy = self.box.center if center is None else (float(center[0]), float(center[1]))
-        z = self._features(frame, (cx, cy))
-        kzf = cv2.dft(self._kernel(cv2.dft(z), self._xf, float(np.vdot(z, z)), self._xx))
-        response = cv2.idft(cv2.mulSpectrums(self._alphaf, kzf, 0), flags=_INVERSE)
+        step = self.config.scale_step
+        best: tuple[float, float, np.ndarray] | None = None
+        for zoom in ((1.0,) if step == 1 else (1.0, 1 / step, step)):
+            z = self._features(frame, (cx, cy), zoom)
+            kzf = cv2.dft(self._kernel(cv2.dft(z), self._xf, float(np.vdot(z, z)), self._xx))
+            r = cv2.idft(cv2.mulSpectrums(self._alphaf, kzf, 0), flags=_INVERSE)
+            score = float(r.max()) * (1.0 if zoom == 1.0 else self.config.scale_weight)
+            if best is None or score > best[0]:
+                best = (score, zoom, r)
+        assert best is not None
+        _, zoom, response = best
         _, _, _, (px, py) = cv2.minMaxLoc(response)
         sy, sx = _subpixel(response, py, px)
         if sy > self._th / 2:
             sy -= self._th
         if sx > self._tw / 2:
             sx -= self._tw
-        nx, ny = cx + sx / self._scale, cy + sy / self._scale
-        w, h = self.box.width, self.box.height
+        nx, ny = cx + sx * zoom / self._scale, cy + sy * zoom / self._scale
+        w, h = self.box.width * zoom, self.box.height * zoom
         box = BoundingBox(nx - w / 2, ny - h / 2, nx + w / 2, ny + h / 2)
         return KcfResult(box, response, float(response[py, px]), apce(response))
 
@@ -206,6 +222,10 @@ class Kcf:
         eta = self.config.interp_factor
         assert self.box is not None, "Kcf.update() before init()"
         (cx, cy), w, h = box.center, self.box.width, self.box.height
+        if self.config.scale_step != 1 and box.width > 0 and self.box.width > 0:
+            zoom = box.width / self.box.width  # a scale the search chose: the box and the window follow
+            w, h = w * zoom, h * zoom
+            self._win, self._scale = (self._win[0] * zoom, self._win[1] * zoom), self._scale / zoom
         self.box = BoundingBox(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
         x = self._features(frame, self.box.center)
         xf = cv2.dft(x)

@@ -39,6 +39,7 @@ from controllers.typed_config import merge, parse_overrides
 from perception.box import BoundingBox, Detection
 from perception.camera_model import CameraIntrinsics
 from perception.camera_motion import CameraMotion
+from perception.kcf import KcfConfig
 from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.registry import tracker_class
 from perception.tracking import Tracker
@@ -79,17 +80,18 @@ def camera_motions(items: Sequence, intrinsics: CameraIntrinsics) -> list[Camera
     return out
 
 
-def make_tracker(name: str, detector: YoloDetector, ego: PipelineConfig | None = None) -> Tracker:
+def make_tracker(name: str, detector: YoloDetector, ego: PipelineConfig | None = None,
+                 ego_kcf: KcfConfig | None = None) -> Tracker:
     """``yolo_kcf_paper`` is the published flowchart (``PipelineConfig.paper()``), ``yolo_kcf`` the
     previous release's default (appearance check and region re-detection, no camera motion:
     ``PipelineConfig.previous()``), ``yolo_kcf_ego`` today's default, given the camera's motion
-    between frames (``ego``: its pipeline settings)."""
+    between frames (``ego``, ``ego_kcf``: its pipeline and KCF settings)."""
     if name == "yolo_kcf_paper":
         return YoloKcfTracker(detector, PipelineConfig.paper())
     if name == "yolo_kcf":
         return YoloKcfTracker(detector, PipelineConfig.previous())
     if name == "yolo_kcf_ego":
-        return YoloKcfTracker(detector, ego or EGO)
+        return YoloKcfTracker(detector, ego or EGO, ego_kcf)
     return tracker_class(name)(detector)  # type: ignore[call-arg]  # trackers take their detector
 
 
@@ -130,14 +132,15 @@ def _trackers(raw: str) -> list[str]:
     return ["yolo", *(n for n in TRACKERS if n in names and n != "yolo")]
 
 
-def _ego_config(settings: list[str]) -> PipelineConfig:
-    """``EGO`` with the ``--ego-set`` changes, typed and validated as any config override."""
-    fields = {f.name for f in dataclasses.fields(PipelineConfig)}
+def _overridden(base: Any, settings: list[str], flag: str, section: str) -> Any:
+    """``base`` (a config dataclass) with ``flag``'s KEY=VALUE changes, typed and validated as any
+    config override."""
+    fields = {f.name for f in dataclasses.fields(base)}
     for item in settings:
         key, sep, raw = item.partition("=")
         if key not in fields or not sep or not raw:
-            raise ValueError(f"--ego-set {item!r} is invalid: allowed KEY=VALUE with KEY one of {', '.join(fields)}")
-    return merge(EGO, parse_overrides(settings), "pipeline")
+            raise ValueError(f"{flag} {item!r} is invalid: allowed KEY=VALUE with KEY one of {', '.join(fields)}")
+    return merge(base, parse_overrides(settings), section)
 
 
 def _intrinsics(folder: Path) -> CameraIntrinsics:
@@ -159,9 +162,12 @@ def main() -> int:
     p.add_argument("--ego-set", action="append", default=[], metavar="KEY=VALUE",
                    help="a PipelineConfig setting of yolo_kcf_ego over its defaults (ego_motion, verify_every=5), "
                         "e.g. physics_px=8 (repeat for more)")
+    p.add_argument("--kcf-set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a KcfConfig setting of yolo_kcf_ego's filter, e.g. scale_step=1.05 (repeat for more)")
     args = p.parse_args()
     trackers = _trackers(args.trackers)
-    ego = _ego_config(args.ego_set)
+    ego = _overridden(EGO, args.ego_set, "--ego-set", "pipeline")
+    ego_kcf = _overridden(KcfConfig(), args.kcf_set, "--kcf-set", "kcf")
     detector = YoloDetector(args.weights, backend=args.backend, threads=1)  # bad weights fail first
     if args.data in DEFAULT_SETS:
         ensure_set(args.data)
@@ -178,7 +184,7 @@ def main() -> int:
         motions = camera_motions(items, intrinsics) if "yolo_kcf_ego" in trackers else None
         results = {}
         for tracker_name in trackers:
-            tracker = make_tracker(tracker_name, detector, ego)
+            tracker = make_tracker(tracker_name, detector, ego, ego_kcf)
             dets, seconds = run_sequence(tracker, frames, motions if tracker.accepts_motion and
                                          tracker_name == "yolo_kcf_ego" else None)
             results[tracker_name] = (dets, seconds, dict(tracker.stats))

@@ -143,3 +143,29 @@ def test_kcf_on_packed_spectra_matches_the_paper_equations_in_float64():
     expected = _reference_response(kcf, x, z, labels)
     got = kcf.detect(frame, center=z_center).response
     assert np.abs(got - expected).max() < 2e-3 * np.abs(expected).max()
+
+
+def test_the_scale_search_follows_a_growing_target_and_is_off_by_default():
+    # a textured 20 px square grows 4 % a frame for 8 frames (to 27.4 px) in place. The scale search
+    # (step 1.04) follows it, with a lag: the off-unit peaks are weighted 0.95 and the model adapts
+    # over about 13 frames (measured: 23.4 px). It must have stepped up at least twice (21.6 px) and
+    # not past the truth; the default filter keeps its 20 px box
+    rng = np.random.default_rng(5)
+    bg = cv2.GaussianBlur(rng.uniform(0, 255, (240, 320)).astype(np.float32), (0, 0), 3)
+    texture = cv2.GaussianBlur(rng.uniform(0, 255, (64, 64)).astype(np.float32), (0, 0), 1)
+
+    def frame(side: float) -> np.ndarray:
+        f = bg.copy()
+        n = round(side)
+        f[120 - n // 2:120 - n // 2 + n, 160 - n // 2:160 - n // 2 + n] = cv2.resize(texture, (n, n))
+        return f
+
+    box = BoundingBox(150.0, 110.0, 170.0, 130.0)
+    fixed, scaled = Kcf(), Kcf(KcfConfig(scale_step=1.04))
+    for kcf in (fixed, scaled):
+        kcf.init(frame(20.0), box)
+        for k in range(1, 9):
+            res = kcf.detect(frame(20.0 * 1.04**k))
+            kcf.update(frame(20.0 * 1.04**k), res.box)
+    assert fixed.box.width == pytest.approx(20.0)
+    assert 20.0 * 1.04**2 <= scaled.box.width <= 20.0 * 1.04**8

@@ -100,6 +100,8 @@ CASES = [
     ("perception_study.py", ["--weights", "{d}/bad.pt"], "not chasebench YOLO weights"),
     ("perception_study.py", ["--ego-set", "nosuch=1"], "--ego-set 'nosuch=1' is invalid: allowed KEY=VALUE"),
     ("perception_study.py", ["--ego-set", "physics_px=-3"], "physics_px, apce_ratio must be > 0"),
+    ("perception_study.py", ["--kcf-set", "scale_step=0.5"], "kcf.scale_step=0.5, scale_weight=0.95: allowed"),
+    ("perception_study.py", ["--kcf-set", "nosuch=1"], "--kcf-set 'nosuch=1' is invalid: allowed KEY=VALUE"),
 ]
 
 
