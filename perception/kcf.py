@@ -193,16 +193,14 @@ class Kcf:
             raise RuntimeError("Kcf.detect before init")
         cx, cy = self.box.center if center is None else (float(center[0]), float(center[1]))
         step = self.config.scale_step
-        best: tuple[float, float, np.ndarray] | None = None
+        responses = []
         for zoom in ((1.0,) if step == 1 else (1.0, 1 / step, step)):
             z = self._features(frame, (cx, cy), zoom)
             kzf = cv2.dft(self._kernel(cv2.dft(z), self._xf, float(np.vdot(z, z)), self._xx))
-            r = cv2.idft(cv2.mulSpectrums(self._alphaf, kzf, 0), flags=_INVERSE)
-            score = float(r.max()) * (1.0 if zoom == 1.0 else self.config.scale_weight)
-            if best is None or score > best[0]:
-                best = (score, zoom, r)
-        assert best is not None
-        _, zoom, response = best
+            responses.append((zoom, cv2.idft(cv2.mulSpectrums(self._alphaf, kzf, 0), flags=_INVERSE)))
+        weight = self.config.scale_weight
+        zoom, response = responses[0] if len(responses) == 1 else max(
+            responses, key=lambda zr: float(zr[1].max()) * (1.0 if zr[0] == 1.0 else weight))
         _, _, _, (px, py) = cv2.minMaxLoc(response)
         sy, sx = _subpixel(response, py, px)
         if sy > self._th / 2:
