@@ -48,7 +48,7 @@ class WorkerPool:
             return
         if self._pool is None:
             self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
-                                             initializer=init_worker)
+                                             initializer=init_worker, initargs=(os.getpid(),))
         finished = False
         try:
             futures = [self._pool.submit(run_episode, t) for t in todo]

@@ -57,10 +57,14 @@ def interrupts_handled() -> bool:
     return signal.getsignal(signal.SIGINT) in (_raise_stop, signal.SIG_IGN)
 
 
-def init_worker() -> None:
-    """Pool initializer: ignore SIGINT, and exit when the parent is gone (SIGKILL included)."""
+def init_worker(parent: int) -> None:
+    """Pool initializer: ignore SIGINT, and exit when the parent (its pid, given by the parent) is
+    gone, SIGKILL included. The pid comes from the parent because a worker still importing when the
+    parent dies would read its reaper's pid from ``os.getppid()`` and never notice (seen: workers of
+    a killed study alive an hour later, PPid 1)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    parent = os.getppid()
+    if os.getppid() != parent:
+        os._exit(1)  # orphaned before we started
 
     def watch() -> None:
         while True:

@@ -64,7 +64,7 @@ def test_a_killed_parent_leaves_no_workers(tmp_path):
     proc.kill()
     proc.wait(timeout=10)
     # they poll their parent every 0.5 s once started; a worker still importing when the parent dies
-    # (seen with the machine three times oversubscribed) notices only after its imports: 30 s
+    # (seen with the machine three times oversubscribed) checks its parent's pid right after: 30 s
     assert _wait_gone(kids, timeout=30) == []
 
 
@@ -105,3 +105,14 @@ def test_a_cli_study_with_a_plugin_calling_sys_exit_writes_its_outputs(tmp_path)
     assert proc.returncode == 0, proc.stderr
     rows = (tmp_path / "episodes.csv").read_text().splitlines()
     assert len(rows) == 3 and "SystemExit: 0" in rows[2]
+
+
+def test_a_worker_whose_parent_died_before_it_started_exits():
+    # the race behind workers left alive with PPid 1: the parent is gone by the time the pool
+    # initializer runs, so the initializer must compare with the pid the parent handed it
+    import sys
+
+    code = "from studies.harness.stopping import init_worker; init_worker(2**22 + 12345); print('alive')"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
+                          cwd=HERE.parents[1])
+    assert done.returncode == 1 and "alive" not in done.stdout
