@@ -83,10 +83,14 @@ class TrainingOptions:
 
     ``max_steps``: training episode length (the paper 500, evaluation 1000). ``shaping``: the
     potential-based distance shaping coefficient per metre (0: the paper's reward only).
+    ``distance_weight``: the weight of the paper's distance term ``R_t`` in the training reward
+    (1: the paper's). Unlike shaping it changes which policy is optimal: a named deviation, an
+    ablation against the faithful reward, and the evaluation reward stays the paper's.
     ``normalize_observation`` / ``normalize_reward``: SB3's ``VecNormalize``."""
 
     max_steps: int = 500
     shaping: float = 0.0
+    distance_weight: float = 1.0
     normalize_observation: bool = False
     normalize_reward: bool = False
 
@@ -95,6 +99,8 @@ class TrainingOptions:
             raise ConfigError(f"training.max_steps={self.max_steps} is invalid: allowed >= 1")
         if not (math.isfinite(self.shaping) and self.shaping >= 0):
             raise ConfigError(f"training.shaping={self.shaping} is invalid: allowed a number >= 0")
+        if not (math.isfinite(self.distance_weight) and self.distance_weight >= 0):
+            raise ConfigError(f"training.distance_weight={self.distance_weight} is invalid: allowed a number >= 0")
 
 
 _SB3_DEFAULTS = {"learning_rate": 3e-4, "n_steps": 2048, "batch_size": 64, "ent_coef": 0.0}
@@ -171,20 +177,23 @@ class TrainingSetup:
         return PolicyCard(self.env_config().observation, 1.0, 0.5, training, normalization)
 
 
-def env_factory(config: EnvConfig, shaping: float = 0.0, gamma: float = 0.99) -> Callable[[], gym.Env]:
+def env_factory(config: EnvConfig, shaping: float = 0.0, gamma: float = 0.99,
+                distance_weight: float = 1.0) -> Callable[[], gym.Env]:
     """A picklable maker of one discrete-action training env (for SubprocVecEnv workers)."""
-    return _EnvMaker(config, shaping, gamma)
+    return _EnvMaker(config, shaping, gamma, distance_weight)
 
 
 class DistanceShaping(gym.Wrapper):
     """Adds ``gamma Phi(s') - Phi(s)`` with ``Phi = -coef |d - d*|`` (true distance), and ``Phi = 0``
     at a terminal state, so the shaped task has the paper's optimal policies (Ng et al. 1999); a
-    time-limit truncation is not terminal (SB3 bootstraps there). ``info["task_return"]`` at the
-    episode's end is its return under the paper's reward alone, for the learning curves."""
+    time-limit truncation is not terminal (SB3 bootstraps there). With ``distance_weight`` w != 1
+    it also adds ``(w - 1) R_t``, which is not shaping: it changes the task (see ``TrainingOptions``).
+    ``info["task_return"]`` at the episode's end is its return under the paper's reward alone, for
+    the learning curves."""
 
-    def __init__(self, env: gym.Env, coef: float, gamma: float) -> None:
+    def __init__(self, env: gym.Env, coef: float, gamma: float, distance_weight: float = 1.0) -> None:
         super().__init__(env)
-        self.coef, self.gamma = coef, gamma
+        self.coef, self.gamma, self.extra_distance = coef, gamma, distance_weight - 1.0
         self.desired = cast(ActiveTrackingEnv, env.unwrapped).config.scenario.desired_distance
 
     def _potential(self, info: dict[str, Any]) -> float:
@@ -200,6 +209,8 @@ class DistanceShaping(gym.Wrapper):
         self._return += float(reward)
         phi = 0.0 if terminated else self._potential(info)
         shaped = float(reward) + self.gamma * phi - self._phi
+        if self.extra_distance:
+            shaped += self.extra_distance * info["reward_terms"].distance
         self._phi = phi
         if terminated or truncated:
             info["task_return"] = self._return
@@ -227,11 +238,12 @@ class _EnvMaker:
     config: EnvConfig
     shaping: float = 0.0
     gamma: float = 0.99
+    distance_weight: float = 1.0
 
     def __call__(self) -> gym.Env:
         env: gym.Env = DiscreteActions(ActiveTrackingEnv(self.config))
-        if self.shaping > 0:
-            env = DistanceShaping(env, self.shaping, self.gamma)
+        if self.shaping > 0 or self.distance_weight != 1.0:
+            env = DistanceShaping(env, self.shaping, self.gamma, self.distance_weight)
         return LeanInfo(env)
 
 
@@ -243,7 +255,7 @@ def make_vec(setup: TrainingSetup, seed: int, n_envs: int | None = None, monitor
     cls: type[DummyVecEnv] | type[SubprocVecEnv] = VEC_ENVS[setup.vec_env] if n > 1 else DummyVecEnv
     kwargs = {"start_method": "spawn"} if cls is SubprocVecEnv else None
     t = setup.training
-    maker = env_factory(setup.env_config(), t.shaping, setup.sb3.gamma)
+    maker = env_factory(setup.env_config(), t.shaping, setup.sb3.gamma, t.distance_weight)
     venv = make_vec_env(maker, n_envs=n, seed=seed, vec_env_cls=cls, vec_env_kwargs=kwargs,
                         monitor_dir=monitor_dir, monitor_kwargs={"override_existing": not append_monitor})
     if t.normalize_observation or t.normalize_reward:

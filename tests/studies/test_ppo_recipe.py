@@ -45,6 +45,30 @@ def test_distance_shaping_adds_gamma_phi_next_minus_phi_and_zero_potential_when_
     assert info["task_return"] == pytest.approx(task, abs=1e-9)  # the learning curves log the paper's return
 
 
+def test_distance_weight_adds_the_extra_distance_term_and_logs_the_papers_return():
+    """w != 1 is a named change of the task: (w - 1) R_t on top of the shaped reward, nothing else."""
+    gamma, coef, weight = 0.9, 0.5, 3.0
+    plain = DistanceShaping(DiscreteActions(ActiveTrackingEnv(EnvConfig(perception="projected"))), coef, gamma)
+    weighted = DistanceShaping(DiscreteActions(ActiveTrackingEnv(EnvConfig(perception="projected"))), coef, gamma,
+                               weight)
+    plain.reset(seed=4)
+    weighted.reset(seed=4)
+    seen_distance = False
+    for _ in range(60):
+        _, r_plain, term, trunc, _ = plain.step(HOVER)
+        _, r_weighted, _, _, info = weighted.step(HOVER)
+        r_t = info["reward_terms"].distance
+        seen_distance |= r_t > 0.1
+        assert r_weighted - r_plain == pytest.approx((weight - 1.0) * r_t, abs=1e-12)
+        if term or trunc:
+            break
+    assert seen_distance  # the term was really exercised, not zero throughout
+    plain.close()
+    weighted.close()
+    with pytest.raises(ConfigError, match="training.distance_weight=-1"):
+        recipe("authors", {"training": {"distance_weight": -1.0}})
+
+
 def test_recipes_differ_only_in_how_they_optimise():
     paper, _ = recipe("paper", {})
     assert (paper.learning_rate, paper.batch_size, paper.ent_coef, paper.n_steps) == (1e-4, 256, 0.05, 1024)
