@@ -183,9 +183,11 @@ class FpvCamera:
         return p.ER_BULLET_HARDWARE_OPENGL
 
     def render(self, client: int, cam_pos: np.ndarray, r_wc: np.ndarray, backdrop: Backdrop,
-               lighting: Lighting | None = None, rect: Rect | None = None) -> Frame:
+               lighting: Lighting | None = None, rect: Rect | None = None,
+               labels: np.ndarray | None = None) -> Frame:
         """Render the bodies seen from ``cam_pos`` (orientation ``r_wc``) over ground and sky: the
-        whole frame, or only the pixels of ``rect`` (a frame of the rect's size)."""
+        whole frame, or only the pixels of ``rect`` (a frame of the rect's size). ``labels`` maps
+        the client's body ids to the frame's segmentation ids (its last entry is -1, for no body)."""
         cfg = self.config
         extra = lighting.kwargs() if lighting is not None else {}
         whole = rect is None or rect == (0, 0, cfg.width, cfg.height)
@@ -200,5 +202,7 @@ class FpvCamera:
         )
         rgb = np.array(np.reshape(rgba, (h, w, 4))[:, :, :3], dtype=np.uint8)
         segm = np.array(np.reshape(seg, (h, w)), dtype=np.int32)
+        if labels is not None:
+            segm = labels[segm]
         backdrop.paint(rgb, segm, cam_pos, r_wc, self._xn, self._yn, (x0, y0))
         return Frame(rgb, segm)

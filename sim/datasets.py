@@ -43,6 +43,7 @@ from sim.bullet import pybullet as p
 from sim.camera import CameraConfig, FpvCamera, Frame, Lighting
 from sim.maneuvers import CircleManeuver, LineManeuver, Maneuver, RandomManeuver, SineManeuver
 from sim.quadrotor import QuadrotorModel, create_body, hull_points, ray_points
+from sim.render_scene import RenderScene
 from sim.scenery import SceneryConfig
 from sim.sensing import TargetProjector, TargetView
 from sim.world import World
@@ -89,6 +90,7 @@ class EvalSetConfig:
             raise ConfigError(f"dt={self.dt}, operator_lag={self.operator_lag}: allowed > 0")
 
 
+RIG_TARGET_COLOR = (0.10, 0.10, 0.12, 1.0)
 MANEUVERS = ("line", "sine", "circle", "random")
 BACKGROUNDS = ("plain", "complex")
 
@@ -122,6 +124,7 @@ class RenderRig:
         self._hull = hull_points(model.airframe)
         self._rays = ray_points(model.airframe)
         self._model = model
+        self._scene = RenderScene(lambda cid: create_body(cid, model.airframe, (0, 0, -50), 0.0, RIG_TARGET_COLOR))
 
     def new_scene(self, rng: np.random.Generator, vary_sky: bool = False) -> None:
         """Fresh seeded scenery; with ``vary_sky`` the sky colours and haze are drawn too."""
@@ -133,8 +136,8 @@ class RenderRig:
                               haze_distance=float(rng.uniform(600.0, 2500.0)))
         bodies = self.world.reset(scenery, rng)
         self.backdrop = Backdrop(scenery, bodies.ground)
-        self.target = create_body(self.world.client, self._model.airframe, (0, 0, -50), 0.0,
-                                   (0.10, 0.10, 0.12, 1.0))
+        self._scene.reset(self.world.scenery_plan)
+        self.target = create_body(self.world.client, self._model.airframe, (0, 0, -50), 0.0, RIG_TARGET_COLOR)
         self.projector = TargetProjector(self.camera, self._hull, self._rays, self.target)
 
     def shot(self, cam_pos: np.ndarray, r_wc: np.ndarray, target_pos: np.ndarray, target_rot: np.ndarray,
@@ -142,10 +145,11 @@ class RenderRig:
         quat = Rotation.from_matrix(target_rot).as_quat().tolist()
         p.resetBasePositionAndOrientation(self.target, target_pos.tolist(), quat, physicsClientId=self.world.client)
         view = self.projector.view(self.world, cam_pos, r_wc, target_pos, target_rot)
-        self.world.ensure_visuals()
-        return self.camera.render(self.world.client, cam_pos, r_wc, self.backdrop, lighting), view
+        pose = (tuple(target_pos.tolist()), tuple(quat))
+        return self._scene.render(self.camera, cam_pos, r_wc, self.backdrop, pose, self.target, lighting=lighting), view
 
     def close(self) -> None:
+        self._scene.close()
         self.world.close()
 
 

@@ -33,7 +33,8 @@ from sim.config import EnvConfig
 from sim.frontends import make_front_end
 from sim.lazy_frame import LazyFrame
 from sim.maneuvers import Maneuver, distribution
-from sim.quadrotor import Quadrotor, QuadrotorModel, hull_points, ray_points
+from sim.quadrotor import Quadrotor, QuadrotorModel, create_body, hull_points, ray_points
+from sim.render_scene import RenderScene
 from sim.reward import RewardTerms, reward_terms
 from sim.sensing import TargetProjector, TargetView
 from sim.wind import Wind
@@ -109,6 +110,8 @@ class ActiveTrackingEnv(gym.Env):
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
         self.observation_space = gym.spaces.Box(self._obs.low_flat, self._obs.high_flat, dtype=np.float32)
         self.world = World(sc.physics_hz)
+        airframe = self.model.airframe
+        self._scene = RenderScene(lambda cid: create_body(cid, airframe, (0.0, 0.0, -50.0), 0.0, TARGET_COLOR))
         self.maneuver: Maneuver | None = None
         self._frame: LazyFrame | None = None
 
@@ -123,6 +126,7 @@ class ActiveTrackingEnv(gym.Env):
         )
         bodies = self.world.reset(self.config.scenery, rng_scene)
         self._backdrop = Backdrop(self.config.scenery, bodies.ground)
+        self._scene.reset(self.world.scenery_plan)
         cid = self.world.client
         self.chaser = Quadrotor(cid, self.model, (0.0, 0.0, sc.altitude), 0.0, sc.physics_hz, CHASER_COLOR)
         self.chaser.hide_from_cameras()
@@ -282,10 +286,8 @@ class ActiveTrackingEnv(gym.Env):
 
     def _render(self, rect: Rect | None) -> Frame:
         cam_pos, r_wc = self._cam
-        world = self.world
-        world.ensure_visuals()
-        world.show_tiles(self.camera.sees(world.tile_corners, cam_pos, r_wc, rect))
-        return self.camera.render(world.client, cam_pos, r_wc, self._backdrop, rect=rect)
+        return self._scene.render(self.camera, cam_pos, r_wc, self._backdrop, self.target.pose(), self.target.body,
+                                  rect)
 
     def render(self):
         if self.render_mode == "rgb_array":
@@ -293,6 +295,7 @@ class ActiveTrackingEnv(gym.Env):
         return None
 
     def close(self) -> None:
+        self._scene.close()
         self.world.close()
 
 

@@ -220,6 +220,10 @@ class Quadrotor:
         """Velocity set-point (level frame) held until the next call."""
         self._cmd = cmd
 
+    def pose(self) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
+        """Position and quaternion exactly as PyBullet holds them (what a render copy is given)."""
+        return p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
+
     def state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Position (world), rotation matrix world<-body, velocity (world), angular velocity (world)."""
         pos, orn = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)

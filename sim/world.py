@@ -5,29 +5,23 @@ bodies, textures or state.
 
 PyBullet frees neither a triangle mesh's collision shape on ``resetSimulation`` nor any visual
 shape, even on disconnect (measured: 2.7 MB per scenery, whichever of removeBody, removeCollisionShape
-or a reconnect is tried). So the world creates each scenery mesh only when something can touch it:
-the visual mesh before the first rendered frame, the collision mesh when a ray or a body comes
-within reach of the scenery's top. An episode at altitude then creates neither, and its results
-are exactly those of a world that created both (a segment above a mesh's top cannot hit it).
-
-The visual mesh is cut into ground tiles (``VISUAL_TILE_M``), each its own body, so a render of part
-of the frame can hide the tiles outside its view (``show_tiles``): TinyRenderer skips a fully
-transparent body, and otherwise pays for every triangle of it.
+or a reconnect is tried). So the world creates the scenery's collision mesh only when a ray or a
+body comes within reach of its top: an episode at altitude creates none, and its results are
+exactly those of a world that created it (a segment above a mesh's top cannot hit it). The
+scenery's visual mesh is not in this client at all: the camera draws it in a client of its own
+(``sim.render_scene``), where its tiles cost the physics steps nothing.
 """
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass
 
 import numpy as np
 
 from sim.bullet import pybullet as p
-from sim.scenery import Mesh, SceneryConfig, atlas_texture, savannah_plan
+from sim.scenery import Mesh, SceneryConfig, SceneryPlan, savannah_plan
 
 GROUND_Z = 0.0
-VISUAL_TILE_M = 80.0  # 59 tiles over the default 320 m disc
-_SHOWN, _HIDDEN = (1.0, 1.0, 1.0, 1.0), (1.0, 1.0, 1.0, 0.0)
 
 
 class SimulationError(RuntimeError):
@@ -57,13 +51,10 @@ class World:
         p.setTimeStep(1.0 / self.physics_hz, physicsClientId=cid)
         ground = self._ground(scenery)
         plan = savannah_plan(scenery, rng)
-        self._unseen = None if plan.empty else plan
-        self._untouched = None if plan.empty else plan
+        self.scenery_plan: SceneryPlan | None = None if plan.empty else plan  # what a render scene draws
+        self._untouched = self.scenery_plan
         self.scenery_top = GROUND_Z if plan.empty else float(plan.top)
         self.scenery_body: int | None = None
-        self.tile_bodies: list[int] = []
-        self.tile_corners = np.zeros((0, 8, 3))
-        self._tile_shown = np.zeros(0, dtype=bool)
         self.bodies = SceneBodies(ground)
         return self.bodies
 
@@ -73,39 +64,6 @@ class World:
         if self._untouched is not None and lowest_z <= self.scenery_top:
             plan, self._untouched = self._untouched, None
             self.scenery_body = self._static_collision(plan.mesh())
-
-    def ensure_visuals(self) -> None:
-        """Give the scenery its visual mesh, once per episode, before the first rendered frame.
-
-        PyBullet never frees visual shapes (2.6 MB per episode measured, even across a reconnect),
-        so episodes that render nothing (projected perception, PPO training) must not create one.
-        Collisions and ray tests use the collision mesh made at reset either way."""
-        if self._unseen is None:
-            return
-        mesh, self._unseen = self._unseen.mesh(), None
-        cid = self.client
-        tex = p.loadTexture(atlas_texture(), physicsClientId=cid)
-        corners = []
-        for tile in mesh.tiles(VISUAL_TILE_M):
-            visual = p.createVisualShape(p.GEOM_MESH, vertices=tile.vertices.tolist(),
-                                         indices=tile.indices.tolist(), uvs=tile.uvs.tolist(),
-                                         normals=tile.normals.tolist(), physicsClientId=cid)
-            if visual < 0:
-                raise SimulationError(f"PyBullet refused a scenery tile ({len(tile.vertices)} vertices)")
-            body = p.createMultiBody(0, -1, visual, (0, 0, 0), useMaximalCoordinates=True, physicsClientId=cid)
-            p.changeVisualShape(body, -1, textureUniqueId=tex, rgbaColor=_SHOWN, physicsClientId=cid)
-            self.tile_bodies.append(body)
-            corners.append(list(itertools.product(*zip(tile.vertices.min(axis=0), tile.vertices.max(axis=0),
-                                                          strict=True))))
-        self.tile_corners = np.array(corners, dtype=np.float64).reshape(-1, 8, 3)
-        self._tile_shown = np.ones(len(self.tile_bodies), dtype=bool)
-
-    def show_tiles(self, shown: np.ndarray) -> None:
-        """Make the scenery tiles with ``shown`` True visible to the cameras and the rest not."""
-        for i in np.flatnonzero(shown != self._tile_shown):
-            p.changeVisualShape(self.tile_bodies[i], -1, rgbaColor=_SHOWN if shown[i] else _HIDDEN,
-                                physicsClientId=self.client)
-        self._tile_shown = shown.copy()
 
     def _ground(self, scenery: SceneryConfig) -> int:
         """The ground's collision plane; its pixels are painted by ``sim.backdrop``."""

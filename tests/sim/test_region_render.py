@@ -1,5 +1,5 @@
-"""Rendering part of the frame: a region alone gives the whole frame's pixels, and culled scenery
-tiles change nothing they could not show."""
+"""Rendering part of the frame: a region alone gives the whole frame's pixels, culled scenery tiles
+change nothing they could not show, and the render client draws the physics target to the bit."""
 
 import dataclasses
 
@@ -10,6 +10,7 @@ from scipy.spatial.transform import Rotation
 from sim import ActiveTrackingEnv
 from sim.config import EnvConfig
 from sim.lazy_frame import LazyFrame
+from sim.render_scene import SCENERY_ID, VISUAL_TILE_M
 from sim.scenery import SceneryConfig, savannah_mesh
 
 # The issue's bound on pixels that differ between a region rendered alone and the same pixels of
@@ -26,7 +27,6 @@ def env():
     e.reset(seed=3)
     for _ in range(5):
         e.step(np.zeros(4, dtype=np.float32))
-    e.world.ensure_visuals()
     yield e
     e.close()
 
@@ -40,9 +40,13 @@ def poses(env):
         yield env.camera.pose(np.array([60.0, 10.0, 15.0]), body)
 
 
+def render(env, cam_pos, r_wc, rect=None, cull=True):
+    return env._scene.render(env.camera, cam_pos, r_wc, env._backdrop, env.target.pose(), env.target.body, rect,
+                             cull=cull)
+
+
 def whole_unculled(env, cam_pos, r_wc):
-    env.world.show_tiles(np.ones(len(env.world.tile_bodies), dtype=bool))
-    return env.camera.render(env.world.client, cam_pos, r_wc, env._backdrop)
+    return render(env, cam_pos, r_wc, cull=False)
 
 
 def test_a_region_rendered_alone_has_the_whole_frames_pixels(env):
@@ -51,12 +55,11 @@ def test_a_region_rendered_alone_has_the_whole_frames_pixels(env):
         whole = whole_unculled(env, cam_pos, r_wc)
         for rect in RECTS:
             x0, y0, x1, y1 = rect
-            env.world.show_tiles(env.camera.sees(env.world.tile_corners, cam_pos, r_wc, rect))
-            part = env.camera.render(env.world.client, cam_pos, r_wc, env._backdrop, rect=rect)
+            part = render(env, cam_pos, r_wc, rect)
             ref_rgb, ref_seg = whole.rgb[y0:y1, x0:x1], whole.segmentation[y0:y1, x0:x1]
             differs = (part.rgb != ref_rgb).any(axis=2) | (part.segmentation != ref_seg)
             assert differs.mean() <= MAX_DIFFERING, (rect, differs.mean())
-            seen_scenery |= bool(np.isin(ref_seg, env.world.tile_bodies).any())
+            seen_scenery |= bool((ref_seg >= SCENERY_ID).any())
     assert seen_scenery, "no region showed scenery: the test would not see a wrongly culled tile"
 
 
@@ -77,18 +80,38 @@ def test_the_backdrop_of_a_region_is_the_whole_frames_to_the_bit(env):
 
 def test_culling_whole_frames_changes_no_pixel(env):
     for cam_pos, r_wc in poses(env):
-        shown = env.camera.sees(env.world.tile_corners, cam_pos, r_wc)
+        shown = env.camera.sees(env._scene.tile_corners, cam_pos, r_wc)
         whole = whole_unculled(env, cam_pos, r_wc)
-        env.world.show_tiles(shown)
-        culled = env.camera.render(env.world.client, cam_pos, r_wc, env._backdrop)
+        culled = render(env, cam_pos, r_wc)
         np.testing.assert_array_equal(culled.rgb, whole.rgb)
         np.testing.assert_array_equal(culled.segmentation, whole.segmentation)
     assert 0 < shown.sum() < len(shown), "the down-looking view should hide some tiles and show others"
 
 
+def test_the_render_client_draws_the_physics_target_to_the_bit():
+    """The camera draws a copy of the target in a client of its own; rendered in the physics client
+    itself (no scenery, so nothing else differs) the target gives the same pixels and labels."""
+    bare = dataclasses.replace(EnvConfig(perception="projected"), scenery=SceneryConfig(trees=0, bushes=0))
+    e = ActiveTrackingEnv(bare)
+    try:
+        e.reset(seed=7)
+        compared = 0
+        for step in range(40):
+            e.step(np.array([0.0, 0.0, 0.0, 0.1 * np.sin(step / 5)], dtype=np.float32))
+            cam_pos, r_wc = e._cam
+            ours = render(e, cam_pos, r_wc)
+            physics = e.camera.render(e.world.client, cam_pos, r_wc, e._backdrop)
+            np.testing.assert_array_equal(ours.rgb, physics.rgb)
+            np.testing.assert_array_equal(ours.segmentation, physics.segmentation)
+            compared += bool((physics.segmentation == e.target.body).any())
+        assert compared >= 20  # the target was in view on 26 of the 40 frames: its pixels were compared
+    finally:
+        e.close()
+
+
 def test_tiles_partition_the_scenery_mesh():
     mesh = savannah_mesh(SceneryConfig(), np.random.default_rng(2))
-    tiles = mesh.tiles(80.0)
+    tiles = mesh.tiles(VISUAL_TILE_M)
     whole = {tuple(np.round(mesh.vertices[t].ravel(), 9)) for t in mesh.indices.reshape(-1, 3)}
     parts = [tuple(np.round(m.vertices[t].ravel(), 9)) for m in tiles for t in m.indices.reshape(-1, 3)]
     assert len(parts) == len(whole) and set(parts) == whole
