@@ -141,26 +141,26 @@ class FpvCamera:
         m[1] = (h / rh) * full[1] + (1.0 - (h - 2 * y0) / rh) * full[3]  # NDC y = 1 - 2 v / h
         return m.T.reshape(-1).tolist()
 
-    def sees(self, corners: np.ndarray, cam_pos: np.ndarray, r_wc: np.ndarray, rect: Rect | None = None) -> np.ndarray:
-        """Which boxes, (T, 8, 3) world corners each, may cover a pixel of ``rect`` (default the frame).
+    def sees(self, centers: np.ndarray, half_extents: np.ndarray, cam_pos: np.ndarray, r_wc: np.ndarray,
+             rect: Rect | None = None) -> np.ndarray:
+        """Which axis-aligned boxes (T, 3 centres and half extents, world) may cover a pixel of ``rect``
+        (default the frame), with a pixel of margin.
 
-        Conservative: a box reaching behind the near plane counts as seen unless it lies wholly
-        behind; otherwise the bounding rectangle of its projected corners (which holds its image,
-        the box being convex) must meet the rect, with a pixel of margin.
-        """
-        if len(corners) == 0:
+        Conservative: a box is dropped only when it lies wholly outside one of the five planes that
+        bound the rect's view (its four sides through the camera centre, and the near plane); one
+        matrix product for all boxes."""
+        if len(centers) == 0:
             return np.zeros(0, dtype=bool)
         x0, y0, x1, y1 = rect or (0, 0, self.config.width, self.config.height)
-        pc = (corners - cam_pos) @ r_wc
-        z = pc[..., 2]
-        near = self.config.near
-        front = z > near
         k = self.intrinsics
-        zs = np.where(front, z, 1.0)
-        u, v = k.fx * pc[..., 0] / zs + k.cx, k.fy * pc[..., 1] / zs + k.cy
-        meets = ((u.min(axis=1) <= x1 + 1) & (u.max(axis=1) >= x0 - 1)
-                 & (v.min(axis=1) <= y1 + 1) & (v.max(axis=1) >= y0 - 1))
-        return np.where(front.all(axis=1), meets, front.any(axis=1))
+        a0, a1 = (x0 - 1 - k.cx) / k.fx, (x1 + 1 - k.cx) / k.fx
+        b0, b1 = (y0 - 1 - k.cy) / k.fy, (y1 + 1 - k.cy) / k.fy
+        # inward normals in optical coordinates: x >= a0 z, x <= a1 z, y >= b0 z, y <= b1 z, z >= near
+        normals = np.array([[1.0, 0.0, -a0], [-1.0, 0.0, a1], [0.0, 1.0, -b0], [0.0, -1.0, b1], [0.0, 0.0, 1.0]])
+        offsets = np.array([0.0, 0.0, 0.0, 0.0, self.config.near])
+        world = normals @ r_wc.T  # each normal in world coordinates
+        reach = (centers - cam_pos) @ world.T + half_extents @ np.abs(world).T  # the box's farthest point, per plane
+        return (reach >= offsets).all(axis=1)
 
     @staticmethod
     def _gl_view(cam_pos: np.ndarray, r_wc: np.ndarray) -> list[float]:

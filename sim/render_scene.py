@@ -19,7 +19,6 @@ mesh is created only for an episode that renders a frame.
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Callable
 
 import numpy as np
@@ -51,7 +50,8 @@ class RenderScene:
         self._client: int | None = None
         self._plan: SceneryPlan | None = None
         self._built = False
-        self.tile_corners = np.zeros((0, 8, 3))
+        self.tile_centers = np.zeros((0, 3))
+        self.tile_half_extents = np.zeros((0, 3))
         self._tile_bodies: list[int] = []
         self._shown = np.zeros(0, dtype=bool)
         self._target = -1
@@ -74,7 +74,7 @@ class RenderScene:
         cid = self._client
         p.resetSimulation(physicsClientId=cid)
         self._target = self._make_target(cid)
-        self._tile_bodies, corners = [], []
+        self._tile_bodies, lows, highs = [], [], []
         if self._plan is not None:
             tex = p.loadTexture(atlas_texture(), physicsClientId=cid)
             for tile in self._plan.mesh().tiles(VISUAL_TILE_M):
@@ -86,9 +86,10 @@ class RenderScene:
                 body = p.createMultiBody(0, -1, visual, (0, 0, 0), useMaximalCoordinates=True, physicsClientId=cid)
                 p.changeVisualShape(body, -1, textureUniqueId=tex, rgbaColor=_SHOWN, physicsClientId=cid)
                 self._tile_bodies.append(body)
-                corners.append(list(itertools.product(*zip(tile.vertices.min(axis=0), tile.vertices.max(axis=0),
-                                                              strict=True))))
-        self.tile_corners = np.array(corners, dtype=np.float64).reshape(-1, 8, 3)
+                lows.append(tile.vertices.min(axis=0))
+                highs.append(tile.vertices.max(axis=0))
+        low, high = np.array(lows, dtype=np.float64).reshape(-1, 3), np.array(highs, dtype=np.float64).reshape(-1, 3)
+        self.tile_centers, self.tile_half_extents = (low + high) / 2, (high - low) / 2
         self._shown = np.ones(len(self._tile_bodies), dtype=bool)
         n = p.getNumBodies(physicsClientId=cid)
         self._lut = np.full(n + 1, -1, dtype=np.int32)  # the last entry maps -1 (no body) to itself
@@ -112,7 +113,7 @@ class RenderScene:
         ``target_id``. ``cull`` hides the tiles that cannot cover a pixel of it (no pixel changes)."""
         if not self._built:
             self._build()
-        self.show(camera.sees(self.tile_corners, cam_pos, r_wc, rect) if cull
+        self.show(camera.sees(self.tile_centers, self.tile_half_extents, cam_pos, r_wc, rect) if cull
                   else np.ones(len(self._tile_bodies), dtype=bool))
         cid = self._client
         assert cid is not None

@@ -80,12 +80,35 @@ def test_the_backdrop_of_a_region_is_the_whole_frames_to_the_bit(env):
 
 def test_culling_whole_frames_changes_no_pixel(env):
     for cam_pos, r_wc in poses(env):
-        shown = env.camera.sees(env._scene.tile_corners, cam_pos, r_wc)
+        shown = env.camera.sees(env._scene.tile_centers, env._scene.tile_half_extents, cam_pos, r_wc)
         whole = whole_unculled(env, cam_pos, r_wc)
         culled = render(env, cam_pos, r_wc)
         np.testing.assert_array_equal(culled.rgb, whole.rgb)
         np.testing.assert_array_equal(culled.segmentation, whole.segmentation)
     assert 0 < shown.sum() < len(shown), "the down-looking view should hide some tiles and show others"
+
+
+def test_culling_keeps_every_box_with_a_point_in_the_rect_and_drops_some():
+    """The five-plane test may keep a box it could drop, never drop one that shows a pixel."""
+    from sim.camera import CameraConfig, FpvCamera
+
+    cam = FpvCamera(CameraConfig())
+    rng = np.random.default_rng(0)
+    body = Rotation.from_euler("ZY", [0.4, 0.3]).as_matrix()
+    cam_pos, r_wc = cam.pose(np.array([0.0, 0.0, 20.0]), body)
+    centers = rng.uniform(-150, 150, size=(400, 3)) + np.array([0, 0, 10.0])
+    half = rng.uniform(0.5, 20, size=(400, 3))
+    dropped = 0
+    for rect in [*RECTS, None]:
+        seen = cam.sees(centers, half, cam_pos, r_wc, rect)
+        x0, y0, x1, y1 = rect or (0, 0, 400, 300)
+        points = centers[:, None] + half[:, None] * rng.uniform(-1, 1, size=(400, 200, 3))
+        uvz = cam.project(points.reshape(-1, 3), cam_pos, r_wc).reshape(400, 200, 3)
+        inside = ((uvz[..., 2] > cam.config.near) & (uvz[..., 0] >= x0) & (uvz[..., 0] <= x1)
+                  & (uvz[..., 1] >= y0) & (uvz[..., 1] <= y1)).any(axis=1)
+        assert seen[inside].all(), rect
+        dropped += int((~seen).sum())
+    assert dropped > 1000  # it does cull: most boxes are out of a small rect's view
 
 
 def test_the_render_client_draws_the_physics_target_to_the_bit():
