@@ -66,26 +66,6 @@ class Mesh:
     def empty(self) -> bool:
         return len(self.indices) == 0
 
-    def tiles(self, size: float) -> list[Mesh]:
-        """The mesh cut into square ground tiles of ``size`` metres, by triangle centroid.
-
-        A renderer that draws a region of the frame skips the tiles it cannot see: TinyRenderer
-        pays for every triangle of a visible body, whatever the region's size (measured: 5.5 ms of
-        a 6.3 ms 48 x 48 region went to the 38k scenery triangles).
-        """
-        if self.empty:
-            return []
-        tris = self.indices.reshape(-1, 3)
-        centroid = self.vertices[tris].mean(axis=1)
-        keys = np.floor(centroid[:, :2] / size).astype(np.int64)
-        _, tile_of = np.unique(keys, axis=0, return_inverse=True)
-        out = []
-        for t in range(int(tile_of.max()) + 1):
-            mine = tris[tile_of.reshape(-1) == t]
-            used, local = np.unique(mine.reshape(-1), return_inverse=True)
-            out.append(Mesh(self.vertices[used], local.astype(np.int64), self.uvs[used], self.normals[used]))
-        return out
-
 
 def _swatch_uv(index: int, rng: np.random.Generator) -> tuple[float, float]:
     row, col = divmod(index, ATLAS_CELLS)
@@ -166,11 +146,42 @@ class SceneryPlan:
 
     def mesh(self) -> Mesh:
         if self._mesh is None:
-            builder = _MeshBuilder()
-            for x, y, z0, z1, r0, r1, sides, uv, squash in self._prisms:
-                builder.prism(x, y, z0, z1, r0, r1, sides, uv, squash=squash)
-            self._mesh = builder.build()
+            self._mesh = _build(self._prisms)
         return self._mesh
+
+    def tiles(self, size: float) -> list[SceneryTile]:
+        """The prisms grouped into square ground tiles of ``size`` metres by their axis, each with
+        its bounds; a tile's mesh is built only when asked for.
+
+        A renderer that draws a region of the frame creates and shows only the tiles it can see:
+        TinyRenderer pays for every triangle of a shown body whatever the region's size (about
+        0.2 us each, measured), and building the whole mesh and its bodies was most of a rendered
+        episode's reset."""
+        groups: dict[tuple[int, int], list[tuple]] = {}
+        for prism in self._prisms:
+            groups.setdefault((math.floor(prism[0] / size), math.floor(prism[1] / size)), []).append(prism)
+        return [SceneryTile(groups[key]) for key in sorted(groups)]
+
+
+class SceneryTile:
+    """Some prisms of a scenery: conservative bounds at once, the mesh on demand."""
+
+    def __init__(self, prisms: list[tuple]) -> None:
+        self._prisms = prisms
+        reach = np.array([(x, y, max(r0, r1) * max(1.0, abs(squash)), z0, z1)
+                          for x, y, z0, z1, r0, r1, _, _, squash in prisms])
+        self.low = np.column_stack((reach[:, 0] - reach[:, 2], reach[:, 1] - reach[:, 2], reach[:, 3])).min(axis=0)
+        self.high = np.column_stack((reach[:, 0] + reach[:, 2], reach[:, 1] + reach[:, 2], reach[:, 4])).max(axis=0)
+
+    def mesh(self) -> Mesh:
+        return _build(self._prisms)
+
+
+def _build(prisms: list[tuple]) -> Mesh:
+    builder = _MeshBuilder()
+    for x, y, z0, z1, r0, r1, sides, uv, squash in prisms:
+        builder.prism(x, y, z0, z1, r0, r1, sides, uv, squash=squash)
+    return builder.build()
 
 
 def savannah_mesh(config: SceneryConfig, rng: np.random.Generator) -> Mesh:

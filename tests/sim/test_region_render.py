@@ -11,7 +11,7 @@ from sim import ActiveTrackingEnv
 from sim.config import EnvConfig
 from sim.lazy_frame import LazyFrame
 from sim.render_scene import SCENERY_ID, VISUAL_TILE_M
-from sim.scenery import SceneryConfig, savannah_mesh
+from sim.scenery import SceneryConfig, savannah_plan
 
 # The bound on pixels that differ between a region rendered alone and the same pixels of
 # the whole frame: the off-axis projection moves vertices by float rounding, which flips the
@@ -132,12 +132,17 @@ def test_the_render_client_draws_the_physics_target_to_the_bit():
         e.close()
 
 
-def test_tiles_partition_the_scenery_mesh():
-    mesh = savannah_mesh(SceneryConfig(), np.random.default_rng(2))
-    tiles = mesh.tiles(VISUAL_TILE_M)
-    whole = {tuple(np.round(mesh.vertices[t].ravel(), 9)) for t in mesh.indices.reshape(-1, 3)}
-    parts = [tuple(np.round(m.vertices[t].ravel(), 9)) for m in tiles for t in m.indices.reshape(-1, 3)]
-    assert len(parts) == len(whole) and set(parts) == whole
+def test_tiles_partition_the_scenery_mesh_within_their_bounds():
+    plan = savannah_plan(SceneryConfig(), np.random.default_rng(2))
+    mesh = plan.mesh()
+    tiles = plan.tiles(VISUAL_TILE_M)
+    whole = sorted(tuple(np.round(mesh.vertices[t].ravel(), 9)) for t in mesh.indices.reshape(-1, 3))
+    parts = []
+    for tile in tiles:
+        m = tile.mesh()
+        assert (m.vertices >= tile.low - 1e-9).all() and (m.vertices <= tile.high + 1e-9).all()
+        parts += [tuple(np.round(m.vertices[t].ravel(), 9)) for t in m.indices.reshape(-1, 3)]
+    assert sorted(parts) == whole and len(tiles) > 100
 
 
 def test_lazy_frame_renders_each_region_once_and_the_whole_frame_on_request():
