@@ -24,6 +24,7 @@ import pkgutil
 from dataclasses import dataclass
 from typing import Literal
 
+import cv2
 import numpy as np
 
 from controllers.typed_config import ConfigError
@@ -183,11 +184,9 @@ class FpvCamera:
         return p.ER_BULLET_HARDWARE_OPENGL
 
     def render(self, client: int, cam_pos: np.ndarray, r_wc: np.ndarray, backdrop: Backdrop,
-               lighting: Lighting | None = None, rect: Rect | None = None,
-               labels: np.ndarray | None = None) -> Frame:
+               lighting: Lighting | None = None, rect: Rect | None = None) -> Frame:
         """Render the bodies seen from ``cam_pos`` (orientation ``r_wc``) over ground and sky: the
-        whole frame, or only the pixels of ``rect`` (a frame of the rect's size). ``labels`` maps
-        the client's body ids to the frame's segmentation ids (its last entry is -1, for no body)."""
+        whole frame, or only the pixels of ``rect`` (a frame of the rect's size)."""
         cfg = self.config
         extra = lighting.kwargs() if lighting is not None else {}
         whole = rect is None or rect == (0, 0, cfg.width, cfg.height)
@@ -200,9 +199,7 @@ class FpvCamera:
             w, h, self._gl_view(cam_pos, r_wc), projection,
             shadow=0, renderer=self._renderer(client), physicsClientId=client, **extra,
         )
-        rgb = np.array(np.reshape(rgba, (h, w, 4))[:, :, :3], dtype=np.uint8)
+        rgb = cv2.cvtColor(np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4), cv2.COLOR_RGBA2RGB)  # 60x a slice copy
         segm = np.array(np.reshape(seg, (h, w)), dtype=np.int32)
-        if labels is not None:
-            segm = labels[segm]
         backdrop.paint(rgb, segm, cam_pos, r_wc, self._xn, self._yn, (x0, y0))
         return Frame(rgb, segm)

@@ -136,8 +136,8 @@ class RenderRig:
                               haze_distance=float(rng.uniform(600.0, 2500.0)))
         bodies = self.world.reset(scenery, rng)
         self.backdrop = Backdrop(scenery, bodies.ground)
-        self._scene.reset(self.world.scenery_plan)
         self.target = create_body(self.world.client, self._model.airframe, (0, 0, -50), 0.0, RIG_TARGET_COLOR)
+        self._scene.reset(self.world.scenery_plan, self.target)
         self.projector = TargetProjector(self.camera, self._hull, self._rays, self.target)
 
     def shot(self, cam_pos: np.ndarray, r_wc: np.ndarray, target_pos: np.ndarray, target_rot: np.ndarray,
@@ -146,7 +146,7 @@ class RenderRig:
         p.resetBasePositionAndOrientation(self.target, target_pos.tolist(), quat, physicsClientId=self.world.client)
         view = self.projector.view(self.world, cam_pos, r_wc, target_pos, target_rot)
         pose = (tuple(target_pos.tolist()), tuple(quat))
-        return self._scene.render(self.camera, cam_pos, r_wc, self.backdrop, pose, self.target, lighting=lighting), view
+        return self._scene.render(self.camera, cam_pos, r_wc, self.backdrop, pose, lighting=lighting), view
 
     def close(self) -> None:
         self._scene.close()

@@ -126,12 +126,12 @@ class ActiveTrackingEnv(gym.Env):
         )
         bodies = self.world.reset(self.config.scenery, rng_scene)
         self._backdrop = Backdrop(self.config.scenery, bodies.ground)
-        self._scene.reset(self.world.scenery_plan)
         cid = self.world.client
         self.chaser = Quadrotor(cid, self.model, (0.0, 0.0, sc.altitude), 0.0, sc.physics_hz, CHASER_COLOR)
         self.chaser.hide_from_cameras()
         self.target = Quadrotor(cid, self.model, (sc.target_ahead, 0.0, sc.altitude), 0.0,
                                 sc.physics_hz, TARGET_COLOR)
+        self._scene.reset(self.world.scenery_plan, self.target.body)
         self._projector = TargetProjector(self.camera, self._hull, ray_points(self.model.airframe),
                                           self.target.body)
         self.maneuver = options.get("maneuver") or self.distribution.sample(rng_maneuver)
@@ -286,8 +286,7 @@ class ActiveTrackingEnv(gym.Env):
 
     def _render(self, rect: Rect | None) -> Frame:
         cam_pos, r_wc = self._cam
-        return self._scene.render(self.camera, cam_pos, r_wc, self._backdrop, self.target.pose(), self.target.body,
-                                  rect)
+        return self._scene.render(self.camera, cam_pos, r_wc, self._backdrop, self.target.pose(), rect)
 
     def render(self):
         if self.render_mode == "rgb_array":

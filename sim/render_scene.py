@@ -14,8 +14,9 @@ A tile's body is created the first time a render can see it: most tiles of an ep
 view, and PyBullet never frees visual shapes (about 2.6 MB per rendered episode for the whole mesh,
 even across a reconnect), so an episode that renders nothing creates none.
 
-Segmentation keeps the physics meaning: the target copy's pixels carry the physics target's body
-id (the caller's), scenery pixels ``SCENERY_ID + tile``, and pixels of no body -1.
+Segmentation keeps the physics meaning without a per-pixel relabelling: the copy is created with
+the physics target's body id (bodies without shapes, which draw nothing, fill the ids below it),
+scenery tiles take the ids above it, and pixels of no body are -1.
 """
 
 from __future__ import annotations
@@ -30,7 +31,6 @@ from sim.camera import FpvCamera, Frame, Lighting, Rect
 from sim.scenery import SceneryPlan, SceneryTile, atlas_texture
 
 VISUAL_TILE_M = 20.0  # about 350 tiles over the default 320 m disc
-SCENERY_ID = 1 << 20  # above any body id of the physics client
 _SHOWN, _HIDDEN = (1.0, 1.0, 1.0, 1.0), (1.0, 1.0, 1.0, 0.0)
 
 Pose = tuple[tuple[float, float, float], tuple[float, float, float, float]]
@@ -58,12 +58,20 @@ class RenderScene:
         self._shown = np.zeros(0, dtype=bool)
         self._target = -1
         self._texture = -1
-        self._lut = np.full(1, -1, dtype=np.int32)
 
-    def reset(self, plan: SceneryPlan | None) -> None:
-        """A new episode's scenery (None: bare ground); nothing is created until the first render."""
+    def reset(self, plan: SceneryPlan | None, target_id: int) -> None:
+        """A new episode: its scenery (None: bare ground) and the physics target's body id, which the
+        copy takes. Nothing is created until the first render."""
+        if target_id < 0:
+            raise ValueError(f"target_id={target_id} is invalid: allowed a PyBullet body id >= 0")
         self._plan = None if plan is None or plan.empty else plan
+        self._target = target_id
         self._ready = False
+
+    @property
+    def scenery_ids(self) -> np.ndarray:
+        """Body ids (segmentation labels) of the tiles created so far."""
+        return self._bodies[self._bodies >= 0]
 
     @property
     def tiles_created(self) -> int:
@@ -74,8 +82,12 @@ class RenderScene:
             self._client = p.connect(p.DIRECT)
             if self._client < 0:
                 raise RenderSceneError("could not open a PyBullet DIRECT client for rendering")
-        p.resetSimulation(physicsClientId=self._client)
-        self._target = self._make_target(self._client)
+        cid = self._client
+        p.resetSimulation(physicsClientId=cid)
+        while p.getNumBodies(physicsClientId=cid) < self._target:
+            p.createMultiBody(0, -1, -1, physicsClientId=cid)  # no shape: never drawn, only takes an id
+        if self._make_target(cid) != self._target:
+            raise RenderSceneError(f"the render copy of the target did not get body id {self._target}")
         self._texture = -1
         self._tiles = [] if self._plan is None else self._plan.tiles(VISUAL_TILE_M)
         low = np.array([t.low for t in self._tiles], dtype=np.float64).reshape(-1, 3)
@@ -83,7 +95,6 @@ class RenderScene:
         self.tile_centers, self.tile_half_extents = (low + high) / 2, (high - low) / 2
         self._bodies = np.full(len(self._tiles), -1, dtype=np.int64)
         self._shown = np.zeros(len(self._tiles), dtype=bool)
-        self._lut = np.full(self._target + 2, -1, dtype=np.int32)  # the last entry maps -1 (no body) to -1
         self._ready = True
 
     def _create(self, index: int) -> None:
@@ -98,11 +109,6 @@ class RenderScene:
         body = p.createMultiBody(0, -1, visual, (0, 0, 0), useMaximalCoordinates=True, physicsClientId=cid)
         p.changeVisualShape(body, -1, textureUniqueId=self._texture, rgbaColor=_SHOWN, physicsClientId=cid)
         self._bodies[index] = body
-        if body + 2 > len(self._lut):
-            grown = np.full(2 * body + 2, -1, dtype=np.int32)
-            grown[:len(self._lut) - 1] = self._lut[:-1]
-            self._lut = grown
-        self._lut[body] = SCENERY_ID + index
 
     def show(self, shown: np.ndarray) -> None:
         """Make the tiles with ``shown`` True visible to the camera (creating them first) and the rest not."""
@@ -118,10 +124,10 @@ class RenderScene:
         self._shown = np.array(shown, dtype=bool)
 
     def render(self, camera: FpvCamera, cam_pos: np.ndarray, r_wc: np.ndarray, backdrop: Backdrop,
-               target_pose: Pose, target_id: int, rect: Rect | None = None, lighting: Lighting | None = None,
+               target_pose: Pose, rect: Rect | None = None, lighting: Lighting | None = None,
                cull: bool = True) -> Frame:
-        """The frame (or ``rect`` of it) with the target at ``target_pose``; its pixels are labelled
-        ``target_id``. ``cull`` shows only the tiles that may cover a pixel of it (no pixel changes)."""
+        """The frame (or ``rect`` of it) with the target at ``target_pose``. ``cull`` shows only the
+        tiles that may cover a pixel of it (no pixel changes)."""
         if not self._ready:
             self._start()
         self.show(camera.sees(self.tile_centers, self.tile_half_extents, cam_pos, r_wc, rect) if cull
@@ -129,8 +135,7 @@ class RenderScene:
         cid = self._client
         assert cid is not None
         p.resetBasePositionAndOrientation(self._target, target_pose[0], target_pose[1], physicsClientId=cid)
-        self._lut[self._target] = target_id
-        return camera.render(cid, cam_pos, r_wc, backdrop, lighting, rect, self._lut)
+        return camera.render(cid, cam_pos, r_wc, backdrop, lighting, rect)
 
     def close(self) -> None:
         if self._client is not None and p.isConnected(physicsClientId=self._client):

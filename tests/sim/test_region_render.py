@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 from sim import ActiveTrackingEnv
 from sim.config import EnvConfig
 from sim.lazy_frame import LazyFrame
-from sim.render_scene import SCENERY_ID, VISUAL_TILE_M
+from sim.render_scene import VISUAL_TILE_M
 from sim.scenery import SceneryConfig, savannah_plan
 
 # The bound on pixels that differ between a region rendered alone and the same pixels of
@@ -41,8 +41,7 @@ def poses(env):
 
 
 def render(env, cam_pos, r_wc, rect=None, cull=True):
-    return env._scene.render(env.camera, cam_pos, r_wc, env._backdrop, env.target.pose(), env.target.body, rect,
-                             cull=cull)
+    return env._scene.render(env.camera, cam_pos, r_wc, env._backdrop, env.target.pose(), rect, cull=cull)
 
 
 def whole_unculled(env, cam_pos, r_wc):
@@ -59,7 +58,7 @@ def test_a_region_rendered_alone_has_the_whole_frames_pixels(env):
             ref_rgb, ref_seg = whole.rgb[y0:y1, x0:x1], whole.segmentation[y0:y1, x0:x1]
             differs = (part.rgb != ref_rgb).any(axis=2) | (part.segmentation != ref_seg)
             assert differs.mean() <= MAX_DIFFERING, (rect, differs.mean())
-            seen_scenery |= bool((ref_seg >= SCENERY_ID).any())
+            seen_scenery |= bool(np.isin(ref_seg, env._scene.scenery_ids).any())
     assert seen_scenery, "no region showed scenery: the test would not see a wrongly culled tile"
 
 
