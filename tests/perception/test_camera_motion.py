@@ -48,7 +48,10 @@ def test_with_translation_and_depth_a_near_point_is_warped_exactly():
 
 def test_a_matrix_that_is_not_a_rotation_is_refused():
     with pytest.raises(ValueError, match="3 x 3 rotation matrix"):
-        CameraMotion(np.diag([1.0, 1.0, -1.0]), K)
+        CameraMotion(np.diag([1.0, 1.0, -1.0]), K)  # a reflection: orthonormal, left-handed
+    with pytest.raises(ValueError, match="3 x 3 rotation matrix"):
+        CameraMotion(np.eye(3) * (1 + 2e-6), K)  # a scaling just beyond the 1e-6 tolerance
+    CameraMotion(np.eye(3) * (1 + 2e-7), K)  # within it
     with pytest.raises(ValueError, match="translation must be 3 finite metres"):
         CameraMotion(np.eye(3), K, np.array([0.0, np.nan, 0.0]))
 
