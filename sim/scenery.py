@@ -73,51 +73,47 @@ def _swatch_uv(index: int, rng: np.random.Generator) -> tuple[float, float]:
     return ((col + jitter[0]) / ATLAS_CELLS, (row + jitter[1]) / ATLAS_CELLS)
 
 
-class _MeshBuilder:
-    def __init__(self) -> None:
-        self.v: list[np.ndarray] = []
-        self.i: list[np.ndarray] = []
-        self.uv: list[np.ndarray] = []
-        self.n: list[np.ndarray] = []
-        self.count = 0
+def _build(prisms: list[tuple]) -> Mesh:
+    """The closed (possibly tapered) prisms ``(x, y, z0, z1, r0, r1, sides, uv, squash)``, from z0
+    (radius r0) to z1 (radius r1), as one mesh, in their order.
 
-    def prism(self, x: float, y: float, z0: float, z1: float, r0: float, r1: float,
-              sides: int, uv: tuple[float, float], squash: float = 1.0) -> None:
-        """A closed (possibly tapered) prism from z0 (radius r0) to z1 (radius r1)."""
-        ang = np.linspace(0.0, 2 * math.pi, sides, endpoint=False)
-        ring = np.stack((np.cos(ang), np.sin(ang) * squash), axis=1)
-        bottom = np.column_stack((x + r0 * ring[:, 0], y + r0 * ring[:, 1], np.full(sides, z0)))
-        top = np.column_stack((x + r1 * ring[:, 0], y + r1 * ring[:, 1], np.full(sides, z1)))
-        centers = np.array([[x, y, z0], [x, y, z1]])
-        verts = np.vstack((bottom, top, centers))
-        normals = np.vstack((
-            np.column_stack((ring, np.zeros(sides))), np.column_stack((ring, np.zeros(sides))),
-            [[0, 0, -1], [0, 0, 1]],
-        ))
-        b = self.count
-        k = np.arange(sides)
-        k1 = (k + 1) % sides
-        sides_tris = np.concatenate((
-            np.stack((b + k, b + k1, b + sides + k1), axis=1),
-            np.stack((b + k, b + sides + k1, b + sides + k), axis=1),
-        ))
-        cb, ct = b + 2 * sides, b + 2 * sides + 1
-        caps = np.concatenate((
-            np.stack((np.full(sides, cb), b + k1, b + k), axis=1),
-            np.stack((np.full(sides, ct), b + sides + k, b + sides + k1), axis=1),
-        ))
-        self.v.append(verts)
-        self.n.append(normals)
-        self.i.append(np.concatenate((sides_tris, caps)).reshape(-1))
-        self.uv.append(np.tile(uv, (len(verts), 1)))
-        self.count += len(verts)
-
-    def build(self) -> Mesh:
-        if not self.v:
-            z3, z2 = np.zeros((0, 3)), np.zeros((0, 2))
-            return Mesh(z3, np.zeros(0, dtype=np.int64), z2, z3)
-        return Mesh(np.vstack(self.v), np.concatenate(self.i).astype(np.int64),
-                    np.vstack(self.uv), np.vstack(self.n))
+    Vectorised over the prisms of one side count: per prism, numpy calls cost 0.5 ms a prism
+    (profiled, most of a rendered reset); the arithmetic is the same, element by element."""
+    if not prisms:
+        z3, z2 = np.zeros((0, 3)), np.zeros((0, 2))
+        return Mesh(z3, np.zeros(0, dtype=np.int64), z2, z3)
+    sides = np.array([prism[6] for prism in prisms])
+    counts = 2 * sides + 2
+    starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
+    v_parts: list[np.ndarray] = [np.zeros(0)] * len(prisms)
+    n_parts, i_parts, uv_parts = list(v_parts), list(v_parts), list(v_parts)
+    for n in np.unique(sides):
+        idx = np.flatnonzero(sides == n)
+        x, y, z0, z1, r0, r1 = (np.array([prisms[i][j] for i in idx], dtype=np.float64)[:, None] for j in range(6))
+        squash = np.array([prisms[i][8] for i in idx], dtype=np.float64)[:, None]
+        ang = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
+        ring_x, ring_y = np.broadcast_to(np.cos(ang), (len(idx), n)), np.sin(ang) * squash
+        verts = np.empty((len(idx), 2 * n + 2, 3))
+        verts[:, :n, 0], verts[:, :n, 1], verts[:, :n, 2] = x + r0 * ring_x, y + r0 * ring_y, z0
+        verts[:, n:2 * n, 0], verts[:, n:2 * n, 1], verts[:, n:2 * n, 2] = x + r1 * ring_x, y + r1 * ring_y, z1
+        verts[:, 2 * n, :] = np.column_stack((x, y, z0))
+        verts[:, 2 * n + 1, :] = np.column_stack((x, y, z1))
+        normals = np.zeros_like(verts)
+        normals[:, :n, 0] = normals[:, n:2 * n, 0] = ring_x
+        normals[:, :n, 1] = normals[:, n:2 * n, 1] = ring_y
+        normals[:, 2 * n, 2], normals[:, 2 * n + 1, 2] = -1.0, 1.0
+        k = np.arange(n)
+        k1 = (k + 1) % n
+        local = np.concatenate((
+            np.stack((k, k1, n + k1), axis=1), np.stack((k, n + k1, n + k), axis=1),
+            np.stack((np.full(n, 2 * n), k1, k), axis=1), np.stack((np.full(n, 2 * n + 1), n + k, n + k1), axis=1),
+        )).reshape(-1)
+        for j, i in enumerate(idx):
+            v_parts[i], n_parts[i] = verts[j], normals[j]
+            i_parts[i] = local + starts[i]
+            uv_parts[i] = np.tile(prisms[i][7], (2 * n + 2, 1))
+    return Mesh(np.concatenate(v_parts), np.concatenate(i_parts).astype(np.int64), np.concatenate(uv_parts),
+                np.concatenate(n_parts))
 
 
 class SceneryPlan:
@@ -176,12 +172,6 @@ class SceneryTile:
     def mesh(self) -> Mesh:
         return _build(self._prisms)
 
-
-def _build(prisms: list[tuple]) -> Mesh:
-    builder = _MeshBuilder()
-    for x, y, z0, z1, r0, r1, sides, uv, squash in prisms:
-        builder.prism(x, y, z0, z1, r0, r1, sides, uv, squash=squash)
-    return builder.build()
 
 
 def savannah_mesh(config: SceneryConfig, rng: np.random.Generator) -> Mesh:
