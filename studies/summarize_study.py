@@ -2,20 +2,23 @@
 
     python studies/summarize_study.py docs/results/full/nominal
     python studies/summarize_study.py runs/all --merge runs/cs/nominal --merge runs/ppo/nominal
+    python studies/summarize_study.py docs/results/projected/nominal --drop ppo --merge runs/ppo_new/nominal
 
 The summary is a function of the episodes alone, so a folder written by an older release gains its
 intervals and paired tests without flying a step. ``--merge`` joins studies flown on the same episodes
-with different controllers (``studies.harness.study_folder``) into FOLDER, then summarizes it.
+with different controllers (``studies.harness.study_folder``) into FOLDER, then summarizes it;
+``--drop NAME`` first removes a controller from FOLDER's own study (one flown again, to replace it).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from controllers.typed_config import ConfigError
 from studies.figures.case_figures import case_figures
 from studies.harness.cli import OneLineParser, run_cli
 from studies.harness.results import summarize, write_outputs
-from studies.harness.study_folder import load_study, merge
+from studies.harness.study_folder import drop, load_study, merge
 
 
 def parser() -> OneLineParser:
@@ -24,14 +27,21 @@ def parser() -> OneLineParser:
     p.add_argument("--merge", type=Path, action="append", default=[],
                    help="a study folder flown on the same episodes; repeat for more. FOLDER's own study, "
                         "if it has one, comes first")
+    p.add_argument("--drop", action="append", default=[], metavar="NAME",
+                   help="remove this controller from FOLDER's own study first (to replace it by a --merge)")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     return p
 
 
 def main() -> int:
     args = parser().parse_args()
-    sources = ([args.folder] if (args.folder / "episodes.csv").exists() or not args.merge else []) + args.merge
-    config, episodes = merge([(path, *load_study(path)) for path in sources])
+    own = (args.folder / "episodes.csv").exists() or not args.merge
+    if args.drop and not own:
+        raise ConfigError(f"--drop: {args.folder} holds no study to drop controllers from")
+    sources = [(path, *load_study(path)) for path in ([args.folder] if own else []) + args.merge]
+    if args.drop:
+        sources[0] = (sources[0][0], *drop(sources[0][1], sources[0][2], args.drop, args.folder))
+    config, episodes = merge(sources)
     study = config["study"]
     summary = summarize(episodes, study["controllers"], int(study["seed"]))
     paths = write_outputs(args.folder, episodes, summary, config)

@@ -1,7 +1,8 @@
 """A finished study folder read back, and studies flown separately on the same episodes merged.
 
 A controller added later (a new policy, say) can be flown on the same seeds as an earlier study and
-merged with it, so its comparisons are paired as if they had run together. Merging is refused
+merged with it, so its comparisons are paired as if they had run together; a controller flown again
+(a retrained policy) replaces its old episodes by dropping them first. Merging is refused
 unless the two studies flew exactly the same episodes: every field of the study but its controllers
 and how it was run, the whole env config, and the same content for every file both read.
 """
@@ -35,6 +36,22 @@ def load_study(folder: Path) -> tuple[dict[str, Any], list[EpisodeResult]]:
         raise ConfigError(f"{folder}/episodes.csv has controller {unknown[0]!r}, not in config.yaml's {controllers}")
     order = {c: i for i, c in enumerate(controllers)}
     return config, sorted(episodes, key=lambda r: (order[r.controller], r.episode))
+
+
+def drop(config: dict[str, Any], episodes: list[EpisodeResult], names: Sequence[str], source: Path
+         ) -> tuple[dict[str, Any], list[EpisodeResult]]:
+    """The study without controllers ``names`` (each must be in it) and their episodes."""
+    study = config["study"]
+    missing = [n for n in names if n not in study["controllers"]]
+    if missing:
+        raise ConfigError(f"--drop {missing[0]}: {source} has no controller {missing[0]!r} "
+                          f"(it has {', '.join(study['controllers'])})")
+    kept = copy.deepcopy(config)
+    kept["study"]["controllers"] = [c for c in study["controllers"] if c not in names]
+    kept["study"]["controller_config"] = {k: v for k, v in study.get("controller_config", {}).items()
+                                          if k not in names}
+    kept["controllers"] = {k: v for k, v in config["controllers"].items() if k not in names}
+    return kept, [r for r in episodes if r.controller not in names]
 
 
 def _episodes_flown(study: dict[str, Any]) -> dict[str, Any]:

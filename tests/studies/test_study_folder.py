@@ -11,7 +11,7 @@ from cli_scripts import ROOT, command
 
 from controllers.typed_config import ConfigError
 from studies.harness.results import episodes_csv, read_episodes, summarize
-from studies.harness.study_folder import load_study, merge
+from studies.harness.study_folder import drop, load_study, merge
 
 # a committed 30-episode study of three controllers (pid, ekf_ibvs, mpc; 10 seeds each)
 STUDY = ROOT / "docs/results/latency/nominal/projected__none"
@@ -45,6 +45,19 @@ def test_a_study_split_and_merged_summarizes_as_the_whole(tmp_path):
     assert [s["controllers"] for s in config["merged"]] == [["pid"], ["ekf_ibvs", "mpc"]]
 
 
+def test_a_controller_dropped_and_merged_again_gives_the_whole_back(tmp_path):
+    """Replacing a controller's episodes (a retrained policy flown again): drop it, merge the new run."""
+    config, episodes = load_study(STUDY)
+    without, rest = drop(config, episodes, ["mpc"], STUDY)
+    assert without["study"]["controllers"] == ["pid", "ekf_ibvs"] and "mpc" not in without["controllers"]
+    assert {r.controller for r in rest} == {"pid", "ekf_ibvs"} and len(rest) == 2 * len(episodes) // 3
+    again, merged = merge([(STUDY, without, rest), (tmp_path, *load_study(_split(tmp_path, "m", ["mpc"])))])
+    assert again["study"]["controllers"] == config["study"]["controllers"]
+    assert summarize(merged, again["study"]["controllers"], 600) == json.loads((STUDY / "summary.json").read_text())
+    with pytest.raises(ConfigError, match="--drop ppo: .* has no controller 'ppo'"):
+        drop(config, episodes, ["ppo"], STUDY)
+
+
 def test_merging_other_episodes_or_the_same_controller_twice_is_refused(tmp_path):
     a, b = _split(tmp_path, "a", ["pid"]), _split(tmp_path, "b", ["pid", "mpc"])
     with pytest.raises(ConfigError, match="both hold controller 'pid'"):
@@ -75,3 +88,8 @@ def test_summarize_study_rewrites_a_folder_and_refuses_a_non_study(tmp_path):
                           timeout=120)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
     assert "is not a study folder: config.yaml is missing" in proc.stderr
+    before = (folder / "summary.json").read_text()
+    proc = subprocess.run(command("summarize_study.py", str(folder), "--drop", "ppo", "--no-plots"),
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "has no controller 'ppo'" in proc.stderr
+    assert (folder / "summary.json").read_text() == before  # refused before anything was written
