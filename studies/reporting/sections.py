@@ -24,8 +24,8 @@ DISTRIBUTIONS = ("nominal", "low_amp", "high_amp")
 FULL = Path("docs/results/full")
 PROJECTED = Path("docs/results/projected")
 CARD = Path("controllers/data/ppo_policy.json")
-PPO_SEEDS = {k: Path(f"docs/results/ppo/shape2/s{k}") for k in range(3)}
-SHIPPED = "shape2 seed 2"
+PPO_RECIPES = {"shape2": Path("docs/results/ppo/shape2"), "dw6": Path("docs/results/ppo/dw6")}  # 3 seeds each
+SHIPPED_RECIPE, SHIPPED_SEED = "dw6", 0
 CONTROL = Path("docs/control_analysis/summary.json")
 LATENCY = Path("docs/results/latency")
 
@@ -51,9 +51,11 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
                                        **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
     "ppo_runs": lambda root: runs_table(root / CARD),
     "ppo_recipes": lambda root: recipe_table(root / CARD),
-    "ppo_seed_rows": lambda root: seed_rows_table({f"shape2 seed {k}": root / v for k, v in PPO_SEEDS.items()},
-                                                  per_dist(root, PROJECTED), root / CARD, SHIPPED),
-    "ppo_seeds": lambda root: seed_table({f"s{k}": root / v for k, v in PPO_SEEDS.items()}, per_dist(root, PROJECTED)),
+    "ppo_seed_rows": lambda root: seed_rows_table(
+        {f"{name} seed {k}": root / folder / f"s{k}" for name, folder in PPO_RECIPES.items() for k in range(3)},
+        per_dist(root, PROJECTED), root / CARD, f"{SHIPPED_RECIPE} seed {SHIPPED_SEED}"),
+    "ppo_seeds": lambda root: seed_table({f"s{k}": root / PPO_RECIPES[SHIPPED_RECIPE] / f"s{k}" for k in range(3)},
+                                         per_dist(root, PROJECTED)),
     "margins": lambda root: margins_table(root / CONTROL),
     "latency_check": lambda root: latency_check_table(root / CONTROL),
     "latency_kept": lambda root: latency_kept_table(per_dist(root, LATENCY)),
