@@ -4,7 +4,7 @@ seed: 2
 n_envs: 2
 vec_env: dummy
 recipe: authors
-ppo:
+sb3:
   learning_rate: 0.0003
   batch_size: 64
   gae_lambda: 0.95
@@ -20,6 +20,7 @@ ppo:
 training:
   max_steps: 1000
   shaping: 2.0
+  distance_weight: 6.0
   normalize_observation: false
   normalize_reward: false
 env: {}
