@@ -62,6 +62,7 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
     "latency_front_ends": lambda root: front_end_latency_table(root / "docs/results/latency_rendered/nominal"
                                                                / "latency_summary.json"),
     "reward_breakdown": lambda root: benchmark_table(root / "docs/results/reward_breakdown.txt"),
+    "action_table": lambda root: benchmark_table(root / "docs/results/action_table.txt"),
     "detector": lambda root: detector_table(root / "docs/results/detector/detector_eval.json"),
     "perception": lambda root: perception_table(root / "docs/results/perception"),
 }

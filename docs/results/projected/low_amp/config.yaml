@@ -119,6 +119,8 @@ env:
     redetect_factor: 3.0
     velocity_smoothing: 0.0
     search_at_prediction: false
+    ego_motion: true
+    verify_every: 5
   airframe: x450
   hardware: none
 controllers:
@@ -202,3 +204,36 @@ controllers:
     config:
       policy: ''
       sample: false
+merged:
+- controllers:
+  - pid
+  - ekf_ibvs
+  - mpc
+  distribution: low_amp
+  episodes: 100
+  max_steps: 1000
+  perception: projected
+  hardware: none
+  seed: 0
+  workers: 2
+  env: {}
+  controller_config: {}
+  save_episodes: none
+  step_budget_s: 1.0
+  executor: local
+  ray_address: null
+- controllers:
+  - ppo
+  distribution: low_amp
+  episodes: 100
+  max_steps: 1000
+  perception: projected
+  hardware: none
+  seed: 0
+  workers: 1
+  env: {}
+  controller_config: {}
+  save_episodes: none
+  step_budget_s: 1.0
+  executor: local
+  ray_address: null
