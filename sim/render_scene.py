@@ -73,10 +73,6 @@ class RenderScene:
         """Body ids (segmentation labels) of the tiles created so far."""
         return self._bodies[self._bodies >= 0]
 
-    @property
-    def tiles_created(self) -> int:
-        return int((self._bodies >= 0).sum())
-
     def _start(self) -> None:
         if self._client is None:
             self._client = p.connect(p.DIRECT)
