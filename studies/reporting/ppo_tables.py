@@ -46,15 +46,17 @@ def recipe_table(card: Path) -> str:
                  rows) + note
 
 
-def seed_rows_table(runs: dict[str, Path], baseline: dict[str, Path], card: Path, shipped: str) -> str:
+def seed_rows_table(runs: dict[str, Path], baseline: dict[str, Path], card: Path) -> str:
     """One row per training seed of the shipped recipe, and the PID: held-out score, then per
-    distribution the episodes kept (Wilson 95 % interval) and the median average distance."""
+    distribution the episodes kept (Wilson 95 % interval) and the median average distance. The
+    shipped row (bold) is the card's own run, so the label cannot drift from the weights."""
     choice = _choice(card)
     held = {r["run"]: r for r in choice["runs"]}
+    shipped = shipped_run(card)
     rows = []
     for name, run in runs.items():
         r = _held_out(held, run)
-        label = f"**{name} (shipped)**" if name == shipped else name
+        label = f"**{name} (shipped)**" if r["run"] == shipped else name
         rows.append([label, f"{r['kept']}, {r['mean_abs_error']:.2f} m",
                      *(_kept_and_distance(run / "projected" / d, "ppo") for d in baseline)])
     b = choice["baseline"]
@@ -62,6 +64,17 @@ def seed_rows_table(runs: dict[str, Path], baseline: dict[str, Path], card: Path
                  *(_kept_and_distance(folder, "pid") for folder in baseline.values())])
     return table(["policy", "held-out kept, mean |d - d*|",
                   *(f"{d}: kept (95 % CI), median avg distance" for d in baseline)], rows)
+
+
+def shipped_run(card: Path) -> str:
+    """The name of the run whose weights the card describes: the chosen recipe's run at the card's seed."""
+    choice = _choice(card)
+    seed = read_json(card)["training"]["seed"]
+    chosen = [(r["recipe"], r["changes"]) for r in choice["recipes"] if r["chosen"]]
+    matches = [r["run"] for r in choice["runs"] if (r["recipe"], r["changes"]) in chosen and r["seed"] == seed]
+    if len(matches) != 1:
+        raise SourceError(f"{card}: expected one run of the chosen recipe at seed {seed}, found {matches}")
+    return matches[0]
 
 
 def _held_out(held: dict[str, dict[str, Any]], run: Path) -> dict[str, Any]:

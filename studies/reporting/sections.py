@@ -25,7 +25,7 @@ FULL = Path("docs/results/full")
 PROJECTED = Path("docs/results/projected")
 CARD = Path("controllers/data/ppo_policy.json")
 PPO_RECIPES = {"shape2": Path("docs/results/ppo/shape2"), "dw6": Path("docs/results/ppo/dw6")}  # 3 seeds each
-SHIPPED_RECIPE, SHIPPED_SEED = "dw6", 0
+SHIPPED_RECIPE = "dw6"
 CONTROL = Path("docs/control_analysis/summary.json")
 LATENCY = Path("docs/results/latency")
 
@@ -53,7 +53,7 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
     "ppo_recipes": lambda root: recipe_table(root / CARD),
     "ppo_seed_rows": lambda root: seed_rows_table(
         {f"{name} seed {k}": root / folder / f"s{k}" for name, folder in PPO_RECIPES.items() for k in range(3)},
-        per_dist(root, PROJECTED), root / CARD, f"{SHIPPED_RECIPE} seed {SHIPPED_SEED}"),
+        per_dist(root, PROJECTED), root / CARD),
     "ppo_seeds": lambda root: seed_table({f"s{k}": root / PPO_RECIPES[SHIPPED_RECIPE] / f"s{k}" for k in range(3)},
                                          per_dist(root, PROJECTED)),
     "margins": lambda root: margins_table(root / CONTROL),

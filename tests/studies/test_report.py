@@ -1,5 +1,6 @@
 """The README's results tables are the committed results: ``report.py --check`` holds them together."""
 
+import json
 import subprocess
 
 import pytest
@@ -45,3 +46,16 @@ def test_block_markers():
         block_text("<!-- report:t -->\nx\n")
     with pytest.raises(BlockError, match="appears twice"):
         block_text(text + text)
+
+
+def test_the_bold_shipped_row_is_the_run_that_made_the_shipped_weights():
+    """The card's own command names the run folder that produced the weights; the README's bold row
+    must be that run (a hand-typed seed once labelled seed 0 while seed 2's weights shipped)."""
+    from studies.reporting.ppo_tables import shipped_run
+    from studies.reporting.sections import CARD
+
+    card = ROOT / CARD
+    run = shipped_run(card)
+    assert f"--out runs/{run} " in json.loads(card.read_text())["training"]["command"]
+    seed = run.rsplit("_s", 1)[1]
+    assert f"| **dw6 seed {seed} (shipped)** |" in (ROOT / "README.md").read_text()
