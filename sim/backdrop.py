@@ -102,28 +102,30 @@ class Backdrop:
         """uint8 colours of the rays (x, y): sky above the horizon, hazed ground below.
 
         Channel by channel on (H, W) planes, merged at the end: numpy broadcasting over a trailing
-        axis of 3 runs 20x slower than the same arithmetic on planes (measured, 150 x 200). The two
-        texture levels are one table per channel read by ``np.take``, and the tile index wraps with
-        a bit mask (the texture side is a power of 2)."""
+        axis of 3 runs 20x slower than the same arithmetic on planes (measured, 150 x 200). The
+        ground's arithmetic runs on the rays that hit it only (a region around the target straddles
+        the horizon: about half its rays), element by element the same as over the whole plane. The
+        two texture levels are one table per channel read by ``np.take``, and the tile index wraps
+        with a bit mask (the texture side is a power of 2)."""
         dz = r[2, 0] * x + r[2, 1] * y + r[2, 2]
         norm = np.sqrt(x * x + y * y + 1.0)
         up = np.sqrt(np.clip(dz / norm, 0.0, 1.0))
         height = float(cam_pos[2])
         hit = dz < -1e-6
         channels = zip(self._horizon, self._zenith - self._horizon, strict=True)
-        sky = [h + dh * up for h, dh in channels]
+        planes = [(h + dh * up).astype(np.uint8) for h, dh in channels]
         if height <= 0 or not hit.any():
-            return cv2.merge([c.astype(np.uint8) for c in sky])
-        t = np.where(hit, -height / np.where(hit, dz, -1.0), 0.0)
-        gx = cam_pos[0] + t * (r[0, 0] * x + r[0, 1] * y + r[0, 2])
-        gy = cam_pos[1] + t * (r[1, 0] * x + r[1, 1] * y + r[1, 2])
+            return cv2.merge(planes)
+        xh, yh, dzh = x[hit], y[hit], dz[hit]
+        t = -height / dzh
+        gx = cam_pos[0] + t * (r[0, 0] * xh + r[0, 1] * yh + r[0, 2])
+        gy = cam_pos[1] + t * (r[1, 0] * xh + r[1, 1] * yh + r[1, 2])
         scale, mask = self._n / self.config.ground_tile, self._n - 1
-        dist = t * norm
+        dist = t * norm[hit]
         far = (dist > self.config.ground_blur_distance).astype(np.int64) << (2 * self._bits)
         flat = (((gy * scale).astype(np.int64) & mask) << self._bits) | ((gx * scale).astype(np.int64) & mask) | far
         haze = 1.0 - np.exp(-dist / self.config.haze_distance)
-        planes = []
-        for level, h, s in zip(self._levels, self._horizon, sky, strict=True):
+        for level, h, plane in zip(self._levels, self._horizon, planes, strict=True):
             col = np.take(level, flat)
-            planes.append(np.where(hit, col + (h - col) * haze, s).astype(np.uint8))
+            plane[hit] = (col + (h - col) * haze).astype(np.uint8)
         return cv2.merge(planes)

@@ -147,7 +147,7 @@ class SceneryPlan:
 
     def tiles(self, size: float) -> list[SceneryTile]:
         """The prisms grouped into square ground tiles of ``size`` metres by their axis, each with
-        its bounds; a tile's mesh is built only when asked for.
+        its bounds; the tiles' meshes are built only when one is asked for.
 
         A renderer that draws a region of the frame creates and shows only the tiles it can see:
         TinyRenderer pays for every triangle of a shown body whatever the region's size (about
@@ -156,22 +156,47 @@ class SceneryPlan:
         groups: dict[tuple[int, int], list[tuple]] = {}
         for prism in self._prisms:
             groups.setdefault((math.floor(prism[0] / size), math.floor(prism[1] / size)), []).append(prism)
-        return [SceneryTile(groups[key]) for key in sorted(groups)]
+        meshes = _TileMeshes([groups[key] for key in sorted(groups)])
+        return [SceneryTile(groups[key], meshes, i) for i, key in enumerate(sorted(groups))]
+
+
+class _TileMeshes:
+    """Every tile's mesh from one vectorised ``_build`` of all their prisms, tile after tile, the
+    first time any tile's mesh is asked for; a tile's mesh is its slice, the same bytes as building
+    the tile alone. A tile holds one or two prisms, for which ``_build``'s fixed cost dominated:
+    0.47 ms a tile built alone against 7 ms for all of a savannah's (measured)."""
+
+    def __init__(self, groups: list[list[tuple]]) -> None:
+        self._groups = groups
+        self._mesh: Mesh | None = None
+        self._vertex_starts = np.zeros(0, dtype=np.int64)
+        self._index_starts = np.zeros(0, dtype=np.int64)
+
+    def mesh(self, tile: int) -> Mesh:
+        if self._mesh is None:
+            self._mesh = _build([prism for group in self._groups for prism in group])
+            # a prism of n sides has 2 n + 2 vertices and 4 n triangles (see _build)
+            self._vertex_starts = np.cumsum([0] + [sum(2 * q[6] + 2 for q in g) for g in self._groups])
+            self._index_starts = np.cumsum([0] + [sum(12 * q[6] for q in g) for g in self._groups])
+        m = self._mesh
+        v0, v1 = int(self._vertex_starts[tile]), int(self._vertex_starts[tile + 1])
+        i0, i1 = int(self._index_starts[tile]), int(self._index_starts[tile + 1])
+        return Mesh(m.vertices[v0:v1], m.indices[i0:i1] - v0, m.uvs[v0:v1], m.normals[v0:v1])
 
 
 class SceneryTile:
     """Some prisms of a scenery: conservative bounds at once, the mesh on demand."""
 
-    def __init__(self, prisms: list[tuple]) -> None:
+    def __init__(self, prisms: list[tuple], meshes: _TileMeshes | None = None, index: int = 0) -> None:
         self._prisms = prisms
+        self._meshes, self._index = meshes, index
         reach = np.array([(x, y, max(r0, r1) * max(1.0, abs(squash)), z0, z1)
                           for x, y, z0, z1, r0, r1, _, _, squash in prisms])
         self.low = np.column_stack((reach[:, 0] - reach[:, 2], reach[:, 1] - reach[:, 2], reach[:, 3])).min(axis=0)
         self.high = np.column_stack((reach[:, 0] + reach[:, 2], reach[:, 1] + reach[:, 2], reach[:, 4])).max(axis=0)
 
     def mesh(self) -> Mesh:
-        return _build(self._prisms)
-
+        return _build(self._prisms) if self._meshes is None else self._meshes.mesh(self._index)
 
 
 def savannah_mesh(config: SceneryConfig, rng: np.random.Generator) -> Mesh:

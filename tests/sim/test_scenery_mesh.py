@@ -6,7 +6,7 @@ from collections import Counter
 
 import numpy as np
 
-from sim.scenery import SceneryConfig, SceneryPlan, savannah_plan
+from sim.scenery import SceneryConfig, SceneryPlan, _build, savannah_plan
 
 
 def test_a_prism_has_its_rings_caps_and_normals():
@@ -32,3 +32,17 @@ def test_every_prism_of_a_savannah_is_closed_and_indexes_its_own_vertices():
     edges = Counter((int(a), int(b)) for t in tris for a, b in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])))
     assert all(edges[(b, a)] == 1 for (a, b) in edges) and all(n == 1 for n in edges.values())
     assert tris.max() == len(m.vertices) - 1 and m.indices.dtype == np.int64
+
+
+def test_a_tile_mesh_cut_from_the_shared_build_is_the_tile_built_alone():
+    """Tiles slice one vectorised build of all their prisms; a renderer must get the same bytes as
+    building each tile on its own (so frames stay bit-identical), at any tile size."""
+    plan = savannah_plan(SceneryConfig(), np.random.default_rng(5))
+    for size in (7.0, 20.0, 80.0):
+        tiles = plan.tiles(size)
+        assert sum(len(t.mesh().vertices) for t in tiles) == len(plan.mesh().vertices)
+        for tile in tiles:
+            shared, alone = tile.mesh(), _build(tile._prisms)
+            for name in ("vertices", "indices", "uvs", "normals"):
+                a, b = getattr(shared, name), getattr(alone, name)
+                assert a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes(), (size, name)
