@@ -77,6 +77,16 @@ def shipped_run(card: Path) -> str:
     return matches[0]
 
 
+def shipped_recipe(card: Path) -> str:
+    """The results folder key of the shipped run (``ppo_dw6_s2`` -> ``dw6``: runs are named
+    ``ppo_<key>_s<seed>``, and ``docs/results/ppo/<key>/s<seed>`` holds each one's results)."""
+    run = shipped_run(card)
+    key, _, seed = run.removeprefix("ppo_").rpartition("_s")
+    if not key or not seed.isdigit():
+        raise SourceError(f"{card}: the shipped run {run!r} is not named ppo_<recipe>_s<seed>")
+    return key
+
+
 def _held_out(held: dict[str, dict[str, Any]], run: Path) -> dict[str, Any]:
     """The card's row of the run whose folder name ends like ``run`` (``shape2/s2`` -> ``ppo_shape2_s2``)."""
     name = f"ppo_{run.parent.name}_{run.name}"

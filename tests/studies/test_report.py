@@ -51,11 +51,11 @@ def test_block_markers():
 def test_the_bold_shipped_row_is_the_run_that_made_the_shipped_weights():
     """The card's own command names the run folder that produced the weights; the README's bold row
     must be that run (a hand-typed seed once labelled seed 0 while seed 2's weights shipped)."""
-    from studies.reporting.ppo_tables import shipped_run
+    from studies.reporting.ppo_tables import shipped_recipe, shipped_run
     from studies.reporting.sections import CARD
 
     card = ROOT / CARD
     run = shipped_run(card)
     assert f"--out runs/{run} " in json.loads(card.read_text())["training"]["command"]
     seed = run.rsplit("_s", 1)[1]
-    assert f"| **dw6 seed {seed} (shipped)** |" in (ROOT / "README.md").read_text()
+    assert f"| **{shipped_recipe(card)} seed {seed} (shipped)** |" in (ROOT / "README.md").read_text()
