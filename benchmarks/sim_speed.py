@@ -7,9 +7,11 @@ frame-based front-end costs before its own work); the full pipeline (YOLO-KCF, o
 whole frames (``env.camera.roi=false``) and with the default region rendering, where only the
 pixels the tracker reads are drawn. The PID flies (so the tracker sees a tracked target, as in a
 study); an episode that ends is reset, and reset time is excluded from steps/s. Prints a markdown
-table (median of the repeats, every mode measured in each repeat, interleaved) with each mode's
-steps/s as a fraction of projected perception's, and what starting an episode costs: a reset and
-its first step (where a rendered mode builds the scenery it first sees), the median of 8 seeds.
+table (median of the repeats) with each mode's steps/s as a fraction of projected perception's, and
+what starting an episode costs: a reset and its first step (where a rendered mode builds the
+scenery it first sees), the median of 8 seeds. In a repeat every mode flies the same episodes
+(repeat k starts at seed k), the four taking turns 100 steps at a time; the fraction is the median
+over repeats of the mode's steps/s over projected perception's in the same repeat.
 """
 
 from __future__ import annotations
@@ -24,30 +26,47 @@ from controllers.registry import make
 from sim import ActiveTrackingEnv, EnvConfig
 
 
-def measure(perception: str, render: bool, roi: bool, steps: int, seed: int) -> float:
-    config = EnvConfig(perception=perception)
-    env = ActiveTrackingEnv(dataclasses.replace(config, camera=dataclasses.replace(config.camera, roi=roi)))
-    sc = env.config.scenario
-    ctl = make("pid")
+class Flight:
+    """One mode's env with the PID flying it; ``step`` times one env step (and its frame)."""
 
-    def reset(s: int):
-        _, info = env.reset(seed=s)
-        ctl.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits, s))
+    def __init__(self, perception: str, render: bool, roi: bool, seed: int) -> None:
+        config = EnvConfig(perception=perception)
+        self.env = ActiveTrackingEnv(dataclasses.replace(config, camera=dataclasses.replace(config.camera, roi=roi)))
+        self.render, self.seed, self.elapsed = render, seed, 0.0
+        self.ctl = make("pid")
+        self.info = self._reset(seed)
+
+    def _reset(self, seed: int) -> dict:
+        sc = self.env.config.scenario
+        _, info = self.env.reset(seed=seed)
+        self.ctl.reset(ControllerContext(sc.dt, self.env.intrinsics, sc.desired_distance, self.env.limits, seed))
         return info
 
-    info = reset(seed)
-    elapsed = 0.0
-    for i in range(steps):
-        action = env.command_to_action(ctl.act(info["measurement"]))
+    def step(self, i: int) -> None:
+        action = self.env.command_to_action(self.ctl.act(self.info["measurement"]))
         t0 = time.perf_counter()
-        _, _, term, trunc, info = env.step(action)
-        if render:
-            env.frame()
-        elapsed += time.perf_counter() - t0
+        _, _, term, trunc, self.info = self.env.step(action)
+        if self.render:
+            self.env.frame()
+        self.elapsed += time.perf_counter() - t0
         if term or trunc:
-            info = reset(seed + 1000 * (i + 1))
-    env.close()
-    return steps / elapsed
+            self.info = self._reset(self.seed + 1000 * (i + 1))
+
+
+def measure(modes: list[tuple[str, bool, bool]], steps: int, seed: int, block: int = 100) -> list[float]:
+    """Steps/s of each (perception, render, roi) mode over the same episodes, the modes flown in
+    turn ``block`` steps at a time: this VM's speed drifts by tens of percent over seconds, and
+    taking turns every second or two puts every mode through the same drift, while each block
+    still runs with its own mode's data in the caches (stepping in turn one step at a time
+    slowed projected perception most, by the other modes' cache traffic)."""
+    flights = [Flight(perception, render, roi, seed) for perception, render, roi in modes]
+    for start in range(0, steps, block):
+        for flight in flights:
+            for i in range(start, min(start + block, steps)):
+                flight.step(i)
+    for flight in flights:
+        flight.env.close()
+    return [steps / flight.elapsed for flight in flights]
 
 
 def start_ms(perception: str, render: bool, roi: bool, seed: int, episodes: int = 8) -> float:
@@ -86,16 +105,14 @@ def main() -> None:
              ("full pipeline, regions (roi on, default)", "yolo_kcf", False, True))
     rates: dict[str, list[float]] = {name: [] for name, *_ in modes}
     for seed in range(args.repeats):
-        for name, perception, render, roi in modes:
-            n = args.steps if perception == "projected" and not render else args.steps // 4
-            rates[name].append(measure(perception, render, roi, n, seed))
+        for (name, *_), rate in zip(modes, measure([m[1:] for m in modes], args.steps, seed), strict=True):
+            rates[name].append(rate)
     starts = {name: start_ms(perception, render, roi, 0) for name, perception, render, roi in modes}
-    base = statistics.median(rates["projected"])
     for name, *_ in modes:
         rate = statistics.median(rates[name])
-        print(f"| {name} | {rate:.0f} | {1e3 / rate:.2f} | {rate * sc.dt:.1f}x | {rate / base:.3f} "
+        paired = statistics.median(r / p for r, p in zip(rates[name], rates["projected"], strict=True))
+        print(f"| {name} | {rate:.0f} | {1e3 / rate:.2f} | {rate * sc.dt:.1f}x | {paired:.3f} "
               f"| {starts[name]:.0f} |")
-
 
 if __name__ == "__main__":
     main()
