@@ -114,5 +114,6 @@ def main() -> None:
         print(f"| {name} | {rate:.0f} | {1e3 / rate:.2f} | {rate * sc.dt:.1f}x | {paired:.3f} "
               f"| {starts[name]:.0f} |")
 
+
 if __name__ == "__main__":
     main()

@@ -163,8 +163,9 @@ class SceneryPlan:
 class _TileMeshes:
     """Every tile's mesh from one vectorised ``_build`` of all their prisms, tile after tile, the
     first time any tile's mesh is asked for; a tile's mesh is its slice, the same bytes as building
-    the tile alone. A tile holds one or two prisms, for which ``_build``'s fixed cost dominated:
-    0.47 ms a tile built alone against 7 ms for all of a savannah's (measured)."""
+    the tile alone. A tile holds one or two prisms, for which ``_build``'s fixed cost dominates: the
+    270 tiles of a savannah took 89-111 ms built one by one and 8-13 ms in one pass (measured
+    under load), and an episode's renders typically see about half of them."""
 
     def __init__(self, groups: list[list[tuple]]) -> None:
         self._groups = groups
