@@ -77,6 +77,25 @@ def shipped_run(card: Path) -> str:
     return matches[0]
 
 
+def seed_full_table(runs: dict[str, Path], baseline: dict[str, Path], card: Path) -> str:
+    """Per training seed (``runs``: label -> run results folder, ``<folder>/full/<dist>``), the full
+    pipeline's case-study figures per distribution; the shipped run's are the headline study's
+    (``baseline``, whose pid rows close the table), flown once."""
+    choice = _choice(card)
+    held = {r["run"]: r for r in choice["runs"]}
+    shipped = shipped_run(card)
+    rows = []
+    for name, run in runs.items():
+        mine = _held_out(held, run)["run"] == shipped
+        folders = baseline if mine else {d: run / "full" / d for d in baseline}
+        if not mine and not all((f / "summary.json").exists() for f in folders.values()):
+            continue  # a seed never flown with the full pipeline
+        rows.append([f"**{name} (shipped)**" if mine else name,
+                     *(_kept_and_distance(folder, "ppo") for folder in folders.values())])
+    rows.append(["pid", *(_kept_and_distance(folder, "pid") for folder in baseline.values())])
+    return table(["policy", *(f"{d}: kept (95 % CI), median avg distance" for d in baseline)], rows)
+
+
 def shipped_recipe(card: Path) -> str:
     """The results folder key of the shipped run (``ppo_dw6_s2`` -> ``dw6``: runs are named
     ``ppo_<key>_s<seed>``, and ``docs/results/ppo/<key>/s<seed>`` holds each one's results)."""

@@ -18,13 +18,20 @@ from studies.reporting.analysis_tables import (
 )
 from studies.reporting.case_tables import ablation_table, case_table, comparison_table, plane_table, power_table
 from studies.reporting.perception_tables import detector_table, perception_table
-from studies.reporting.ppo_tables import recipe_table, runs_table, seed_rows_table, seed_table, shipped_recipe
+from studies.reporting.ppo_tables import (
+    recipe_table,
+    runs_table,
+    seed_full_table,
+    seed_rows_table,
+    seed_table,
+    shipped_recipe,
+)
 
 DISTRIBUTIONS = ("nominal", "low_amp", "high_amp")
 FULL = Path("docs/results/full")
 PROJECTED = Path("docs/results/projected")
 CARD = Path("controllers/data/ppo_policy.json")
-PPO_RECIPES = {"shape2": Path("docs/results/ppo/shape2"), "dw6": Path("docs/results/ppo/dw6")}  # 3 seeds each
+PPO_RECIPES = {name: Path(f"docs/results/ppo/{name}") for name in ("shape2", "dw6", "dw12")}  # 3 seeds each
 CONTROL = Path("docs/control_analysis/summary.json")
 LATENCY = Path("docs/results/latency")
 
@@ -53,6 +60,9 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
     "ppo_seed_rows": lambda root: seed_rows_table(
         {f"{name} seed {k}": root / folder / f"s{k}" for name, folder in PPO_RECIPES.items() for k in range(3)},
         per_dist(root, PROJECTED), root / CARD),
+    "ppo_seed_full": lambda root: seed_full_table(
+        {f"{name} seed {k}": root / folder / f"s{k}" for name, folder in PPO_RECIPES.items() for k in range(3)},
+        per_dist(root, FULL), root / CARD),
     "ppo_seeds": lambda root: seed_table({f"s{k}": root / PPO_RECIPES[shipped_recipe(root / CARD)] / f"s{k}"
                                           for k in range(3)},
                                          per_dist(root, PROJECTED)),
