@@ -3,6 +3,7 @@ recipe's training seeds against the PID, with intervals over seeds x episodes.""
 
 from __future__ import annotations
 
+import statistics
 from pathlib import Path
 from typing import Any
 
@@ -77,10 +78,12 @@ def shipped_run(card: Path) -> str:
     return matches[0]
 
 
-def seed_full_table(runs: dict[str, Path], baseline: dict[str, Path], card: Path) -> str:
+def seed_full_table(runs: dict[str, Path], baseline: dict[str, Path], projected: dict[str, Path], card: Path) -> str:
     """Per training seed (``runs``: label -> run results folder, ``<folder>/full/<dist>``), the full
-    pipeline's case-study figures per distribution; the shipped run's are the headline study's
-    (``baseline``, whose pid rows close the table), flown once."""
+    pipeline's case-study figures per distribution, and the same seed's projected nominal episodes
+    cut to the full pipeline's seeds (a front-end comparison on the same episodes). The shipped
+    run's full-pipeline figures are the headline study's (``baseline``, whose pid rows close the
+    table, beside the headline projected study's, ``projected``), flown once."""
     choice = _choice(card)
     held = {r["run"]: r for r in choice["runs"]}
     shipped = shipped_run(card)
@@ -90,10 +93,23 @@ def seed_full_table(runs: dict[str, Path], baseline: dict[str, Path], card: Path
         folders = baseline if mine else {d: run / "full" / d for d in baseline}
         if not mine and not all((f / "summary.json").exists() for f in folders.values()):
             continue  # a seed never flown with the full pipeline
+        seeds = {r.seed for r in read_episodes(folders["nominal"] / "episodes.csv") if r.controller == "ppo"}
         rows.append([f"**{name} (shipped)**" if mine else name,
-                     *(_kept_and_distance(folder, "ppo") for folder in folders.values())])
-    rows.append(["pid", *(_kept_and_distance(folder, "pid") for folder in baseline.values())])
-    return table(["policy", *(f"{d}: kept (95 % CI), median avg distance" for d in baseline)], rows)
+                     *(_kept_and_distance(folder, "ppo") for folder in folders.values()),
+                     _subset_cell(run / "projected" / "nominal" / "episodes.csv", "ppo", seeds)])
+    pid_seeds = {r.seed for r in read_episodes(baseline["nominal"] / "episodes.csv") if r.controller == "pid"}
+    rows.append(["pid", *(_kept_and_distance(folder, "pid") for folder in baseline.values()),
+                 _subset_cell(projected["nominal"] / "episodes.csv", "pid", pid_seeds)])
+    return table(["policy", *(f"{d}: kept (95 % CI), median avg distance" for d in baseline),
+                  "nominal, projected perception, same seeds: kept, median avg distance"], rows)
+
+
+def _subset_cell(episodes: Path, controller: str, seeds: set[int]) -> str:
+    rows = [r for r in read_episodes(episodes) if r.controller == controller and r.seed in seeds and not r.failed]
+    if {r.seed for r in rows} != seeds:
+        raise SourceError(f"{episodes} lacks {controller} episodes for seeds {sorted(seeds - {r.seed for r in rows})}")
+    kept_n = sum(r.termination == "max_steps" for r in rows)
+    return f"{kept_n}/{len(rows)}, {num(statistics.median(r.metrics['avg_distance'] for r in rows))} m"
 
 
 def shipped_recipe(card: Path) -> str:

@@ -62,7 +62,7 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
         per_dist(root, PROJECTED), root / CARD),
     "ppo_seed_full": lambda root: seed_full_table(
         {f"{name} seed {k}": root / folder / f"s{k}" for name, folder in PPO_RECIPES.items() for k in range(3)},
-        per_dist(root, FULL), root / CARD),
+        per_dist(root, FULL), per_dist(root, PROJECTED), root / CARD),
     "ppo_seeds": lambda root: seed_table({f"s{k}": root / PPO_RECIPES[shipped_recipe(root / CARD)] / f"s{k}"
                                           for k in range(3)},
                                          per_dist(root, PROJECTED)),
