@@ -170,15 +170,13 @@ class _TileMeshes:
     def __init__(self, groups: list[list[tuple]]) -> None:
         self._groups = groups
         self._mesh: Mesh | None = None
-        self._vertex_starts = np.zeros(0, dtype=np.int64)
-        self._index_starts = np.zeros(0, dtype=np.int64)
+        # a prism of n sides has 2 n + 2 vertices and 4 n triangles (see _build)
+        self._vertex_starts = np.cumsum([0] + [sum(2 * q[6] + 2 for q in g) for g in groups])
+        self._index_starts = np.cumsum([0] + [sum(12 * q[6] for q in g) for g in groups])
 
     def mesh(self, tile: int) -> Mesh:
         if self._mesh is None:
             self._mesh = _build([prism for group in self._groups for prism in group])
-            # a prism of n sides has 2 n + 2 vertices and 4 n triangles (see _build)
-            self._vertex_starts = np.cumsum([0] + [sum(2 * q[6] + 2 for q in g) for g in self._groups])
-            self._index_starts = np.cumsum([0] + [sum(12 * q[6] for q in g) for g in self._groups])
         m = self._mesh
         v0, v1 = int(self._vertex_starts[tile]), int(self._vertex_starts[tile + 1])
         i0, i1 = int(self._index_starts[tile]), int(self._index_starts[tile + 1])

@@ -57,8 +57,7 @@ def seed_rows_table(runs: dict[str, Path], baseline: dict[str, Path], card: Path
     rows = []
     for name, run in runs.items():
         r = _held_out(held, run)
-        label = f"**{name} (shipped)**" if r["run"] == shipped else name
-        rows.append([label, f"{r['kept']}, {r['mean_abs_error']:.2f} m",
+        rows.append([_label(name, r["run"] == shipped), f"{r['kept']}, {r['mean_abs_error']:.2f} m",
                      *(_kept_and_distance(run / "projected" / d, "ppo") for d in baseline)])
     b = choice["baseline"]
     rows.append([b["controller"], f"{b['kept']}/{b['episodes']}, {b['mean_abs_error']:.2f} m",
@@ -94,7 +93,7 @@ def seed_full_table(runs: dict[str, Path], baseline: dict[str, Path], projected:
         if not mine and not all((f / "summary.json").exists() for f in folders.values()):
             continue  # a seed never flown with the full pipeline
         seeds = {r.seed for r in read_episodes(folders["nominal"] / "episodes.csv") if r.controller == "ppo"}
-        rows.append([f"**{name} (shipped)**" if mine else name,
+        rows.append([_label(name, mine),
                      *(_kept_and_distance(folder, "ppo") for folder in folders.values()),
                      _subset_cell(run / "projected" / "nominal" / "episodes.csv", "ppo", seeds)])
     pid_seeds = {r.seed for r in read_episodes(baseline["nominal"] / "episodes.csv") if r.controller == "pid"}
@@ -120,6 +119,10 @@ def shipped_recipe(card: Path) -> str:
     if not key or not seed.isdigit():
         raise SourceError(f"{card}: the shipped run {run!r} is not named ppo_<recipe>_s<seed>")
     return key
+
+
+def _label(name: str, shipped: bool) -> str:
+    return f"**{name} (shipped)**" if shipped else name
 
 
 def _held_out(held: dict[str, dict[str, Any]], run: Path) -> dict[str, Any]:

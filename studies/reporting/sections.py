@@ -40,6 +40,11 @@ def per_dist(root: Path, base: Path) -> dict[str, Path]:
     return {d: root / base / d for d in DISTRIBUTIONS}
 
 
+def ppo_seed_runs(root: Path) -> dict[str, Path]:
+    """Every training seed of the three-seed recipes: label -> its results folder."""
+    return {f"{name} seed {k}": root / folder / f"s{k}" for name, folder in PPO_RECIPES.items() for k in range(3)}
+
+
 SECTIONS: dict[str, Callable[[Path], str]] = {
     "sim_speed": lambda root: benchmark_table(root / "docs/results/sim_speed.txt"),
     "controller_latency": lambda root: benchmark_table(root / "docs/results/controller_latency.txt"),
@@ -57,12 +62,9 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
                                        **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
     "ppo_runs": lambda root: runs_table(root / CARD),
     "ppo_recipes": lambda root: recipe_table(root / CARD),
-    "ppo_seed_rows": lambda root: seed_rows_table(
-        {f"{name} seed {k}": root / folder / f"s{k}" for name, folder in PPO_RECIPES.items() for k in range(3)},
-        per_dist(root, PROJECTED), root / CARD),
-    "ppo_seed_full": lambda root: seed_full_table(
-        {f"{name} seed {k}": root / folder / f"s{k}" for name, folder in PPO_RECIPES.items() for k in range(3)},
-        per_dist(root, FULL), per_dist(root, PROJECTED), root / CARD),
+    "ppo_seed_rows": lambda root: seed_rows_table(ppo_seed_runs(root), per_dist(root, PROJECTED), root / CARD),
+    "ppo_seed_full": lambda root: seed_full_table(ppo_seed_runs(root), per_dist(root, FULL),
+                                                  per_dist(root, PROJECTED), root / CARD),
     "ppo_seeds": lambda root: seed_table({f"s{k}": root / PPO_RECIPES[shipped_recipe(root / CARD)] / f"s{k}"
                                           for k in range(3)},
                                          per_dist(root, PROJECTED)),
