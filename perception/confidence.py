@@ -16,10 +16,11 @@ import numpy as np
 from perception.box import BoundingBox
 
 
-def apce(response: np.ndarray) -> float:
-    """From OpenCV's extrema and moments: mean((R - R_min)^2) = var(R) + (mean(R) - R_min)^2."""
+def apce(response: np.ndarray, extrema: tuple[float, float] | None = None) -> float:
+    """From OpenCV's extrema and moments: mean((R - R_min)^2) = var(R) + (mean(R) - R_min)^2.
+    ``extrema``: the map's (min, max) where the caller has them (KCF finds its peak with them)."""
     r = np.asarray(response, dtype=np.float32)
-    r_min, r_max, _, _ = cv2.minMaxLoc(r)
+    r_min, r_max = cv2.minMaxLoc(r)[:2] if extrema is None else extrema
     mean, std = (float(v[0, 0]) for v in cv2.meanStdDev(r))
     denom = std * std + (mean - r_min) ** 2
     return (r_max - r_min) ** 2 / denom if denom > 0 else 0.0

@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import cv2
 import numpy as np
@@ -79,11 +80,26 @@ class KcfResult:
 
 
 def _gaussian_labels(h: int, w: int, sigma: float) -> np.ndarray:
-    """Gaussian regression target with its peak at (0, 0), wrapped around (circularly shifted)."""
-    ys = np.arange(h) - h // 2
-    xs = np.arange(w) - w // 2
-    g = np.exp(-0.5 * (ys[:, None] ** 2 + xs[None, :] ** 2) / sigma**2)
-    return np.roll(g, (-(h // 2), -(w // 2)), axis=(0, 1)).astype(np.float32)
+    """Gaussian regression target with its peak at (0, 0), wrapped around (circularly shifted).
+
+    Separable: the outer product of two 1-D Gaussians, so ``exp`` runs on h + w values, not h w."""
+    gy = np.exp(-0.5 * ((np.arange(h) - h // 2) / sigma) ** 2)
+    gx = np.exp(-0.5 * ((np.arange(w) - w // 2) / sigma) ** 2)
+    return np.outer(np.roll(gy, -(h // 2)), np.roll(gx, -(w // 2))).astype(np.float32)
+
+
+@lru_cache(maxsize=32)
+def _window_constants(h: int, w: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per template size, built once: the cosine window's gain and offset (``_features``), and the
+    packed-spectrum mask of real slots with the denominator's offset (``_solve``). Read-only."""
+    cos = np.outer(np.hanning(h), np.hanning(w)).astype(np.float32)
+    delta = np.zeros((h, w), dtype=np.float32)
+    delta[0, 0] = 1.0
+    real = cv2.dft(delta)  # a delta's spectrum: 1 on every real slot of the packed layout, 0 on the imaginary
+    out = (cos * np.float32(1 / 255.0), cos * np.float32(0.5), real, np.float32(1.0) - real)
+    for a in out:
+        a.flags.writeable = False
+    return out
 
 
 def _subpixel(r: np.ndarray, y: int, x: int) -> tuple[float, float]:
@@ -131,13 +147,10 @@ class Kcf:
         c = self.config
         self._scale, self._tw, self._th = self._geometry(box)
         self._win = (self._tw / self._scale, self._th / self._scale)  # window size in frame pixels
-        cos = np.outer(np.hanning(self._th), np.hanning(self._tw)).astype(np.float32)
-        self._cos_gain, self._cos_offset = cos * np.float32(1 / 255.0), cos * np.float32(0.5)
+        self._cos_gain, self._cos_offset, self._real, imag = _window_constants(self._th, self._tw)
+        self._den_offset = self._real * np.float32(c.lambda_) + imag  # lambda on real slots, 1 on imaginary
         sigma = np.sqrt(box.width * box.height) * self._scale * c.output_sigma_factor
-        self._yf = cv2.dft(_gaussian_labels(self._th, self._tw, max(sigma, 0.5)).astype(np.float64))
-        delta = np.zeros((self._th, self._tw), dtype=np.float64)
-        delta[0, 0] = c.lambda_
-        self._lambda_f = cv2.dft(delta)  # lambda on the real parts of a packed spectrum only
+        self._yf = cv2.dft(_gaussian_labels(self._th, self._tw, max(sigma, 0.5))) * self._real
         self.box = box
         x = self._features(frame, box.center)
         xf, xx = cv2.dft(x), float(np.vdot(x, x))
@@ -174,17 +187,23 @@ class Kcf:
         n = self._th * self._tw
         n_xy = cv2.idft(cv2.mulSpectrums(xf, yf, 0, conjB=True), flags=cv2.DFT_REAL_OUTPUT)  # n * <x, y shifted>
         s = 1.0 / (n * self.config.kernel_sigma**2)
-        e = n_xy * np.float32(2.0 * s / n) - np.float32((xx + yy) * s)  # -|x - y shifted|^2 / (n sigma^2)
-        return cv2.exp(np.minimum(e, np.float32(0.0), out=e))
+        e = cv2.addWeighted(n_xy, 2.0 * s / n, n_xy, 0.0, -(xx + yy) * s)  # -|x - y shifted|^2 / (n sigma^2)
+        cv2.min(e, 0.0, dst=e)
+        return cv2.exp(e, dst=e)
 
     def _solve(self, xf: np.ndarray, xx: float) -> np.ndarray:
         """Dual coefficients (Fourier domain) of the ridge regression on a window, from its spectrum.
 
-        The division is done in float64: ``cv2.divSpectrums`` adds its type's epsilon to |b|^2, and
-        in float32 that 1.2e-7 outweighs the smallest |k + lambda|^2 (lambda = 1e-4), a second
-        regulariser that left the response peak 4 % below the paper's equations (tested)."""
-        kf = cv2.dft(self._kernel(xf, xf, xx, xx)).astype(np.float64) + self._lambda_f
-        return cv2.divSpectrums(self._yf, kf, 0).astype(np.float32)
+        The kernel of a window with itself is real and even (an autocorrelation), so its spectrum is
+        real, as are the labels': the regression is one real division per frequency,
+        ``yf / (kf + lambda)``, with the imaginary slots (float32 rounding of zeros) set to 0. Not
+        ``cv2.divSpectrums``: it adds its type's epsilon to |b|^2, and in float32 that 1.2e-7
+        outweighs the smallest |k + lambda|^2 (lambda = 1e-4), a second regulariser that left the
+        response peak 4 % below the paper's equations (tested)."""
+        kf = cv2.dft(self._kernel(xf, xf, xx, xx))
+        np.multiply(kf, self._real, out=kf)
+        kf += self._den_offset
+        return np.divide(self._yf, kf, out=kf)
 
     def detect(self, frame: np.ndarray, center: tuple[float, float] | np.ndarray | None = None) -> KcfResult:
         """Where the target moved: the response peak in the window around ``center`` (default:
@@ -201,7 +220,8 @@ class Kcf:
         weight = self.config.scale_weight
         zoom, response = responses[0] if len(responses) == 1 else max(
             responses, key=lambda zr: float(zr[1].max()) * (1.0 if zr[0] == 1.0 else weight))
-        _, _, _, (px, py) = cv2.minMaxLoc(response)
+        extrema = cv2.minMaxLoc(response)
+        px, py = extrema[3]
         sy, sx = _subpixel(response, py, px)
         if sy > self._th / 2:
             sy -= self._th
@@ -210,7 +230,7 @@ class Kcf:
         nx, ny = cx + sx * zoom / self._scale, cy + sy * zoom / self._scale
         w, h = self.box.width * zoom, self.box.height * zoom
         box = BoundingBox(nx - w / 2, ny - h / 2, nx + w / 2, ny + h / 2)
-        return KcfResult(box, response, float(response[py, px]), apce(response))
+        return KcfResult(box, response, extrema[1], apce(response, extrema[:2]))
 
     def update(self, frame: np.ndarray, box: BoundingBox) -> None:
         """Move to ``box``'s centre and blend the filter trained there into the model (``interp_factor``).

@@ -195,20 +195,52 @@ class YoloDetector(Detector):
             opts.inter_op_num_threads = 1
             return ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
 
-    def raw(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """All decoded boxes above the score floor, before NMS."""
+    def _maps(self, image: np.ndarray) -> list[np.ndarray]:
+        """The head maps of one RGB frame, from whichever backend this detector runs."""
         if self._session is not None:
-            x, size = preprocess(image)
-            return decode_clipped(self._session.run(None, {"image": x}), size, self.score_floor,
-                                  self.model.config.max_log_size)
+            return self._session.run(None, {"image": preprocess(image)[0]})
         if torch.get_num_threads() != self._threads:
             torch.set_num_threads(self._threads)
         assert self._frozen is not None  # the torch backend freezes at construction
-        return raw_boxes(self._frozen, image, self.score_floor, self.model.config.max_log_size)
+        return head_maps(self._frozen, image)
+
+    def raw(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """All decoded boxes above the score floor, before NMS."""
+        return decode_clipped(self._maps(image), image.shape[:2], self.score_floor, self.model.config.max_log_size)
 
     def detect(self, image: np.ndarray) -> list[Detection]:
         boxes, scores = self.raw(image)
         return detections(boxes, scores, self.iou_threshold, self.source)
+
+    def best(self, image: np.ndarray, threshold: float) -> Detection | None:
+        """``detect(image)[0]`` when it reaches ``threshold``, without decoding the other cells: NMS
+        always keeps the top-scoring box, so only the cell with the largest objectness logit is
+        decoded (a tie of scores, which float32 sigmoids give above logit 17, goes to the larger
+        logit). A frame with no cell above ``threshold`` (most region checks of a lost target)
+        costs the forward pass alone. A degenerate top box takes the full path."""
+        maps = self._maps(image)
+        tops = [float(m[0, 0].max()) for m in maps]
+        k = int(np.argmax(tops))
+        score = float(1.0 / (1.0 + np.exp(-np.float32(tops[k]))))
+        if score < max(threshold, self.score_floor):
+            return None
+        m, stride = maps[k][0], STRIDES[k]
+        y, x = np.unravel_index(int(np.argmax(m[0])), m[0].shape)
+        box = _cell_box(m[1:, y, x], int(x), int(y), stride, self.model.config.max_log_size)
+        h, w = image.shape[:2]  # float32 and clipped, as decode_clipped leaves every box
+        x0, y0, x1, y1 = (float(v) for v in np.clip(np.asarray(box, np.float32), 0, np.array([w, h, w, h], np.float32)))
+        if not (x1 > x0 and y1 > y0):
+            return super().best(image, threshold)
+        return Detection(BoundingBox(x0, y0, x1, y1), score, self.source)
+
+
+def _cell_box(t: np.ndarray, x: int, y: int, stride: int, max_log_size: float) -> tuple[float, float, float, float]:
+    """One cell's box (xyxy, pixels) from its four regression outputs, as ``decode`` computes it."""
+    sx, sy = (float(v) for v in 1.0 / (1.0 + np.exp(-t[:2])))
+    cx, cy = (x + 2.0 * sx - 0.5) * stride, (y + 2.0 * sy - 0.5) * stride
+    bw = stride * float(np.exp(np.clip(t[2], -4.0, max_log_size)))
+    bh = stride * float(np.exp(np.clip(t[3], -4.0, max_log_size)))
+    return cx - bw / 2, cy - bh / 2, cx + bw / 2, cy + bh / 2
 
 
 def decode_clipped(maps: list[np.ndarray], size: tuple[int, int], score_floor: float,
@@ -221,17 +253,21 @@ def decode_clipped(maps: list[np.ndarray], size: tuple[int, int], score_floor: f
     return boxes, scores
 
 
+def head_maps(model: YoloTiny | torch.jit.ScriptModule, image: np.ndarray) -> list[np.ndarray]:
+    """A torch model's head maps on an RGB frame; the caller sets the threads."""
+    with torch.inference_mode():
+        # an HWC array seen as NCHW is channels-last memory already: no transpose copy, no reorder
+        t = torch.from_numpy(_scaled_hwc(image)).permute(2, 0, 1)[None]
+        return [m.numpy() for m in model(t)]
+
+
 def raw_boxes(model: YoloTiny | torch.jit.ScriptModule, image: np.ndarray, score_floor: float,
               max_log_size: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """A torch model's decoded, clipped boxes on an RGB frame (the detector's frozen model and a
     training run's eager one alike); the caller sets the threads. ``max_log_size`` defaults to the
     eager model's config."""
-    with torch.inference_mode():
-        # an HWC array seen as NCHW is channels-last memory already: no transpose copy, no reorder
-        t = torch.from_numpy(_scaled_hwc(image)).permute(2, 0, 1)[None]
-        maps = [m.numpy() for m in model(t)]
     limit = model.config.max_log_size if max_log_size is None else max_log_size
-    return decode_clipped(maps, image.shape[:2], score_floor, limit)
+    return decode_clipped(head_maps(model, image), image.shape[:2], score_floor, limit)
 
 
 def detections(boxes: np.ndarray, scores: np.ndarray, iou_threshold: float, source: str) -> list[Detection]:

@@ -53,3 +53,28 @@ def test_the_frozen_model_gives_the_eager_models_boxes(detector, name):
         assert len(frozen_boxes) == len(eager_boxes) > 0
         np.testing.assert_allclose(frozen_boxes, eager_boxes, atol=1e-3)
         np.testing.assert_allclose(frozen_scores, eager_scores, atol=1e-4)
+
+
+@pytest.mark.parametrize("name", sorted(BOXES))
+def test_best_decodes_only_the_top_cell_and_equals_the_full_decode(detector, name):
+    # best() skips decoding and NMS: NMS always keeps the top-scoring box, so the top cell's box,
+    # float32 and clipped as decode_clipped leaves it, must equal detect()[0] exactly; and it must say
+    # None exactly when detect()'s best is below the threshold. Regions of 32-96 px around the target
+    # and away from it, at a low and at the default threshold (measured on 2298 crops of the
+    # evaluation set: no difference)
+    from perception.detector import Detector
+
+    image = cv2.cvtColor(cv2.imread(str(DATA / name)), cv2.COLOR_BGR2RGB)
+    x, y = (int(v) for v in np.array(BOXES[name][:2]))
+    h, w = image.shape[:2]
+    crops = [image]
+    for side, dx in ((32, 0), (48, -10), (64, 8), (96, 0), (96, 150)):
+        x0, y0 = max(0, min(x - side // 3 + dx, w - side)), max(0, min(y - side // 3, h - side))
+        crops.append(np.ascontiguousarray(image[y0:y0 + side, x0:x0 + side]))
+    found = 0
+    for crop in crops:
+        for threshold in (0.3, 0.75, 0.999):
+            fast, full = detector.best(crop, threshold), Detector.best(detector, crop, threshold)
+            assert fast == full
+            found += fast is not None
+    assert 0 < found < 3 * len(crops)  # both outcomes were exercised
