@@ -46,17 +46,41 @@ class CameraMotion:
         return cls(r_curr.T @ r_prev, intrinsics, translation)
 
     def warp(self, u: np.ndarray, depth: float | None = None) -> np.ndarray:
-        """Where pixel ``u`` (2,) of the previous frame is in this one: a point at infinity, or at
-        ``depth`` metres along the previous optical axis when that and the translation are known."""
+        """Where pixel ``u`` of the previous frame is in this one, for one pixel (2,) or several
+        (N, 2) at once: a point at infinity, or at ``depth`` metres along the previous optical axis
+        when that and the translation are known. A point the rotation turns behind the camera stays
+        where it was."""
         k = self.intrinsics
-        ray = np.array([(u[0] - k.cx) / k.fx, (u[1] - k.cy) / k.fy, 1.0])
-        if depth is not None and self.translation is not None:
-            p = self.rotation @ (ray * depth) - self.translation
-        else:
-            p = self.rotation @ ray
-        if p[2] <= 0:
-            return np.array(u, dtype=np.float64)  # turned away: leave the point where it was
-        return np.array([k.fx * p[0] / p[2] + k.cx, k.fy * p[1] / p[2] + k.cy])
+        pts = np.asarray(u, dtype=np.float64).reshape(-1, 2)
+        if depth is None or self.translation is None:
+            h0, h1, h2, h3, h4, h5, h6, h7, h8 = self._homography
+            rows = []
+            for x, y in pts.tolist():  # a few points: Python floats beat numpy's per-call cost
+                p2 = h6 * x + h7 * y + h8
+                rows.append(((h0 * x + h1 * y + h2) / p2, (h3 * x + h4 * y + h5) / p2) if p2 > 0 else (x, y))
+            return np.array(rows).reshape(np.shape(u))
+        rays = np.column_stack(((pts[:, 0] - k.cx) / k.fx, (pts[:, 1] - k.cy) / k.fy, np.ones(len(pts))))
+        p = (rays * depth) @ self.rotation.T - self.translation
+        ahead = p[:, 2] > 0
+        z = np.where(ahead, p[:, 2], 1.0)
+        out = np.where(ahead[:, None], np.column_stack((k.fx * p[:, 0] / z + k.cx, k.fy * p[:, 1] / z + k.cy)), pts)
+        return out.reshape(np.shape(u))
+
+    @property
+    def _homography(self) -> tuple[float, ...]:
+        """``K R K^-1`` row by row, built on first use (in Python floats: a 3 x 3 numpy product
+        costs more than the nine sums)."""
+        h = self.__dict__.get("_h")
+        if h is None:
+            k = self.intrinsics
+            (a, b, c), (d, e, f), (g, i, j) = self.rotation.tolist()
+            rk = ((a / k.fx, b / k.fy, c - a * k.cx / k.fx - b * k.cy / k.fy),  # R K^-1
+                  (d / k.fx, e / k.fy, f - d * k.cx / k.fx - e * k.cy / k.fy),
+                  (g / k.fx, i / k.fy, j - g * k.cx / k.fx - i * k.cy / k.fy))
+            h = (*(k.fx * x + k.cx * z for x, z in zip(rk[0], rk[2], strict=True)),
+                 *(k.fy * y + k.cy * z for y, z in zip(rk[1], rk[2], strict=True)), *rk[2])
+            object.__setattr__(self, "_h", h)
+        return h
 
 
 _EYE = np.eye(3)

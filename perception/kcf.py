@@ -83,9 +83,9 @@ def _gaussian_labels(h: int, w: int, sigma: float) -> np.ndarray:
     """Gaussian regression target with its peak at (0, 0), wrapped around (circularly shifted).
 
     Separable: the outer product of two 1-D Gaussians, so ``exp`` runs on h + w values, not h w."""
-    gy = np.exp(-0.5 * ((np.arange(h) - h // 2) / sigma) ** 2)
-    gx = np.exp(-0.5 * ((np.arange(w) - w // 2) / sigma) ** 2)
-    return np.outer(np.roll(gy, -(h // 2)), np.roll(gx, -(w // 2))).astype(np.float32)
+    gy = np.exp(-0.5 * (((np.arange(h) + h // 2) % h - h // 2) / sigma) ** 2)  # index i holds offset i, wrapped
+    gx = np.exp(-0.5 * (((np.arange(w) + w // 2) % w - w // 2) / sigma) ** 2)
+    return np.outer(gy, gx).astype(np.float32)
 
 
 @lru_cache(maxsize=32)
@@ -180,7 +180,8 @@ class Kcf:
         patch = cv2.getRectSubPix(crop, (w, h), (center[0] - x0, center[1] - y0), patchType=cv2.CV_32F)
         if patch.shape != (self._th, self._tw):
             patch = cv2.resize(patch, (self._tw, self._th), interpolation=cv2.INTER_AREA)
-        return patch * self._cos_gain - self._cos_offset  # (pixel / 255 - 0.5) * cosine window
+        np.multiply(patch, self._cos_gain, out=patch)  # (pixel / 255 - 0.5) * cosine window, in place
+        return np.subtract(patch, self._cos_offset, out=patch)
 
     def _kernel(self, xf: np.ndarray, yf: np.ndarray, xx: float, yy: float) -> np.ndarray:
         """Gaussian kernel correlation of two windows given their spectra (and squared norms)."""

@@ -39,7 +39,7 @@ import numpy as np
 
 from perception.box import BoundingBox, Detection
 from perception.camera_motion import CameraMotion
-from perception.confidence import box_patch, ncc, patch_rect
+from perception.confidence import Template, box_patch, patch_rect
 from perception.detector import DETECTION_THRESHOLD, Detector
 from perception.kcf import Kcf, KcfConfig, KcfResult
 from perception.pixels import Pixels, WholeFrame
@@ -57,6 +57,10 @@ class PipelineConfig:
     processed frames (the tracker uses any motion it is given; a tracker that takes none ignores it).
     ``verify_every = N > 0``: every N-th KCF frame after a (re)training that passes the checks is
     verified by YOLO as if rejected (region first), a bound on how long a drifted filter can go unseen.
+    ``lost_search_every = K > 1``: once
+    ``lost_search_after`` whole-frame searches running have found nothing (the target has left the
+    view), the search runs on every K-th frame only, a compute budget for a lost target that delays
+    its re-acquisition by at most K - 1 frames.
     Both are on by default, as chosen on the development sequences (``docs/perception_tuning.md``).
     ``PipelineConfig.paper()`` is the published flowchart: no appearance check, whole-frame
     re-detection, no camera motion, no verification; ``PipelineConfig.previous()`` the default of
@@ -78,6 +82,8 @@ class PipelineConfig:
     search_at_prediction: bool = False
     ego_motion: bool = True
     verify_every: int = 5
+    lost_search_after: int = 3
+    lost_search_every: int = 3
 
     def __post_init__(self) -> None:
         if not 0 < self.threshold < 1:
@@ -93,6 +99,9 @@ class PipelineConfig:
                              f"{self.redetect_factor}: allowed side >= 0 (0: whole frame) and factor > 0")
         if self.verify_every < 0:
             raise ValueError(f"pipeline.verify_every={self.verify_every} is invalid: allowed >= 0 (0: never)")
+        if self.lost_search_after < 0 or self.lost_search_every < 1:
+            raise ValueError(f"pipeline.lost_search_after={self.lost_search_after}, lost_search_every="
+                             f"{self.lost_search_every}: allowed after >= 0 and every >= 1 (1: every frame)")
         if not 0 <= self.velocity_smoothing < 1:
             raise ValueError(f"pipeline.velocity_smoothing={self.velocity_smoothing}: allowed [0, 1)")
 
@@ -104,7 +113,7 @@ class PipelineConfig:
     @classmethod
     def previous(cls, **overrides: Any) -> PipelineConfig:
         """The default before camera motion: appearance check and region re-detection only."""
-        return replace(cls(ego_motion=False, verify_every=0), **overrides)
+        return replace(cls(ego_motion=False, verify_every=0, lost_search_every=1), **overrides)
 
 
 class YoloKcfTracker(Tracker):
@@ -129,8 +138,9 @@ class YoloKcfTracker(Tracker):
         self._velocity = np.zeros(2)  # px per frame
         self._size = (0.0, 0.0)
         self._since_init = 0
+        self._misses = 0  # whole-frame searches running that found nothing, and the frames they skipped
         self._apce_mean, self._apce_n = 0.0, 0
-        self._template: np.ndarray | None = None
+        self._template: Template | None = None
         self.predicted: BoundingBox | None = None
         self.last_result = None
         self.last_appearance = math.nan
@@ -155,7 +165,7 @@ class YoloKcfTracker(Tracker):
             return 1.0
         px = WholeFrame(frame) if isinstance(frame, np.ndarray) else frame
         px.need(*patch_rect(box, self.config.appearance_pad))
-        return ncc(box_patch(px.rgb, box, self.config.appearance_pad), self._template)
+        return self._template.ncc(box_patch(px.rgb, box, self.config.appearance_pad))
 
     def _kcf_rect(self, center: tuple[float, float], u_p: np.ndarray) -> tuple[float, float, float, float]:
         """One rectangle for every read of a KCF frame whose result is accepted: the search window at
@@ -191,15 +201,17 @@ class YoloKcfTracker(Tracker):
         """Re-express what the tracker remembers in this frame's pixels: the last accepted centre, the
         velocity (the target's own image motion, so the physics check no longer sees the camera's) and
         the filter's position, where KCF searches next."""
-        if self._anchor is not None:
-            anchor = motion.warp(self._anchor)
-            self._velocity = motion.warp(self._anchor + self._velocity) - anchor
-            self._anchor = anchor
-        box = self.kcf.box
-        if self._active and box is not None:
-            cx, cy = motion.warp(np.array(box.center))
-            w, h = box.width, box.height
-            self.kcf.box = BoundingBox(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
+        box = self.kcf.box if self._active else None
+        points = [] if self._anchor is None else [self._anchor, self._anchor + self._velocity]
+        if box is not None:
+            points.append(box.center)
+        if points:
+            warped = motion.warp(np.array(points))  # one call: the warp's cost is per call, not per point
+            if self._anchor is not None:
+                self._anchor, self._velocity = warped[0], warped[1] - warped[0]
+            if box is not None:
+                (cx, cy), w, h = warped[-1], box.width, box.height
+                self.kcf.box = BoundingBox(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
         self.stats["ego_motion_frames"] += 1
 
     def update_pixels(self, px: Pixels, motion: CameraMotion | None = None) -> Detection | None:
@@ -211,6 +223,13 @@ class YoloKcfTracker(Tracker):
         self.last_result = None
         self.last_apce = self.last_appearance = math.nan
         if not self._active:
+            c = self.config
+            late = self._misses - c.lost_search_after
+            if late > 0 and late % c.lost_search_every:
+                self.stats["searches_skipped"] += 1
+                self._misses += 1
+                self._propagate()
+                return None
             return self._detect(px, None)
         u_p = self.prediction()
         assert u_p is not None and self.kcf.box is not None  # an active filter has a position to predict from
@@ -220,7 +239,8 @@ class YoloKcfTracker(Tracker):
         res = self.kcf.detect(px.rgb, center=center)
         self.last_result = res
         self.last_apce = res.apce
-        physics_ok = float(np.linalg.norm(np.array(res.box.center) - u_p)) < self.physics_threshold()
+        (bx, by), (px_, py_) = res.box.center, u_p.tolist()
+        physics_ok = math.hypot(bx - px_, by - py_) < self.physics_threshold()
         apce_ok = res.apce > self.apce_threshold()
         self.last_appearance = self.appearance(px, res.box)
         appearance_ok = self.last_appearance >= self.config.appearance_min
@@ -286,16 +306,18 @@ class YoloKcfTracker(Tracker):
             det = self.detector.best(px.whole(), self.config.threshold)
         if det is None:
             self.stats["misses"] += 1
+            self._misses += 1
             self._active = False
             self._propagate()
             return None
         self.stats["yolo_accepts"] += 1
+        self._misses = 0
         px.need(*self.kcf.read_rect(det.box.center, det.box))
         px.need(*patch_rect(det.box, self.config.appearance_pad))
         self.kcf.init(px.rgb, det.box)
         self._active = True
         self._since_init = 0
         self._apce_mean, self._apce_n = 0.0, 0
-        self._template = box_patch(px.rgb, det.box, self.config.appearance_pad)
+        self._template = Template(box_patch(px.rgb, det.box, self.config.appearance_pad))
         self._accept(det.box)
         return det

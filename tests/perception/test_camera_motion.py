@@ -46,6 +46,23 @@ def test_with_translation_and_depth_a_near_point_is_warped_exactly():
     assert np.linalg.norm(motion.warp(u0) - u1) > 0.5  # rotation alone is off for a point 8 m away
 
 
+def test_several_points_warp_at_once_as_each_alone_and_one_turned_behind_stays():
+    # the tracker warps its anchor, its velocity's end and KCF's centre in one call; each row must be
+    # the single-point warp, and a point the turn takes behind the camera (a 100 deg yaw moves the
+    # left edge's ray behind it) is left where it was, alone or among others
+    r0, r1 = _pose(0.0), _pose(100.0)
+    motion = CameraMotion.between(r0, r1, K)
+    points = np.array([[80.0, 60.0], [10.0, 100.0], [150.0, 5.0], [0.0, 60.0]])
+    many = motion.warp(points)
+    assert many.shape == points.shape
+    for row, point in zip(many, points, strict=True):
+        assert row == pytest.approx(motion.warp(point), abs=1e-12)
+    rays = np.column_stack(((points[:, 0] - K.cx) / K.fx, (points[:, 1] - K.cy) / K.fy, np.ones(len(points))))
+    behind = [i for i, ray in enumerate(rays) if (motion.rotation @ ray)[2] <= 0]
+    assert behind, "the test needs a point the turn takes behind the camera"
+    assert many[behind] == pytest.approx(points[behind])
+
+
 def test_a_matrix_that_is_not_a_rotation_is_refused():
     with pytest.raises(ValueError, match="3 x 3 rotation matrix"):
         CameraMotion(np.diag([1.0, 1.0, -1.0]), K)  # a reflection: orthonormal, left-handed

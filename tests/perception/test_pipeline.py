@@ -195,3 +195,24 @@ def test_region_covers_the_physics_threshold_and_the_frame_bounds_it():
 def test_pipeline_config_names_the_bad_value(field, value):
     with pytest.raises(ValueError, match=field):
         PipelineConfig(**{field: value})
+
+
+def test_a_lost_target_is_searched_for_on_every_kth_frame_after_the_first_misses():
+    # the target has left the view: with lost_search_after 3 and lost_search_every 3, the first three
+    # frames are searched, then frames 3, 6, 9 (every third miss), and a find on frame 9 re-acquires it
+    # at once and restores the search on every frame; the flowchart (paper(), previous()) searches
+    # every frame
+    det = ScriptedDetector([None] * 5 + [(box_at(50, 50), 0.9)] + [None] * 2)
+    cfg = PipelineConfig(lost_search_after=3, lost_search_every=3, appearance_min=-1.0, verify_every=0)
+    tr = YoloKcfTracker(det, cfg, ScriptedKcf([]))
+    out = [tr.update(FRAME) for _ in range(10)]
+    assert det.calls == 6
+    assert [o is not None for o in out] == [False] * 9 + [True]
+    assert tr.stats["searches_skipped"] == 4  # frames 4, 5, 7, 8
+    assert tr._misses == 0
+    tr.kcf.script = [(box_at(50, 50), 30.0)]
+    assert tr.update(FRAME).source == "kcf"
+    for cfg in (PipelineConfig.paper(), PipelineConfig.previous()):
+        assert cfg.lost_search_every == 1
+    with pytest.raises(ValueError, match="lost_search_every=0"):
+        PipelineConfig(lost_search_every=0)
