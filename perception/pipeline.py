@@ -23,10 +23,12 @@ was set, on the development sequences only, and what was measured on the way:
 A KCF result's confidence is ``min(1, APCE / running mean)``.
 
 It reads frames through ``perception.pixels`` (``update_pixels``): before each read it names the
-rectangle, and on a KCF frame it first names one rectangle that holds every read an accepted KCF
-result makes (the window at the search centre, and the windows around every centre the physics
-check accepts), so a region renderer draws one region on most frames. Only a whole-frame search
-asks for the whole frame.
+rectangle, and on a KCF frame it first names one rectangle for the search window and the update
+window at the predicted centre ``u_P``, grown by ``UPDATE_MARGIN_PX`` (4 px), so a region renderer
+draws one region on most frames. Growing it by the whole physics threshold instead, so that every
+accepted result fell inside, drew 1.8x the pixels for the same 1.22 renders a step and made the
+full pipeline 11-15 % slower (``benchmarks/sim_speed.py``'s flights, PID, 2000 steps; a 0 px margin
+took 1.62 renders a step). Only a whole-frame search asks for the whole frame.
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ from perception.pixels import Pixels, WholeFrame
 from perception.tracking import Tracker
 
 ROI_ALIGN = 16  # the detector's input is padded to a multiple of its largest stride
+UPDATE_MARGIN_PX = 4.0
 
 
 @dataclass(frozen=True)
@@ -168,12 +171,13 @@ class YoloKcfTracker(Tracker):
         return self._template.ncc(box_patch(px.rgb, box, self.config.appearance_pad))
 
     def _kcf_rect(self, center: tuple[float, float], u_p: np.ndarray) -> tuple[float, float, float, float]:
-        """One rectangle for every read of a KCF frame whose result is accepted: the search window at
-        ``center`` and the update window at any point within the physics threshold of ``u_p``."""
+        """The rectangle a KCF frame names first: the search window at ``center`` and the update
+        window at ``u_p`` grown by ``UPDATE_MARGIN_PX``, where most accepted results land (an accepted
+        result farther from ``u_p`` names its update window again, a second, small render)."""
         x0, y0, x1, y1 = self.kcf.read_rect(center)
-        r = self.physics_threshold()
+        m = UPDATE_MARGIN_PX
         a0, b0, a1, b1 = self.kcf.read_rect((float(u_p[0]), float(u_p[1])))
-        return min(x0, a0 - r), min(y0, b0 - r), max(x1, a1 + r), max(y1, b1 + r)
+        return min(x0, a0 - m), min(y0, b0 - m), max(x1, a1 + m), max(y1, b1 + m)
 
     # ------------------------------------------------------------------ state updates
     def _accept(self, box: BoundingBox) -> None:
