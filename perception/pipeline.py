@@ -60,10 +60,10 @@ class PipelineConfig:
     processed frames (the tracker uses any motion it is given; a tracker that takes none ignores it).
     ``verify_every = N > 0``: every N-th KCF frame after a (re)training that passes the checks is
     verified by YOLO as if rejected (region first), a bound on how long a drifted filter can go unseen.
-    ``lost_search_every = K > 1``: once
-    ``lost_search_after`` whole-frame searches running have found nothing (the target has left the
-    view), the search runs on every K-th frame only, a compute budget for a lost target that delays
-    its re-acquisition by at most K - 1 frames.
+    ``lost_search_every = K > 1``: once ``lost_search_after`` searches running have found nothing
+    (the target has left the view), the whole frame is searched on every K-th frame only, and the
+    frames between search the region around the propagated prediction (where a target that left
+    the view re-enters), a compute budget for a lost target.
     Both are on by default, as chosen on the development sequences (``docs/perception_tuning.md``).
     ``PipelineConfig.paper()`` is the published flowchart: no appearance check, whole-frame
     re-detection, no camera motion, no verification; ``PipelineConfig.previous()`` the default of
@@ -230,10 +230,8 @@ class YoloKcfTracker(Tracker):
             c = self.config
             late = self._misses - c.lost_search_after
             if late > 0 and late % c.lost_search_every:
-                self.stats["searches_skipped"] += 1
-                self._misses += 1
-                self._propagate()
-                return None
+                self.stats["region_only_searches"] += 1
+                return self._detect(px, self.prediction(), whole_frame=False)
             return self._detect(px, None)
         u_p = self.prediction()
         assert u_p is not None and self.kcf.box is not None  # an active filter has a position to predict from
@@ -301,11 +299,13 @@ class YoloKcfTracker(Tracker):
             return None
         return Detection(BoundingBox(b.xmin + x0, b.ymin + y0, b.xmax + x0, b.ymax + y0), det.confidence, det.source)
 
-    def _detect(self, px: Pixels, near: np.ndarray | None) -> Detection | None:
-        self.stats["yolo_calls"] += 1
+    def _detect(self, px: Pixels, near: np.ndarray | None, whole_frame: bool = True) -> Detection | None:
+        """YOLO: the region around ``near`` first, then (unless not ``whole_frame``) the whole frame."""
         region = None if near is None else self.redetect_region(px.rgb.shape, near)
+        if region is not None or whole_frame:
+            self.stats["yolo_calls"] += 1
         det = None if region is None else self._best_in_region(px, region)
-        if det is None:
+        if det is None and whole_frame:
             self.stats["yolo_frame_calls"] += 1
             det = self.detector.best(px.whole(), self.config.threshold)
         if det is None:

@@ -197,21 +197,22 @@ def test_pipeline_config_names_the_bad_value(field, value):
         PipelineConfig(**{field: value})
 
 
-def test_a_lost_target_is_searched_for_on_every_kth_frame_after_the_first_misses():
-    # the target has left the view: with lost_search_after 3 and lost_search_every 3, the first three
-    # frames are searched, then frames 3, 6, 9 (every third miss), and a find on frame 9 re-acquires it
-    # at once and restores the search on every frame; the flowchart (paper(), previous()) searches
-    # every frame
-    det = ScriptedDetector([None] * 5 + [(box_at(50, 50), 0.9)] + [None] * 2)
-    cfg = PipelineConfig(lost_search_after=3, lost_search_every=3, appearance_min=-1.0, verify_every=0)
-    tr = YoloKcfTracker(det, cfg, ScriptedKcf([]))
+def test_a_lost_target_is_searched_for_in_the_whole_frame_every_kth_frame_after_the_first_misses():
+    # frame 0 finds the target; frame 1's KCF result fails the APCE check and YOLO misses it in the
+    # region and the frame (miss 1); frames 2-4 search the whole frame (misses 2-4); from then on,
+    # with lost_search_after 3 and lost_search_every 3, two frames in three search only the 96 px
+    # region around the propagated prediction (frames 5, 6, 8, 9) and every third the frame (7); a find
+    # in the region on frame 9 re-acquires the target. The flowchart (paper(), previous()) searches
+    # the whole frame on every frame
+    region, frame = (96, 96), FRAME.shape[:2]
+    det = ScriptedDetector([(box_at(50, 50), 0.9)] + [None] * 9 + [(box_at(40, 60), 0.9)])
+    cfg = PipelineConfig(lost_search_after=3, lost_search_every=3, appearance_min=-1.0, verify_every=0,
+                         apce_min=10.0)
+    tr = YoloKcfTracker(det, cfg, ScriptedKcf([(box_at(50, 50), 3.0)]))
     out = [tr.update(FRAME) for _ in range(10)]
-    assert det.calls == 6
-    assert [o is not None for o in out] == [False] * 9 + [True]
-    assert tr.stats["searches_skipped"] == 4  # frames 4, 5, 7, 8
-    assert tr._misses == 0
-    tr.kcf.script = [(box_at(50, 50), 30.0)]
-    assert tr.update(FRAME).source == "kcf"
+    assert [o is not None for o in out] == [True] + [False] * 8 + [True]
+    assert det.shapes == [frame, region, frame, frame, frame, frame, region, region, frame, region, region]
+    assert tr.stats["region_only_searches"] == 4 and tr._misses == 0
     for cfg in (PipelineConfig.paper(), PipelineConfig.previous()):
         assert cfg.lost_search_every == 1
     with pytest.raises(ValueError, match="lost_search_every=0"):
