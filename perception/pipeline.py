@@ -86,7 +86,7 @@ class PipelineConfig:
     ego_motion: bool = True
     verify_every: int = 5
     lost_search_after: int = 3
-    lost_search_every: int = 3
+    lost_search_every: int = 2
 
     def __post_init__(self) -> None:
         if not 0 < self.threshold < 1:
