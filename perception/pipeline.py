@@ -206,7 +206,8 @@ class YoloKcfTracker(Tracker):
         velocity (the target's own image motion, so the physics check no longer sees the camera's) and
         the filter's position, where KCF searches next."""
         box = self.kcf.box if self._active else None
-        points = [] if self._anchor is None else [self._anchor, self._anchor + self._velocity]
+        points: list[np.ndarray | tuple[float, float]] = (
+            [] if self._anchor is None else [self._anchor, self._anchor + self._velocity])
         if box is not None:
             points.append(box.center)
         if points:

@@ -16,6 +16,7 @@ study:
       redetect_side: 0
       ego_motion: false
       verify_every: 0
+      lost_search_every: 1
   controller_config: {}
   save_episodes: none
   step_budget_s: 1.0
@@ -125,6 +126,8 @@ env:
     search_at_prediction: false
     ego_motion: false
     verify_every: 0
+    lost_search_after: 3
+    lost_search_every: 1
   airframe: x450
   hardware: none
 controllers:

@@ -119,6 +119,8 @@ env:
     search_at_prediction: false
     ego_motion: true
     verify_every: 5
+    lost_search_after: 3
+    lost_search_every: 2
   airframe: x450
   hardware: none
 controllers:
