@@ -64,7 +64,8 @@ class PipelineConfig:
     (the target has left the view), the whole frame is searched on every K-th frame only, and the
     frames between search the region around the propagated prediction (where a target that left
     the view re-enters), a compute budget for a lost target.
-    Both are on by default, as chosen on the development sequences (``docs/perception_tuning.md``).
+    All three are on by default, as chosen on the development sequences and checked in the closed
+    loop (``docs/perception_tuning.md``).
     ``PipelineConfig.paper()`` is the published flowchart: no appearance check, whole-frame
     re-detection, no camera motion, no verification; ``PipelineConfig.previous()`` the default of
     the release before camera motion (the checks and the region, neither addition).
@@ -141,7 +142,7 @@ class YoloKcfTracker(Tracker):
         self._velocity = np.zeros(2)  # px per frame
         self._size = (0.0, 0.0)
         self._since_init = 0
-        self._misses = 0  # whole-frame searches running that found nothing, and the frames they skipped
+        self._misses = 0  # searches running that found nothing (the target is lost)
         self._apce_mean, self._apce_n = 0.0, 0
         self._template: Template | None = None
         self.predicted: BoundingBox | None = None
