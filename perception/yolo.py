@@ -217,7 +217,7 @@ class YoloDetector(Detector):
         always keeps the top-scoring box, so only the cell with the largest objectness logit is
         decoded (a tie of scores, which float32 sigmoids give above logit 17, goes to the larger
         logit). A frame with no cell above ``threshold`` (most region checks of a lost target)
-        costs the forward pass alone. A degenerate top box takes the full path."""
+        costs the forward pass alone. A degenerate top box takes the full decode of the same maps."""
         maps = self._maps(image)
         tops = [float(m[0, 0].max()) for m in maps]
         k = int(np.argmax(tops))
@@ -229,8 +229,10 @@ class YoloDetector(Detector):
         box = _cell_box(m[1:, y, x], int(x), int(y), stride, self.model.config.max_log_size)
         h, w = image.shape[:2]  # float32 and clipped, as decode_clipped leaves every box
         x0, y0, x1, y1 = (float(v) for v in np.clip(np.asarray(box, np.float32), 0, np.array([w, h, w, h], np.float32)))
-        if not (x1 > x0 and y1 > y0):
-            return super().best(image, threshold)
+        if not (x1 > x0 and y1 > y0):  # NMS's next box: decode all cells of the maps already computed
+            boxes, scores = decode_clipped(maps, (h, w), self.score_floor, self.model.config.max_log_size)
+            dets = detections(boxes, scores, self.iou_threshold, self.source)
+            return dets[0] if dets and dets[0].confidence >= threshold else None
         return Detection(BoundingBox(x0, y0, x1, y1), score, self.source)
 
 
