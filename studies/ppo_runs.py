@@ -28,7 +28,7 @@ from typing import Any
 
 from controllers.atomic_files import write_text_atomic
 from controllers.typed_config import to_dict
-from studies.figures.learning_curves import learning_curves, read_rows, selected
+from studies.figures.learning_curves import learning_curves, read_rows, run_bar, selected
 from studies.harness.cli import OneLineParser, run_cli
 from studies.training.ppo_setup import TrainingSetup, load_setup, recipe
 from studies.training.recipe_choice import MIN_SEEDS, Baseline, chosen_run, read_baseline, recipe_rows
@@ -51,7 +51,7 @@ def ship(folder: Path, dest: Path, rows: list[dict[str, Any]], baseline: Baselin
     card["training"]["recipe_choice"] = {
         "rule": "qualify: median held-out episodes kept over >= 3 seeds at least the PID's on the same episodes; "
                 "ship the qualifying recipe with the lowest median mean |d - d*|, and its seed scoring best "
-                "(kept, then mean |d - d*|)",
+                "by the run's own rule (kept up to its selection bar, then mean |d - d*|)",
         "baseline": dataclasses.asdict(baseline), "recipes": recipe_rows(rows, baseline),
         "runs": [{k: r[k] for k in COLUMNS} for r in rows]}
     logs = dest / "ppo_training"
@@ -66,13 +66,16 @@ def ship(folder: Path, dest: Path, rows: list[dict[str, Any]], baseline: Baselin
     write_text_atomic(dest / "ppo_policy.json", json.dumps(card, indent=2) + "\n")
 
 
-def changes(setup: TrainingSetup) -> str:
-    """What a run changed from its named recipe, as ``--set`` items."""
+def changes(setup: TrainingSetup, bar: float = 1.0) -> str:
+    """What a run changed from its named recipe, as ``--set`` items, and its selection bar when it
+    is not the earlier rule's (most kept first): the same training selected otherwise is another row."""
     sb3, training = recipe(setup.recipe, {})
     base = {"sb3": to_dict(sb3), "training": to_dict(training)}
     mine = {"sb3": to_dict(setup.sb3), "training": to_dict(setup.training)}
     diff = [f"{section}.{k}={v}" for section in ("sb3", "training") for k, v in mine[section].items()
             if base[section][k] != v]
+    if bar != 1.0:
+        diff.append(f"selection bar {bar:g}")
     return ", ".join(diff) or "-"
 
 
@@ -80,14 +83,16 @@ def run_row(folder: Path) -> dict[str, Any]:
     setup = load_setup(folder)
     evals = read_rows(folder / "evaluations.csv")
     segments = json.loads((folder / "segments.json").read_text()) if (folder / "segments.json").exists() else []
-    best = selected(evals)
-    return {"run": folder.name, "recipe": setup.recipe, "changes": changes(setup), "seed": setup.seed,
+    bar = run_bar(folder)
+    best = selected(evals, bar)
+    changed = changes(setup, bar)
+    return {"run": folder.name, "recipe": setup.recipe, "changes": changed, "seed": setup.seed, "bar": bar,
             "steps": int(evals[-1]["timesteps"]) if evals else 0, "evaluations": len(evals),
             "wall_min": round(sum(s["wall_s"] for s in segments) / 60, 1),
             "selected_step": int(best["timesteps"]) if best else None,
             "kept": f"{int(best['kept'])}/{int(best['episodes'])}" if best else "-",
             "mean_abs_error": round(best["mean_abs_error"], 2) if best else None,
-            "label": f"{setup.recipe} seed {setup.seed}" + ("" if changes(setup) == "-" else f" ({changes(setup)})")}
+            "label": f"{setup.recipe} seed {setup.seed}" + ("" if changed == "-" else f" ({changed})")}
 
 
 COLUMNS = ("run", "recipe", "changes", "seed", "steps", "wall_min", "evaluations", "selected_step", "kept",

@@ -37,9 +37,11 @@ from studies.harness.content_hash import CheckpointLedger
 from studies.training.policy_export import export_policy
 from studies.training.ppo_selection import (
     SCORE_HEADER,
+    SELECTION_BAR,
     SELECTION_EPISODES,
     SELECTION_MAX_STEPS,
     SelectionScore,
+    check_bar,
     evaluate,
     evaluation_config,
     selection_seeds,
@@ -82,6 +84,9 @@ def parser() -> OneLineParser:
                    help=f"episodes per evaluation, seeds from 10000 (default: {SELECTION_EPISODES})")
     p.add_argument("--eval-max-steps", type=int, default=SELECTION_MAX_STEPS,
                    help=f"steps per evaluation episode (default: {SELECTION_MAX_STEPS}, as the case studies)")
+    p.add_argument("--selection-bar", type=float, default=SELECTION_BAR,
+                   help=f"fraction of the evaluation episodes kept beyond which only closeness to d* counts "
+                        f"(default: {SELECTION_BAR}, the PID's 12 of 20; 1 = most kept first)")
     p.add_argument("--no-tensorboard", action="store_true", help="skip the TensorBoard logs")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     add_override_args(p)
@@ -261,6 +266,7 @@ def _check_args(args: Any) -> None:
             raise ConfigError(f"{flag} {value} is invalid: allowed >= 1")
     if args.eval_every < 0:
         raise ConfigError(f"--eval-every {args.eval_every} is invalid: allowed >= 0 (0 = only at the end)")
+    check_bar(args.selection_bar, "--selection-bar")
 
 
 def train(args: Any) -> dict[str, Any]:
@@ -307,7 +313,7 @@ def train(args: Any) -> dict[str, Any]:
     env.close()
     every = segments.update(model.num_timesteps)
     wall = segments.current["wall_s"]
-    selected = _ship_selected(setup, out, logs, every)
+    selected = _ship_selected(setup, out, logs, every, args.selection_bar)
     from studies.figures.learning_curves import learning_curves
 
     learning_curves([(f"seed {setup.seed}", out)], out / "learning_curves.png")
@@ -315,17 +321,19 @@ def train(args: Any) -> dict[str, Any]:
             "total_wall_s": sum(s["wall_s"] for s in every)}
 
 
-def _ship_selected(setup: TrainingSetup, out: Path, logs: _Logs, segments: list[dict[str, Any]]) -> SelectionScore:
+def _ship_selected(setup: TrainingSetup, out: Path, logs: _Logs, segments: list[dict[str, Any]],
+                   bar: float) -> SelectionScore:
     """policy.pt and policy.json from the best-scoring evaluated checkpoint (the earliest of ties),
     each written whole under a temporary name and then renamed."""
     scores = logs.scores()
-    best = max(scores, key=lambda s: (s.key(), -s.timesteps))
+    best = max(scores, key=lambda s: (s.key(check_bar(bar)), -s.timesteps))
     source = checkpoint_path(out, best.timesteps)
     command = "python studies/train_ppo.py " + " ".join(sys.argv[1:])
     card = setup.card({
         "command": command, "seed": setup.seed, "timesteps": scores[-1].timesteps, "setup": to_dict(setup),
-        "selection": {"protocol": "deterministic policy, nominal, seeds from 10000, most episodes kept to the "
-                                  "end, then lowest mean |d - d*|; the earliest of ties",
+        "selection": {"protocol": f"deterministic policy, nominal, seeds from 10000, most episodes kept to the "
+                                  f"end up to {bar:g} of them, then lowest mean |d - d*|; the earliest of ties",
+                      "bar": bar,
                       "seeds": [selection_seeds(best.episodes)[0], selection_seeds(best.episodes)[-1]],
                       "selected": dict(zip(SCORE_HEADER, best.row(), strict=True)), "evaluations": len(scores)},
         "wall_s": round(sum(s["wall_s"] for s in segments), 1), "segments": segments, "versions": versions(),

@@ -10,12 +10,15 @@ end and mean |d - d*|. The selected checkpoint of each run is circled.
 from __future__ import annotations
 
 import csv
+import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+
+from studies.training.ppo_selection import SELECTION_BAR, selection_key
 
 
 def read_rows(path: Path) -> list[dict[str, float]]:
@@ -53,11 +56,21 @@ def entropy_fraction(folder: Path, actions: int = 13) -> tuple[list[float], list
     return steps, [points[s] for s in steps]
 
 
-def selected(evaluations: list[dict[str, float]]) -> dict[str, float] | None:
-    """The row ``train_ppo`` ships: most kept, then lowest mean |d - d*|, the earliest of ties."""
+def run_bar(folder: Path) -> float:
+    """The selection bar a run shipped with: its card's, 1 (most kept first) for a card written
+    before runs had a bar, the default for a run that has not shipped yet."""
+    card = folder / "policy.json"
+    if not card.exists():
+        return SELECTION_BAR
+    return float(json.loads(card.read_text())["training"]["selection"].get("bar", 1.0))
+
+
+def selected(evaluations: list[dict[str, float]], bar: float = SELECTION_BAR) -> dict[str, float] | None:
+    """The row ``train_ppo`` ships: most kept up to ``bar``, then lowest mean |d - d*|, the earliest of ties."""
     if not evaluations:
         return None
-    return min(evaluations, key=lambda r: (-r["kept"], r["mean_abs_error"], r["timesteps"]))
+    return max(evaluations, key=lambda r: (*selection_key(int(r["kept"]), int(r["episodes"]), r["mean_abs_error"], bar),
+                                           -r["timesteps"]))
 
 
 def learning_curves(runs: Sequence[tuple[str, Path]], out: Path) -> Path:
@@ -74,7 +87,7 @@ def learning_curves(runs: Sequence[tuple[str, Path]], out: Path) -> Path:
             steps = [r["timesteps"] for r in evals]
             axes[2].plot(steps, [r["kept"] / r["episodes"] for r in evals], "o-", ms=3, color=color, label=label)
             axes[3].plot(steps, [r["mean_abs_error"] for r in evals], "o-", ms=3, color=color, label=label)
-            best = selected(evals)
+            best = selected(evals, run_bar(Path(folder)))
             if best is not None:
                 axes[2].plot(best["timesteps"], best["kept"] / best["episodes"], "o", ms=10, mfc="none", color=color)
                 axes[3].plot(best["timesteps"], best["mean_abs_error"], "o", ms=10, mfc="none", color=color)

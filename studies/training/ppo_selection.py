@@ -2,9 +2,15 @@
 
 Every evaluation flies ``SELECTION_EPISODES`` nominal episodes of ``SELECTION_MAX_STEPS`` steps
 (the case studies' length) from seed ``SELECTION_SEED``, far from the case-study seeds 0-24,
-which never select or tune anything. A checkpoint scores by the episodes it keeps to the end,
-then by the mean over episodes of the average |d - d*| (lower is better): a 500-step evaluation
-by mean length saturates and cannot tell a policy at 8 m from one at 14 m.
+which never select or tune anything. A checkpoint scores by the episodes it keeps to the end, up
+to a bar, then by the mean over episodes of the average |d - d*| (lower is better): a 500-step
+evaluation by mean length saturates and cannot tell a policy at 8 m from one at 14 m.
+
+The bar (``SELECTION_BAR``) is the fraction of these episodes the PID keeps (12 of 20,
+``docs/results/ppo/heldout_pid``): a checkpoint that keeps at least as many targets as the PID
+qualifies, and of the qualifying ones the closest to d* wins; keeping more earns nothing beyond
+the bar, as in the recipe rule (``recipe_choice``). Below the bar, more kept wins. A bar of 1 is
+the earlier rule, most kept first.
 """
 
 from __future__ import annotations
@@ -15,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controllers.typed_config import ConfigError
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
 from sim.env import ActiveTrackingEnv
@@ -23,6 +30,22 @@ SELECTION_SEED = 10_000
 SELECTION_EPISODES = 20
 SELECTION_MAX_STEPS = 1000
 CASE_STUDY_SEEDS = range(0, 25)  # studies/case_study.py's default seeds: never used to select
+SELECTION_BAR = 0.6  # the PID keeps 12 of the 20 held-out episodes (a test reads it from the committed study)
+
+
+class SelectionBarError(ConfigError):
+    """A selection bar outside (0, 1]."""
+
+
+def check_bar(bar: float, name: str = "selection bar") -> float:
+    if not 0 < bar <= 1:
+        raise SelectionBarError(f"{name} {bar} is invalid: allowed a fraction of the episodes in (0, 1]")
+    return bar
+
+
+def selection_key(kept: int, episodes: int, mean_abs_error: float, bar: float = SELECTION_BAR) -> tuple[float, float]:
+    """Larger is better: the fraction kept, counted up to ``bar``, then closeness to d*."""
+    return min(kept / episodes, check_bar(bar)), -mean_abs_error
 
 
 def selection_seeds(episodes: int = SELECTION_EPISODES) -> list[int]:
@@ -38,9 +61,9 @@ class SelectionScore:
     mean_length: float
     mean_return: float
 
-    def key(self) -> tuple[int, float]:
-        """Larger is better: episodes kept, then closeness to d*."""
-        return self.kept, -self.mean_abs_error
+    def key(self, bar: float = SELECTION_BAR) -> tuple[float, float]:
+        """Larger is better: episodes kept up to ``bar``, then closeness to d* (``selection_key``)."""
+        return selection_key(self.kept, self.episodes, self.mean_abs_error, bar)
 
     def row(self) -> tuple[float, ...]:
         return (self.timesteps, self.kept, self.episodes, round(self.mean_abs_error, 4), round(self.mean_length, 1),

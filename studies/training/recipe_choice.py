@@ -1,12 +1,13 @@
 """Choosing the shipped recipe on the held-out seeds, by a rule written down before the runs it judges.
 
-Each run ships its selected checkpoint (``ppo_selection``: most held-out episodes kept, then the
-lowest mean |d - d*|). A recipe (a named recipe plus its ``--set`` changes) scores by the median over
-its seeds of those two numbers. It qualifies when its median kept is at least the PID's on the same
-held-out episodes (the bar a learned tracker has to clear: lose no more targets than the PID) and it
-has at least ``MIN_SEEDS`` seeds; of the qualifying recipes, the one with the lowest median mean
-|d - d*| ships, and of its seeds the one whose selected checkpoint scores best by the run's own rule
-(kept, then mean |d - d*|). Keeping more episodes than the PID earns nothing beyond qualifying: a
+Each run ships its selected checkpoint (``ppo_selection``: most held-out episodes kept up to
+the run's selection bar, then the lowest mean |d - d*|; runs from before the bar: most kept
+first). A recipe (a named recipe, its ``--set`` changes and its selection bar) scores by the
+median over its seeds of those two numbers. It qualifies when its median kept is at least the
+PID's on the same held-out episodes (the bar a learned tracker has to clear: lose no more targets
+than the PID) and it has at least ``MIN_SEEDS`` seeds; of the qualifying recipes, the one with the
+lowest median mean |d - d*| ships, and of its seeds the one whose selected checkpoint scores best
+by the run's own rule. Keeping more episodes than the PID earns nothing beyond qualifying: a
 policy that keeps every target from 16 m is not tracking at d*. The case-study seeds play no part.
 """
 
@@ -20,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from controllers.typed_config import ConfigError, load_yaml
-from studies.training.ppo_selection import SELECTION_MAX_STEPS, selection_seeds
+from studies.training.ppo_selection import SELECTION_MAX_STEPS, selection_key, selection_seeds
 
 MIN_SEEDS = 3
 
@@ -83,4 +84,10 @@ def chosen_run(runs: Sequence[dict[str, Any]], baseline: Baseline) -> dict[str, 
         return None
     members = [r for r in runs if (r["recipe"], r["changes"]) == (chosen[0]["recipe"], chosen[0]["changes"])
                and r["selected_step"] is not None]
-    return max(members, key=lambda r: (int(r["kept"].split("/")[0]), -r["mean_abs_error"], -r["seed"]))
+    return max(members, key=lambda r: (*_run_key(r), -r["seed"]))
+
+
+def _run_key(run: dict[str, Any]) -> tuple[float, float]:
+    """A run's selected checkpoint scored by the run's own rule (its selection bar; 1: most kept first)."""
+    kept, episodes = (int(n) for n in run["kept"].split("/"))
+    return selection_key(kept, episodes, run["mean_abs_error"], run.get("bar", 1.0))

@@ -18,7 +18,7 @@ from controllers.ppo import SHIPPED_POLICY, PolicyCard, PolicyError, PpoConfig, 
 from controllers.typed_config import ConfigError
 from sim import ActiveTrackingEnv
 from studies.train_ppo import TRAIN_SEED_BASE, checkpoint_path, parser, train
-from studies.training.ppo_selection import CASE_STUDY_SEEDS, SELECTION_SEED, selection_seeds
+from studies.training.ppo_selection import CASE_STUDY_SEEDS, SELECTION_BAR, SELECTION_SEED, selection_seeds
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -64,9 +64,11 @@ def test_training_resumes_from_its_newest_checkpoint_and_writes_its_logs(trained
 
 def test_the_shipped_file_is_the_best_evaluated_checkpoint(trained):
     rows = np.loadtxt(trained / "evaluations.csv", delimiter=",", skiprows=1, ndmin=2)
-    # most episodes kept, then lowest mean |d - d*|, the earliest of ties
-    best = sorted(rows.tolist(), key=lambda r: (-r[1], r[3], r[0]))[0]
     card = json.loads((trained / "policy.json").read_text())
+    bar = card["training"]["selection"]["bar"]
+    assert bar == SELECTION_BAR
+    # most episodes kept up to the bar, then lowest mean |d - d*|, the earliest of ties
+    best = sorted(rows.tolist(), key=lambda r: (-min(r[1] / r[2], bar), r[3], r[0]))[0]
     assert card["training"]["selection"]["selected"]["timesteps"] == int(best[0])
     shipped = read_state_dict(trained / "policy.pt")
     selected = read_state_dict(checkpoint_path(trained, int(best[0])))

@@ -49,3 +49,12 @@ def test_the_closest_qualifying_recipe_is_chosen_and_keeping_more_earns_nothing_
     # a bar of 20/20: only the recipe that keeps every held-out episode on every seed still qualifies
     assert chosen_run(runs, Baseline("pid", 20, 20, 1.2))["changes"] == "-"
     assert chosen_run(runs, Baseline("pid", 21, 20, 1.2)) is None
+
+
+def test_a_recipe_with_a_selection_bar_ships_its_seed_by_that_bar():
+    """Within the chosen recipe the seed scores by its run's own rule: past its bar only closeness counts."""
+    bar = Baseline("pid", 12, 20, 1.2)
+    runs = [dict(run("authors", "dw6, selection bar 0.6", s, k, e), bar=0.6)
+            for s, k, e in [(0, 13, 2.84), (1, 14, 2.95), (2, 17, 3.18)]]
+    assert chosen_run(runs, bar)["seed"] == 0  # 13/20 at 2.84 m: 17/20 at 3.18 m earns nothing for the extra 4
+    assert chosen_run([{**r, "bar": 1.0} for r in runs], bar)["seed"] == 2  # most kept first without a bar
