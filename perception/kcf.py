@@ -200,9 +200,9 @@ class Kcf:
         ``yf / (kf + lambda)``, with the imaginary slots (float32 rounding of zeros) set to 0. Not
         ``cv2.divSpectrums``: it adds its type's epsilon to |b|^2, and in float32 that 1.2e-7
         outweighs the smallest |k + lambda|^2 (lambda = 1e-4), a second regulariser that left the
-        response peak 4 % below the paper's equations (tested)."""
+        response peak 4 % below the paper's equations (tested). The imaginary slots need no zeroing:
+        the labels' are exactly 0, and 0 over 1 plus a rounding error is exactly 0."""
         kf = cv2.dft(self._kernel(xf, xf, xx, xx))
-        np.multiply(kf, self._real, out=kf)
         kf += self._den_offset
         return np.divide(self._yf, kf, out=kf)
 
@@ -213,14 +213,12 @@ class Kcf:
             raise RuntimeError("Kcf.detect before init")
         cx, cy = self.box.center if center is None else (float(center[0]), float(center[1]))
         step = self.config.scale_step
-        responses = []
-        for zoom in ((1.0,) if step == 1 else (1.0, 1 / step, step)):
-            z = self._features(frame, (cx, cy), zoom)
-            kzf = cv2.dft(self._kernel(cv2.dft(z), self._xf, float(np.vdot(z, z)), self._xx))
-            responses.append((zoom, cv2.idft(cv2.mulSpectrums(self._alphaf, kzf, 0), flags=_INVERSE)))
-        weight = self.config.scale_weight
-        zoom, response = responses[0] if len(responses) == 1 else max(
-            responses, key=lambda zr: float(zr[1].max()) * (1.0 if zr[0] == 1.0 else weight))
+        if step == 1:
+            zoom, response = 1.0, self._response(frame, (cx, cy), 1.0)
+        else:
+            weight = self.config.scale_weight
+            zoom, response = max(((z, self._response(frame, (cx, cy), z)) for z in (1.0, 1 / step, step)),
+                                 key=lambda zr: float(zr[1].max()) * (1.0 if zr[0] == 1.0 else weight))
         extrema = cv2.minMaxLoc(response)
         px, py = extrema[3]
         sy, sx = _subpixel(response, py, px)
@@ -232,6 +230,12 @@ class Kcf:
         w, h = self.box.width * zoom, self.box.height * zoom
         box = BoundingBox(nx - w / 2, ny - h / 2, nx + w / 2, ny + h / 2)
         return KcfResult(box, response, extrema[1], apce(response, extrema[:2]))
+
+    def _response(self, frame: np.ndarray, center: tuple[float, float], zoom: float) -> np.ndarray:
+        """The filter's response over the window around ``center`` read at ``zoom``."""
+        z = self._features(frame, center, zoom)
+        kzf = cv2.dft(self._kernel(cv2.dft(z), self._xf, float(np.vdot(z, z)), self._xx))
+        return cv2.idft(cv2.mulSpectrums(self._alphaf, kzf, 0), flags=_INVERSE)
 
     def update(self, frame: np.ndarray, box: BoundingBox) -> None:
         """Move to ``box``'s centre and blend the filter trained there into the model (``interp_factor``).

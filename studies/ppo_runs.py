@@ -13,8 +13,11 @@ second table scores each recipe over its seeds and marks the one that the rule o
     python studies/case_study.py --dist nominal --controllers pid,ppo --perception projected \\
         --seed 10000 --episodes 20 --out docs/results/ppo/heldout_pid
 
-``--ship controllers/data`` then copies the chosen run's policy (``ppo_policy.pt``), its card with the
-choice recorded (``ppo_policy.json``) and its training logs (``ppo_training/``) there.
+``--prior controllers/data/ppo_policy.json`` adds the runs that card's choice judged, as it recorded
+them (a new machine has their results in ``docs/results/ppo/`` but not their run folders); a run
+given as a folder replaces its recorded row. ``--ship controllers/data`` then copies the chosen
+run's policy (``ppo_policy.pt``), its card with the choice recorded (``ppo_policy.json``) and its
+training logs (``ppo_training/``) there.
 """
 
 from __future__ import annotations
@@ -42,7 +45,18 @@ def parser() -> OneLineParser:
     p.add_argument("--baseline", type=Path,
                    help="case-study folder of the PID on the held-out episodes: adds the recipe table")
     p.add_argument("--ship", type=Path, help="with --baseline: copy the chosen run's policy, card and logs here")
+    p.add_argument("--prior", type=Path, metavar="CARD",
+                   help="a shipped card (ppo_policy.json): the runs its recipe choice judged join the table as it "
+                        "recorded them, for runs whose folders are not on this machine")
     return p
+
+
+def prior_rows(card: Path) -> list[dict[str, Any]]:
+    """The runs a shipped card's recipe choice recorded, as ``run_row`` rows (no folder: never shipped again)."""
+    runs = json.loads(card.read_text()).get("training", {}).get("recipe_choice", {}).get("runs")
+    if not runs:
+        raise ValueError(f"--prior {card}: the card records no runs (studies/ppo_runs.py --ship writes them)")
+    return [{"bar": 1.0, **r, "label": r["run"], "folder": None} for r in runs]
 
 
 def ship(folder: Path, dest: Path, rows: list[dict[str, Any]], baseline: Baseline) -> None:
@@ -53,7 +67,7 @@ def ship(folder: Path, dest: Path, rows: list[dict[str, Any]], baseline: Baselin
                 "ship the qualifying recipe with the lowest median mean |d - d*|, and its seed scoring best "
                 "by the run's own rule (kept up to its selection bar, then mean |d - d*|)",
         "baseline": dataclasses.asdict(baseline), "recipes": recipe_rows(rows, baseline),
-        "runs": [{k: r[k] for k in COLUMNS} for r in rows]}
+        "runs": [{k: r[k] for k in (*COLUMNS, "bar")} for r in rows]}
     logs = dest / "ppo_training"
     logs.mkdir(parents=True, exist_ok=True)
     for old in logs.iterdir():
@@ -92,7 +106,8 @@ def run_row(folder: Path) -> dict[str, Any]:
             "selected_step": int(best["timesteps"]) if best else None,
             "kept": f"{int(best['kept'])}/{int(best['episodes'])}" if best else "-",
             "mean_abs_error": round(best["mean_abs_error"], 2) if best else None,
-            "label": f"{setup.recipe} seed {setup.seed}" + ("" if changed == "-" else f" ({changed})")}
+            "label": f"{setup.recipe} seed {setup.seed}" + ("" if changed == "-" else f" ({changed})"),
+            "folder": folder}
 
 
 COLUMNS = ("run", "recipe", "changes", "seed", "steps", "wall_min", "evaluations", "selected_step", "kept",
@@ -118,7 +133,9 @@ def main() -> int:
     args = parser().parse_args()
     if args.ship and not args.baseline:
         raise ValueError("--ship needs --baseline: the recipe is chosen against the PID's held-out figures")
-    rows = [run_row(folder) for folder in args.runs]
+    fresh = [run_row(folder) for folder in args.runs]
+    here = {r["run"] for r in fresh}
+    rows = [*(r for r in (prior_rows(args.prior) if args.prior else []) if r["run"] not in here), *fresh]
     text = table(rows)
     baseline = read_baseline(args.baseline) if args.baseline else None
     if baseline:
@@ -128,12 +145,14 @@ def main() -> int:
         run = chosen_run(rows, baseline)
         if run is None:
             raise ValueError("--ship: no recipe qualifies, so nothing is shipped")
-        ship(args.runs[rows.index(run)], args.ship, rows, baseline)
+        if run["folder"] is None:
+            raise ValueError(f"--ship: the chosen run {run['run']} is a --prior row, whose folder is not here")
+        ship(run["folder"], args.ship, rows, baseline)
         sys.stdout.write(f"shipped {run['run']} into {args.ship}\n")
     if args.table:
         write_text_atomic(args.table, text)
     if args.figure:
-        learning_curves([(r["label"], folder) for r, folder in zip(rows, args.runs, strict=True)], args.figure)
+        learning_curves([(r["label"], r["folder"]) for r in rows if r["folder"] is not None], args.figure)
     return 0
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 """The recipe rule: judged on the held-out episodes against the PID measured there, never on the case studies."""
 
+import json
 import shutil
 from pathlib import Path
 
@@ -58,3 +59,18 @@ def test_a_recipe_with_a_selection_bar_ships_its_seed_by_that_bar():
             for s, k, e in [(0, 13, 2.84), (1, 14, 2.95), (2, 17, 3.18)]]
     assert chosen_run(runs, bar)["seed"] == 0  # 13/20 at 2.84 m: 17/20 at 3.18 m earns nothing for the extra 4
     assert chosen_run([{**r, "bar": 1.0} for r in runs], bar)["seed"] == 2  # most kept first without a bar
+
+
+def test_the_shipped_cards_runs_reproduce_its_recorded_choice():
+    """``ppo_runs.py --prior``: the rows a card recorded, judged again by the rule, give the card's verdict."""
+    from studies.ppo_runs import prior_rows
+
+    card = COMMITTED.parents[3] / "controllers" / "data" / "ppo_policy.json"
+    recorded = json.loads(card.read_text())["training"]["recipe_choice"]
+    rows = prior_rows(card)
+    assert [r["run"] for r in rows] == [r["run"] for r in recorded["runs"]]
+    assert all(r["bar"] == 1.0 or "selection bar" in r["changes"] for r in rows)
+    base = Baseline(**recorded["baseline"])
+    assert [(r["recipe"], r["changes"], r["chosen"]) for r in recipe_rows(rows, base)] == [
+        (r["recipe"], r["changes"], r["chosen"]) for r in recorded["recipes"]]
+    assert chosen_run(rows, base)["seed"] == json.loads(card.read_text())["training"]["seed"]

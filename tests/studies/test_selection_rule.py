@@ -21,7 +21,7 @@ CURVE = [row(250_000, 14, 3.5405), row(450_000, 10, 2.5476), row(950_000, 14, 2.
 
 def test_the_default_bar_is_the_share_the_pid_keeps_on_the_held_out_episodes():
     pid = read_baseline(HELDOUT_PID)
-    assert SELECTION_BAR == pid.kept / pid.episodes  # 12/20: exact, both are counts of the same 20 episodes
+    assert pid.kept / pid.episodes == SELECTION_BAR  # 12/20: exact, both are counts of the same 20 episodes
 
 
 def test_at_or_above_the_bar_only_closeness_counts():
