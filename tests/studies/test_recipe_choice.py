@@ -74,3 +74,22 @@ def test_the_shipped_cards_runs_reproduce_its_recorded_choice():
     assert [(r["recipe"], r["changes"], r["chosen"]) for r in recipe_rows(rows, base)] == [
         (r["recipe"], r["changes"], r["chosen"]) for r in recorded["recipes"]]
     assert chosen_run(rows, base)["seed"] == json.loads(card.read_text())["training"]["seed"]
+
+
+def test_a_run_row_reads_its_bar_from_its_card(tmp_path):
+    """A card written before the bar selected most-kept-first; one with a bar is another recipe row."""
+    from studies.ppo_runs import run_row
+
+    committed = COMMITTED.parent / "dw6" / "s2"
+    before = run_row(committed)
+    assert (before["bar"], before["selected_step"], before["kept"]) == (1.0, 1_000_000, "17/20")
+    assert "selection bar" not in before["changes"]
+    folder = tmp_path / "s2"
+    shutil.copytree(committed, folder, ignore=shutil.ignore_patterns("projected", "full"))
+    card = json.loads((folder / "policy.json").read_text())
+    card["training"]["selection"]["bar"] = 0.6
+    (folder / "policy.json").write_text(json.dumps(card))
+    after = run_row(folder)
+    # the same evaluations under the bar: 14/20 at 2.44 m (950k) beats 17/20 at 3.18 m
+    assert (after["bar"], after["selected_step"], after["kept"]) == (0.6, 950_000, "14/20")
+    assert after["changes"] == before["changes"] + ", selection bar 0.6"
