@@ -11,7 +11,7 @@ matches it, reading its tensors and counters, never unpickling), progress_*.csv 
 approx_kl, clip fraction, ...), tb/ (TensorBoard), episodes.csv (training episodes) and
 evaluations.csv (the selection evaluations: ``studies/training/ppo_selection.py``), learning_curves.png,
 and at the end policy.pt (the network's tensors only, ``controllers.policy_file``) with its model
-card policy.json: the **selected** checkpoint (most episodes kept, then closest to d*),
+card policy.json: the **selected** checkpoint (most episodes kept up to --selection-bar, then closest to d*),
 not the last one. Recipes and hyperparameters: ``studies/training/ppo_setup.py``; change them with
 --set sb3.ent_coef=0.01 (SB3's PPO hyperparameters), --set training.shaping=0, the env with
 --set env.wind.enabled=false.

@@ -1,6 +1,6 @@
 perception: projected
 distribution: nominal
-seed: 2
+seed: 1
 n_envs: 2
 vec_env: dummy
 recipe: authors

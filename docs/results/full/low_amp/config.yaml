@@ -12,7 +12,9 @@ study:
   seed: 0
   workers: 0
   env: {}
-  controller_config: {}
+  controller_config:
+    ppo:
+      policy: docs/results/ppo/dw6bar/s1/policy.pt
   save_episodes: none
   step_budget_s: 1.0
   executor: local
@@ -204,5 +206,40 @@ controllers:
   ppo:
     class: controllers.ppo:PpoPolicy
     config:
-      policy: ''
+      policy: docs/results/ppo/dw6bar/s1/policy.pt
       sample: false
+merged:
+- controllers:
+  - pid
+  - ekf_ibvs
+  - mpc
+  distribution: low_amp
+  episodes: 25
+  max_steps: 1000
+  perception: yolo_kcf
+  hardware: none
+  seed: 0
+  workers: 0
+  env: {}
+  controller_config: {}
+  save_episodes: none
+  step_budget_s: 1.0
+  executor: local
+  ray_address: null
+- controllers:
+  - ppo
+  distribution: low_amp
+  episodes: 25
+  max_steps: 1000
+  perception: yolo_kcf
+  hardware: none
+  seed: 0
+  workers: 2
+  env: {}
+  controller_config:
+    ppo:
+      policy: docs/results/ppo/dw6bar/s1/policy.pt
+  save_episodes: none
+  step_budget_s: 1.0
+  executor: local
+  ray_address: null

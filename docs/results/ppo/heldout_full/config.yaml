@@ -8,7 +8,7 @@ study:
   perception: yolo_kcf
   hardware: none
   seed: 10000
-  workers: 0
+  workers: 2
   env: {}
   controller_config: {}
   save_episodes: none
@@ -119,6 +119,8 @@ env:
     search_at_prediction: false
     ego_motion: true
     verify_every: 5
+    lost_search_after: 3
+    lost_search_every: 2
   airframe: x450
   hardware: none
 controllers:

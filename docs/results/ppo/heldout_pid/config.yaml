@@ -8,7 +8,7 @@ study:
   perception: projected
   hardware: none
   seed: 10000
-  workers: 1
+  workers: 2
   env: {}
   controller_config: {}
   save_episodes: none
@@ -43,6 +43,7 @@ env:
     near: 0.3
     far: 1500.0
     renderer: tiny
+    roi: true
   wind:
     enabled: true
     mean:
@@ -116,6 +117,10 @@ env:
     redetect_factor: 3.0
     velocity_smoothing: 0.0
     search_at_prediction: false
+    ego_motion: true
+    verify_every: 5
+    lost_search_after: 3
+    lost_search_every: 2
   airframe: x450
   hardware: none
 controllers:
