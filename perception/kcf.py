@@ -252,6 +252,7 @@ class Kcf:
         self.box = BoundingBox(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
         x = self._features(frame, self.box.center)
         xf = cv2.dft(x)
-        for model, new in ((self._alphaf, self._solve(xf, float(np.vdot(x, x)))), (self._x, x), (self._xf, xf)):
-            cv2.addWeighted(model, 1 - eta, new, eta, 0.0, dst=model)  # in place: the model owns these arrays
+        self._alphaf = cv2.addWeighted(self._alphaf, 1 - eta, self._solve(xf, float(np.vdot(x, x))), eta, 0.0)
+        self._x = cv2.addWeighted(self._x, 1 - eta, x, eta, 0.0)
+        self._xf = cv2.addWeighted(self._xf, 1 - eta, xf, eta, 0.0)
         self._xx = float(np.vdot(self._x, self._x))

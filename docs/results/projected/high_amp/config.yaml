@@ -12,7 +12,9 @@ study:
   seed: 0
   workers: 2
   env: {}
-  controller_config: {}
+  controller_config:
+    ppo:
+      policy: docs/results/ppo/dw6bar/s1/policy.pt
   save_episodes: none
   step_budget_s: 1.0
   executor: local
@@ -121,6 +123,8 @@ env:
     search_at_prediction: false
     ego_motion: true
     verify_every: 5
+    lost_search_after: 3
+    lost_search_every: 2
   airframe: x450
   hardware: none
 controllers:
@@ -202,7 +206,7 @@ controllers:
   ppo:
     class: controllers.ppo:PpoPolicy
     config:
-      policy: ''
+      policy: docs/results/ppo/dw6bar/s1/policy.pt
       sample: false
 merged:
 - controllers:
@@ -230,9 +234,11 @@ merged:
   perception: projected
   hardware: none
   seed: 0
-  workers: 1
+  workers: 2
   env: {}
-  controller_config: {}
+  controller_config:
+    ppo:
+      policy: docs/results/ppo/dw6bar/s1/policy.pt
   save_episodes: none
   step_budget_s: 1.0
   executor: local
