@@ -197,7 +197,7 @@ class Kcf:
 
         The kernel of a window with itself is real and even (an autocorrelation), so its spectrum is
         real, as are the labels': the regression is one real division per frequency,
-        ``yf / (kf + lambda)``, with the imaginary slots (float32 rounding of zeros) set to 0. Not
+        ``yf / (kf + lambda)``; the imaginary slots hold float32 rounding of zeros. Not
         ``cv2.divSpectrums``: it adds its type's epsilon to |b|^2, and in float32 that 1.2e-7
         outweighs the smallest |k + lambda|^2 (lambda = 1e-4), a second regulariser that left the
         response peak 4 % below the paper's equations (tested). The imaginary slots need no zeroing:

@@ -84,6 +84,7 @@ CASES = [
     ("episode.py", ["--max-steps", "0", "--perception", "projected"], "max_steps=0 is invalid: allowed >= 1"),
     ("episode.py", ["--from", "{d}/bad.npz"], "is unreadable"),
     ("train_ppo.py", ["--steps", "0"], "--steps 0 is invalid: allowed >= 1"),
+    ("train_ppo.py", ["--selection-bar", "1.5"], "--selection-bar 1.5 is invalid: allowed a fraction"),
     ("control_analysis.py", ["--max-steps", "0"], "--max-steps 0 is invalid: allowed >= 1"),
     ("control_analysis.py", ["--model", "{d}/bad.yaml", "--no-sim"], "not valid YAML"),
     ("tune_pid.py", ["--evals", "-1"], "--evals=-1 is invalid: allowed >= 1"),
