@@ -15,6 +15,10 @@ reward ``R_a + R_t + R_c`` (the evaluation reward). A recipe says how to optimis
   is unchanged), and SB3's ``VecNormalize`` on observations and rewards (the observation
   statistics are frozen into the model card and applied by the controller). It did not track
   closer, so it is not the default.
+
+Any recipe takes ``sb3.lr_schedule=linear``: the learning rate falls linearly to 0 at the run's
+last step (``--steps``), a training-only change that PPO's held-out curves ask for when they swing
+between checkpoints under a constant rate.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from typing import Any, cast
 import gymnasium as gym
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.running_mean_std import RunningMeanStd
+from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
 
 from controllers.ppo import ObservationNormalization, PolicyCard
@@ -39,6 +44,7 @@ from sim.discrete import DiscreteActions
 from sim.env import ActiveTrackingEnv
 from sim.frontends import FRONT_ENDS
 
+LR_SCHEDULES = ("constant", "linear")
 VEC_ENVS: dict[str, type[DummyVecEnv] | type[SubprocVecEnv]] = {"dummy": DummyVecEnv, "subproc": SubprocVecEnv}
 
 
@@ -54,8 +60,11 @@ class PpoHyperparameters:
     clip_range: float = 0.2
     net_arch: tuple[int, ...] = (128, 128)
     target_kl: float = 0.0  # 0: no early stop of an update on the KL divergence
+    lr_schedule: str = "constant"  # "linear": from learning_rate down to 0 at the run's last step
 
     def __post_init__(self) -> None:
+        if self.lr_schedule not in LR_SCHEDULES:
+            raise ConfigError(f"sb3.lr_schedule={self.lr_schedule!r} is invalid: allowed {', '.join(LR_SCHEDULES)}")
         for name in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
             v = getattr(self, name)
             if not 0 < v <= 1:
@@ -71,7 +80,10 @@ class PpoHyperparameters:
 
     def sb3_kwargs(self) -> dict[str, Any]:
         arch = list(self.net_arch)
-        return {"learning_rate": self.learning_rate, "batch_size": self.batch_size, "gae_lambda": self.gae_lambda,
+        rate: float | LinearSchedule = self.learning_rate
+        if self.lr_schedule == "linear":
+            rate = LinearSchedule(self.learning_rate, 0.0, 1.0)
+        return {"learning_rate": rate, "batch_size": self.batch_size, "gae_lambda": self.gae_lambda,
                 "n_steps": self.n_steps, "gamma": self.gamma, "ent_coef": self.ent_coef, "n_epochs": self.n_epochs,
                 "clip_range": self.clip_range, "target_kl": self.target_kl or None,
                 "policy_kwargs": {"net_arch": {"pi": arch, "vf": arch}}}
