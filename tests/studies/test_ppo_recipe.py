@@ -17,6 +17,7 @@ from studies.train_ppo import parser, train
 from studies.training.ppo_setup import (
     RECIPES,
     DistanceShaping,
+    PpoHyperparameters,
     TrainingSetup,
     make_vec,
     recipe,
@@ -119,3 +120,28 @@ def test_controller_applies_the_frozen_normalisation_exactly_as_the_training_env
             obs, _ = env.reset(seed=3)
     env.close()
     venv.close()
+
+
+def test_linear_lr_schedule_falls_from_the_rate_to_zero_and_bad_names_are_refused():
+    """SB3 calls the rate with the progress remaining (1 at the first update, 0 at ``--steps``)."""
+    rate = PpoHyperparameters(learning_rate=3e-4, lr_schedule="linear").sb3_kwargs()["learning_rate"]
+    assert [rate(p) for p in (1.0, 0.5, 0.0)] == pytest.approx([3e-4, 1.5e-4, 0.0], abs=1e-12)
+    assert PpoHyperparameters(learning_rate=3e-4).sb3_kwargs()["learning_rate"] == 3e-4
+    with pytest.raises(ConfigError, match=r"sb3.lr_schedule='cosine' is invalid: allowed constant, linear"):
+        PpoHyperparameters(lr_schedule="cosine")
+
+
+def test_a_linear_schedule_run_updates_at_the_scheduled_rate(tmp_path):
+    """Two rollouts of 512 steps in a 1024-step run: the first update runs at half the rate (SB3
+    logs an update's rate with the next rollout), so the schedule reaches the optimiser."""
+    import csv
+
+    out = tmp_path / "run"
+    train(parser().parse_args(["--out", str(out), "--steps", "1024", "--n-envs", "2", "--vec-env", "dummy",
+                               "--eval-every", "0", "--eval-episodes", "1", "--eval-max-steps", "20",
+                               "--no-tensorboard", "--quiet", "--set", "sb3.n_steps=256", "--set", "sb3.n_epochs=1",
+                               "--set", "sb3.lr_schedule=linear"]))
+    with (out / "progress_0" / "progress.csv").open() as f:
+        logged = [float(r["train/learning_rate"]) for r in csv.DictReader(f) if r["train/learning_rate"]]
+    assert logged == pytest.approx([1.5e-4], rel=1e-9)
+    assert json.loads((out / "policy.json").read_text())["training"]["setup"]["sb3"]["lr_schedule"] == "linear"
