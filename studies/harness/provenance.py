@@ -25,15 +25,21 @@ class DependencyChangedError(ConfigError):
     """A file the study's results depend on changed while the study ran."""
 
 
+ROOT = Path(__file__).resolve().parents[2]  # the folder holding the packages
+
+
+def source_files() -> list[Path]:
+    """The packages' sources and data files that ``code_version`` hashes, in a fixed order."""
+    return [path for package in PACKAGES for path in sorted((ROOT / package).rglob("*"))
+            if path.suffix in SOURCE_SUFFIXES and "__pycache__" not in path.parts and path.is_file()]
+
+
 def code_version() -> dict[str, str]:
     """The distribution's version and one sha256 over the packages' sources and data files."""
-    root = Path(__file__).resolve().parents[1]
     digest = hashlib.sha256()
-    for package in PACKAGES:
-        for path in sorted((root / package).rglob("*")):
-            if path.suffix in SOURCE_SUFFIXES and "__pycache__" not in path.parts and path.is_file():
-                digest.update(path.relative_to(root).as_posix().encode() + b"\0")
-                digest.update(sha256_file(path).encode())
+    for path in source_files():
+        digest.update(path.relative_to(ROOT).as_posix().encode() + b"\0")
+        digest.update(sha256_file(path).encode())
     try:
         dist = version("chasebench")
     except PackageNotFoundError:

@@ -1,6 +1,7 @@
 """A study folder holds one study: locked while it runs, fingerprinted by the content of every file
 its results depend on, and never adopted from an orphan or corrupt journal."""
 
+import hashlib
 import json
 import os
 import shutil
@@ -16,7 +17,7 @@ from controllers.ppo import SHIPPED_POLICY
 from controllers.typed_config import ConfigError, merge
 from studies import StudySpec, run_study
 from studies.harness.journal import FolderInUseError, Journal
-from studies.harness.provenance import DependencyChangedError
+from studies.harness.provenance import DependencyChangedError, code_version, source_files
 from studies.harness.rollout import run_episode
 from studies.harness.run import controller_configs, tasks
 
@@ -92,7 +93,7 @@ def test_a_policy_changed_between_runs_is_not_resumed_into_the_old_results(tmp_p
     policy = _policy_copy(tmp_path / "p")
     run_study(_ppo_spec(policy), tmp_path / "out", progress=False)
     fingerprint = json.loads((tmp_path / "out" / "study.json").read_text())
-    assert fingerprint["files"] and fingerprint["code"]["sources_sha256"]
+    assert fingerprint["files"] and fingerprint["code"]["sources_sha256"] == code_version()["sources_sha256"]
     _policy_copy(tmp_path / "p", ROOT / "docs" / "results" / "ppo" / "shape2" / "s1" / "policy.pt")  # same path
     with pytest.raises(ConfigError, match=r"different study \(files\."):
         run_study(_ppo_spec(policy), tmp_path / "out", progress=False)
@@ -126,3 +127,12 @@ def test_a_number_in_exponent_notation_is_a_number():
     assert merge(PidConfig(), {"k_psi": value}, "pid").k_psi == 0.001
     with pytest.raises(ConfigError, match="expected a number"):
         merge(PidConfig(), {"k_psi": "fast"}, "pid")
+
+
+def test_the_code_fingerprint_covers_every_package_source():
+    """It once hashed an empty list (the packages were looked for one folder too deep), so every
+    study recorded sha256 of nothing and a code change went unnoticed."""
+    names = {p.relative_to(ROOT).as_posix() for p in source_files()}
+    assert {"controllers/ppo.py", "perception/kcf.py", "sim/env.py", "studies/harness/provenance.py",
+            "controllers/data/ppo_policy.pt"} <= names
+    assert code_version()["sources_sha256"] != hashlib.sha256().hexdigest()
