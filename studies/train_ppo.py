@@ -326,7 +326,7 @@ def _ship_selected(setup: TrainingSetup, out: Path, logs: _Logs, segments: list[
     """policy.pt and policy.json from the best-scoring evaluated checkpoint (the earliest of ties),
     each written whole under a temporary name and then renamed."""
     scores = logs.scores()
-    best = max(scores, key=lambda s: (s.key(check_bar(bar)), -s.timesteps))
+    best = max(scores, key=lambda s: (s.key(bar), -s.timesteps))
     source = checkpoint_path(out, best.timesteps)
     command = "python studies/train_ppo.py " + " ".join(sys.argv[1:])
     card = setup.card({
