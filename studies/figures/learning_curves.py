@@ -101,9 +101,13 @@ def learning_curves(runs: Sequence[tuple[str, Path]], out: Path) -> Path:
     axes[1].set_ylim(0, 1.03)
     axes[2].set_ylim(-0.03, 1.03)
     labelled = next((ax for ax in axes if ax.get_legend_handles_labels()[1]), None)
+    legend_rows = 0
     if labelled is not None:  # runs without training logs (committed folders) draw only their evaluations
-        labelled.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
+        handles, labels = labelled.get_legend_handles_labels()
+        legend_rows = math.ceil(len(labels) / 2)
+        fig.set_figheight(3.8 + 0.2 * legend_rows)
+        fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=7, frameon=False)
+    fig.tight_layout(rect=(0, 0.2 * legend_rows / fig.get_figheight() + 0.01 * legend_rows, 1, 1))
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=120)
     plt.close(fig)
