@@ -31,7 +31,8 @@ DISTRIBUTIONS = ("nominal", "low_amp", "high_amp")
 FULL = Path("docs/results/full")
 PROJECTED = Path("docs/results/projected")
 CARD = Path("controllers/data/ppo_policy.json")
-PPO_RECIPES = {name: Path(f"docs/results/ppo/{name}") for name in ("shape2", "dw6", "dw12", "dw6bar")}  # 3 seeds each
+THREE_SEED_RECIPES = ("shape2", "dw6", "dw12", "dw6bar", "dw6lin")
+PPO_RECIPES = {name: Path(f"docs/results/ppo/{name}") for name in THREE_SEED_RECIPES}
 CONTROL = Path("docs/control_analysis/summary.json")
 LATENCY = Path("docs/results/latency")
 
