@@ -33,6 +33,7 @@ from controllers.atomic_files import write_text_atomic
 from controllers.typed_config import to_dict
 from studies.figures.learning_curves import learning_curves, read_rows, run_bar, selected
 from studies.harness.cli import OneLineParser, run_cli
+from studies.training.policy_export import copy_training_logs
 from studies.training.ppo_setup import TrainingSetup, load_setup, recipe
 from studies.training.recipe_choice import MIN_SEEDS, Baseline, chosen_run, read_baseline, recipe_rows
 
@@ -68,14 +69,7 @@ def ship(folder: Path, dest: Path, rows: list[dict[str, Any]], baseline: Baselin
                 "by the run's own rule (kept up to its selection bar, then mean |d - d*|)",
         "baseline": dataclasses.asdict(baseline), "recipes": recipe_rows(rows, baseline),
         "runs": [{k: r[k] for k in (*COLUMNS, "bar")} for r in rows]}
-    logs = dest / "ppo_training"
-    logs.mkdir(parents=True, exist_ok=True)
-    for old in logs.iterdir():
-        old.unlink()
-    for name in ("episodes.csv", "evaluations.csv", "segments.json", "setup.yaml"):
-        shutil.copyfile(folder / name, logs / name)
-    for progress in sorted(folder.glob("progress_*/progress.csv")):
-        shutil.copyfile(progress, logs / f"{progress.parent.name}.csv")
+    copy_training_logs(folder, dest / "ppo_training")
     shutil.copyfile(folder / "policy.pt", dest / "ppo_policy.pt")
     write_text_atomic(dest / "ppo_policy.json", json.dumps(card, indent=2) + "\n")
 

@@ -29,7 +29,6 @@ from pathlib import Path
 from typing import Any
 
 from controllers.atomic_files import dump_yaml, write_text_atomic
-from controllers.ppo import ObservationNormalization
 from controllers.typed_config import ConfigError, to_dict
 from sim.frontends import FRONT_ENDS
 from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
@@ -51,6 +50,8 @@ from studies.training.ppo_setup import (
     RECIPES,
     VEC_ENVS,
     TrainingSetup,
+    checkpoint_normalization,
+    checkpoint_path,
     load_setup,
     make_vec,
     normalization_state,
@@ -96,10 +97,6 @@ def parser() -> OneLineParser:
 def newest_checkpoint(folder: Path) -> Path | None:
     found = [(int(m.group(1)), p) for p in folder.glob("ppo_*_steps.zip") if (m := CHECKPOINT.search(p.name))]
     return max(found)[1] if found else None
-
-
-def checkpoint_path(out: Path, timesteps: int) -> Path:
-    return out / "checkpoints" / f"ppo_{timesteps}_steps.zip"
 
 
 def _resumed(checkpoint: Path, env: Any, setup: TrainingSetup) -> Any:
@@ -199,7 +196,7 @@ class _Run:
         import numpy as np
 
         self.save_checkpoint(model)
-        norm = _normalization_of(checkpoint_path(self.out, model.num_timesteps))
+        norm = checkpoint_normalization(checkpoint_path(self.out, model.num_timesteps))
         policy = model.policy
 
         def choose(obs: np.ndarray) -> int:
@@ -209,15 +206,6 @@ class _Run:
         score = evaluate(choose, self.eval_config, self.seeds, model.num_timesteps)
         self.logs.append(self.logs.evaluations, score.row())
         return score
-
-
-def _normalization_of(checkpoint: Path) -> ObservationNormalization | None:
-    """The frozen observation normalisation saved beside a checkpoint (None without one)."""
-    state = json.loads(checkpoint.with_suffix(".json").read_text())["normalization"]
-    if state is None or not state["normalize_observation"]:
-        return None
-    return ObservationNormalization(tuple(state["obs"]["mean"]), tuple(state["obs"]["var"]), state["epsilon"],
-                                    state["clip"])
 
 
 def _callbacks(run: _Run, segments: Segments) -> list[Any]:
@@ -338,7 +326,7 @@ def _ship_selected(setup: TrainingSetup, out: Path, logs: _Logs, segments: list[
                       "selected": dict(zip(SCORE_HEADER, best.row(), strict=True)), "evaluations": len(scores)},
         "wall_s": round(sum(s["wall_s"] for s in segments), 1), "segments": segments, "versions": versions(),
         "machine": f"{os.cpu_count()} CPU cores",
-    }, _normalization_of(source))
+    }, checkpoint_normalization(source))
     export_policy(source, out / "policy.pt", card)
     return best
 

@@ -7,6 +7,7 @@ none of its code; ``train_ppo.py`` ships its selected checkpoint this way.
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 from controllers.atomic_files import write_text_atomic
@@ -28,3 +29,16 @@ def export_policy(source: Path, dest: Path, card: PolicyCard) -> Path:
     write_state_dict(state, dest)
     write_text_atomic(dest.with_suffix(".json"), json.dumps(exported.to_json(), indent=2) + "\n")
     return dest
+
+
+def copy_training_logs(run: Path, logs: Path) -> Path:
+    """A run's training logs (episodes, evaluations, segments, setup, SB3 progress) into ``logs``,
+    replacing what was there: the shipped policy's logs are the run's it came from."""
+    logs.mkdir(parents=True, exist_ok=True)
+    for old in logs.iterdir():
+        old.unlink()
+    for name in ("episodes.csv", "evaluations.csv", "segments.json", "setup.yaml"):
+        shutil.copyfile(run / name, logs / name)
+    for progress in sorted(run.glob("progress_*/progress.csv")):
+        shutil.copyfile(progress, logs / f"{progress.parent.name}.csv")
+    return logs

@@ -24,14 +24,16 @@ between checkpoints under a constant rate; it did not steady them (README, ``dw6
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 import platform
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, cast
 
 import gymnasium as gym
+import numpy as np
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.utils import LinearSchedule
@@ -43,6 +45,7 @@ from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
 from sim.env import ActiveTrackingEnv
 from sim.frontends import FRONT_ENDS
+from sim.maneuvers import DISTRIBUTIONS, distribution
 
 LR_SCHEDULES = ("constant", "linear")
 VEC_ENVS: dict[str, type[DummyVecEnv] | type[SubprocVecEnv]] = {"dummy": DummyVecEnv, "subproc": SubprocVecEnv}
@@ -98,13 +101,17 @@ class TrainingOptions:
     ``distance_weight``: the weight of the paper's distance term ``R_t`` in the training reward
     (1: the paper's). Unlike shaping it changes which policy is optimal: a named deviation, an
     ablation against the faithful reward, and the evaluation reward stays the paper's.
-    ``normalize_observation`` / ``normalize_reward``: SB3's ``VecNormalize``."""
+    ``normalize_observation`` / ``normalize_reward``: SB3's ``VecNormalize``. ``mix``: comma-separated
+    maneuver distributions (``sim.maneuvers``), one drawn uniformly per training episode (empty: the
+    run's ``--distribution`` only); a curriculum of distributions that touches training only, since
+    selection and the case studies fly their own."""
 
     max_steps: int = 500
     shaping: float = 0.0
     distance_weight: float = 1.0
     normalize_observation: bool = False
     normalize_reward: bool = False
+    mix: str = ""
 
     def __post_init__(self) -> None:
         if self.max_steps < 1:
@@ -113,6 +120,14 @@ class TrainingOptions:
             raise ConfigError(f"training.shaping={self.shaping} is invalid: allowed a number >= 0")
         if not (math.isfinite(self.distance_weight) and self.distance_weight >= 0):
             raise ConfigError(f"training.distance_weight={self.distance_weight} is invalid: allowed a number >= 0")
+        if self.mix:
+            for name in self.mix_names():
+                if name not in DISTRIBUTIONS:
+                    raise ConfigError(f"training.mix={self.mix!r} is invalid: {name!r} is not a distribution; "
+                                      f"allowed comma-separated {', '.join(DISTRIBUTIONS)}")
+
+    def mix_names(self) -> tuple[str, ...]:
+        return tuple(n.strip() for n in self.mix.split(",")) if self.mix else ()
 
 
 _SB3_DEFAULTS = {"learning_rate": 3e-4, "n_steps": 2048, "batch_size": 64, "ent_coef": 0.0}
@@ -190,9 +205,31 @@ class TrainingSetup:
 
 
 def env_factory(config: EnvConfig, shaping: float = 0.0, gamma: float = 0.99,
-                distance_weight: float = 1.0) -> Callable[[], gym.Env]:
+                distance_weight: float = 1.0, mix: tuple[str, ...] = ()) -> Callable[[], gym.Env]:
     """A picklable maker of one discrete-action training env (for SubprocVecEnv workers)."""
-    return _EnvMaker(config, shaping, gamma, distance_weight)
+    return _EnvMaker(config, shaping, gamma, distance_weight, mix)
+
+
+class MixedManeuvers(gym.Wrapper):
+    """Each episode's maneuver from one of ``names`` (uniformly), drawn by a generator seeded at the
+    first seeded reset, so a training env's sequence of episodes is fixed by its seed; a reset that
+    names its own maneuver keeps it."""
+
+    MIX_STREAM = 7_919  # separates this generator from the env's own streams of the same seed
+
+    def __init__(self, env: gym.Env, names: Sequence[str]) -> None:
+        super().__init__(env)
+        self.distributions = [distribution(n) for n in names]
+        self._rng = np.random.default_rng(self.MIX_STREAM)
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        if seed is not None:
+            self._rng = np.random.default_rng([int(seed), self.MIX_STREAM])
+        options = dict(options or {})
+        if "maneuver" not in options:
+            chosen = self.distributions[int(self._rng.integers(len(self.distributions)))]
+            options["maneuver"] = chosen.sample(self._rng)
+        return self.env.reset(seed=seed, options=options)
 
 
 class DistanceShaping(gym.Wrapper):
@@ -251,9 +288,12 @@ class _EnvMaker:
     shaping: float = 0.0
     gamma: float = 0.99
     distance_weight: float = 1.0
+    mix: tuple[str, ...] = ()
 
     def __call__(self) -> gym.Env:
         env: gym.Env = DiscreteActions(ActiveTrackingEnv(self.config))
+        if self.mix:
+            env = MixedManeuvers(env, self.mix)
         if self.shaping > 0 or self.distance_weight != 1.0:
             env = DistanceShaping(env, self.shaping, self.gamma, self.distance_weight)
         return LeanInfo(env)
@@ -267,7 +307,7 @@ def make_vec(setup: TrainingSetup, seed: int, n_envs: int | None = None, monitor
     cls: type[DummyVecEnv] | type[SubprocVecEnv] = VEC_ENVS[setup.vec_env] if n > 1 else DummyVecEnv
     kwargs = {"start_method": "spawn"} if cls is SubprocVecEnv else None
     t = setup.training
-    maker = env_factory(setup.env_config(), t.shaping, setup.sb3.gamma, t.distance_weight)
+    maker = env_factory(setup.env_config(), t.shaping, setup.sb3.gamma, t.distance_weight, t.mix_names())
     venv = make_vec_env(maker, n_envs=n, seed=seed, vec_env_cls=cls, vec_env_kwargs=kwargs,
                         monitor_dir=monitor_dir, monitor_kwargs={"override_existing": not append_monitor})
     if t.normalize_observation or t.normalize_reward:
@@ -296,14 +336,26 @@ def normalization_state(venv: VecEnv) -> dict[str, Any] | None:
 
 
 def restore_normalization(venv: VecEnv, state: dict[str, Any] | None) -> None:
-    import numpy as np
-
     if not isinstance(venv, VecNormalize) or state is None:
         return
     for name, rms in (("obs", cast(RunningMeanStd, venv.obs_rms)), ("ret", venv.ret_rms)):
         rms.mean = np.asarray(state[name]["mean"], dtype=np.float64).reshape(rms.mean.shape)
         rms.var = np.asarray(state[name]["var"], dtype=np.float64).reshape(rms.var.shape)
         rms.count = float(state[name]["count"])
+
+
+def checkpoint_path(out: Path, timesteps: int) -> Path:
+    """Where ``train_ppo.py --out OUT`` keeps the checkpoint of ``timesteps``."""
+    return out / "checkpoints" / f"ppo_{timesteps}_steps.zip"
+
+
+def checkpoint_normalization(checkpoint: Path) -> ObservationNormalization | None:
+    """The frozen observation normalisation saved beside a checkpoint (None without one)."""
+    state = json.loads(checkpoint.with_suffix(".json").read_text())["normalization"]
+    if state is None or not state["normalize_observation"]:
+        return None
+    return ObservationNormalization(tuple(state["obs"]["mean"]), tuple(state["obs"]["var"]), state["epsilon"],
+                                    state["clip"])
 
 
 def versions() -> dict[str, str]:

@@ -36,24 +36,29 @@ class Baseline:
     mean_abs_error: float
 
 
-def read_baseline(folder: Path, controller: str = "pid") -> Baseline:
-    """The ``controller`` rows of ``case_study.py --seed 10000 --episodes 20 --perception projected``.
+def read_baseline(folder: Path, controller: str = "pid", seeds: Sequence[int] | None = None,
+                  controller_config: dict[str, Any] | None = None) -> Baseline:
+    """The ``controller`` rows of ``case_study.py --seed 10000 --episodes 20 --perception projected``
+    (or of the study of ``seeds``, e.g. the confirmation's), flown with no ``--set`` but
+    ``controller_config`` (a candidate policy's ``ppo.policy``).
 
-    Refused unless the study flew exactly the selection's episodes, so the bar and the runs it
-    judges are measured on the same targets.
+    Refused unless the study flew exactly those episodes, so the bar and the runs it judges are
+    measured on the same targets.
     """
+    seeds = list(seeds) if seeds is not None else selection_seeds()
     study = load_yaml(folder / "config.yaml")["study"]
     wanted = {"distribution": "nominal", "perception": "projected", "hardware": "none",
-              "max_steps": SELECTION_MAX_STEPS, "seed": selection_seeds()[0], "episodes": len(selection_seeds())}
+              "max_steps": SELECTION_MAX_STEPS, "seed": seeds[0], "episodes": len(seeds)}
     wrong = {k: study.get(k) for k, v in wanted.items() if study.get(k) != v}
-    if wrong or study.get("env") or study.get("controller_config"):
+    overrides = study.get("controller_config") or {}
+    if wrong or study.get("env") or overrides != (controller_config or {}):
         raise ConfigError(f"{folder} is not a study of the held-out episodes: {wrong or 'it overrides configs'}; "
-                          f"allowed: {wanted} and no --set")
+                          f"allowed: {wanted} and controller configs {controller_config or 'none'}")
     with (folder / "episodes.csv").open() as f:
         rows = [r for r in csv.DictReader(f) if r["controller"] == controller]
-    if sorted(int(r["seed"]) for r in rows) != selection_seeds():
+    if sorted(int(r["seed"]) for r in rows) != seeds:
         raise ConfigError(f"{folder}/episodes.csv has no complete {controller!r} rows for seeds "
-                          f"{selection_seeds()[0]}-{selection_seeds()[-1]}")
+                          f"{seeds[0]}-{seeds[-1]}")
     return Baseline(controller, sum(r["termination"] == "max_steps" for r in rows), len(rows),
                     statistics.fmean(float(r["mean_range_error"]) for r in rows))
 

@@ -5,6 +5,7 @@ import dataclasses
 import json
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
@@ -13,11 +14,14 @@ from controllers.typed_config import ConfigError, from_dict, load_yaml
 from sim import ActiveTrackingEnv
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
+from sim.maneuvers import SineManeuver
 from studies.train_ppo import parser, train
 from studies.training.ppo_setup import (
     RECIPES,
     DistanceShaping,
+    MixedManeuvers,
     PpoHyperparameters,
+    TrainingOptions,
     TrainingSetup,
     make_vec,
     recipe,
@@ -145,3 +149,46 @@ def test_a_linear_schedule_run_updates_at_the_scheduled_rate(tmp_path):
         logged = [float(r["train/learning_rate"]) for r in csv.DictReader(f) if r["train/learning_rate"]]
     assert logged == pytest.approx([1.5e-4], rel=1e-9)
     assert json.loads((out / "policy.json").read_text())["training"]["setup"]["sb3"]["lr_schedule"] == "linear"
+
+
+class _Recorder(gym.Env):
+    """Records the maneuvers it is reset with (the wrapper's logic, without a PyBullet world)."""
+
+    observation_space = gym.spaces.Box(-1, 1, (1,))
+    action_space = gym.spaces.Discrete(2)
+
+    def __init__(self) -> None:
+        self.maneuvers: list = []
+
+    def reset(self, *, seed=None, options=None):
+        self.maneuvers.append((options or {}).get("maneuver"))
+        return np.zeros(1, dtype=np.float32), {}
+
+
+def _amplitudes(seed: int, episodes: int, names=("nominal", "low_amp", "high_amp")) -> list[float]:
+    env = MixedManeuvers(_Recorder(), names)
+    env.reset(seed=seed)
+    for _ in range(episodes - 1):
+        env.reset()  # SB3's auto-resets carry no seed: the generator seeded first goes on
+    return [m.amplitude for m in env.unwrapped.maneuvers]
+
+
+def test_a_mix_draws_every_named_distribution_fixed_by_the_seed():
+    amps = _amplitudes(3, 60)
+    assert amps == _amplitudes(3, 60) and amps != _amplitudes(4, 60)
+    # the three means are 1, 5 and 10 m with sd 1: every amplitude is within 3 sd of one of them,
+    # and in 60 uniform draws each distribution appears (missing one has probability 3 (2/3)^60 < 1e-10)
+    nearest = [min((1.0, 5.0, 10.0), key=lambda mean: abs(a - mean)) for a in amps]
+    assert all(abs(a - m) <= 3.0 for a, m in zip(amps, nearest, strict=True))
+    assert set(nearest) == {1.0, 5.0, 10.0}
+    assert all(abs(a - 10.0) <= 3.0 for a in _amplitudes(3, 10, ("high_amp",)))
+
+
+def test_a_named_maneuver_is_kept_and_a_bad_mix_is_refused():
+    env = MixedManeuvers(_Recorder(), ("nominal",))
+    given = SineManeuver(2.0, 0.1, "xy")
+    env.reset(seed=0, options={"maneuver": given})
+    assert env.unwrapped.maneuvers == [given]
+    with pytest.raises(ConfigError, match="training.mix='nominal,medium'.*'medium' is not a distribution"):
+        TrainingOptions(mix="nominal,medium")
+    assert TrainingOptions(mix="nominal, high_amp").mix_names() == ("nominal", "high_amp")
