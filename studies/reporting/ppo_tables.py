@@ -179,3 +179,80 @@ def _iqm(per_seed: list[list[float]], seed: list[int]) -> str:
 def _poi(per_seed: list[list[float]], seed: list[int]) -> str:
     r = probability_of_improvement(per_seed, seed)
     return f"{r['probability']:.2f} ({r['ci95'][0]:.2f}-{r['ci95'][1]:.2f})"
+
+
+BAR_DISTANCE_M = {"nominal": 10.0, "low_amp": 9.0}  # issue 16's bar: median average distance at most this
+
+
+def bar_table(fronts: dict[str, dict[str, Path]], seeds: range) -> str:
+    """The shipped policy against this project's bar, per front-end (label -> distribution -> headline
+    study), on ``seeds``: episodes kept against the PID's on the same episodes, and the median average
+    distance against the bar's limit. Bold marks a miss; high_amp is reported, not judged."""
+    rows = []
+    for label, folders in fronts.items():
+        cells, met = [], True
+        for dist, limit in BAR_DISTANCE_M.items():
+            episodes = read_episodes(folders[dist] / "episodes.csv")
+            ppo, pid = (_on_seeds(episodes, c, seeds, folders[dist]) for c in ("ppo", "pid"))
+            kept_ppo, kept_pid = (sum(r.termination == "max_steps" for r in x) for x in (ppo, pid))
+            median = statistics.median(r.metrics["avg_distance"] for r in ppo)
+            ok_kept, ok_distance = kept_ppo >= kept_pid, median <= limit
+            met = met and ok_kept and ok_distance
+            cells += [_bold(f"{kept_ppo}/{len(ppo)}", not ok_kept) + f" ({kept_pid}/{len(pid)})",
+                      _bold(f"{num(median)} m", not ok_distance) + f" (bar {limit:g})"]
+        rows.append([label, *cells, "yes" if met else "no"])
+    return table(["shipped policy, seeds " + f"{seeds.start}-{seeds.stop - 1}", "nominal kept (PID)",
+                  "nominal median avg distance", "low_amp kept (PID)", "low_amp median avg distance", "meets"], rows)
+
+
+def _on_seeds(episodes: list[EpisodeResult], controller: str, seeds: range, folder: Path) -> list[EpisodeResult]:
+    rows = [r for r in episodes if r.controller == controller and r.seed in seeds]
+    if sorted(r.seed for r in rows) != list(seeds) or any(r.failed for r in rows):
+        raise SourceError(f"{folder} lacks finished {controller} episodes for seeds {seeds.start}-{seeds.stop - 1}")
+    return rows
+
+
+def _bold(text: str, bold: bool) -> str:
+    return f"**{text}**" if bold else text
+
+
+CONFIRMATION_COLUMNS = ("run", "seed", "step", "selection kept", "selection mean |d - d*| (m)",
+                        "confirmation kept", "confirmation mean |d - d*| (m)", "paired against the shipped one")
+
+
+def confirmation_table(card: Path, studies: Path) -> str:
+    """The confirmation the shipped card records: every candidate's two scores, the shipped one bold,
+    and each other candidate against the shipped one on the same 100 episodes (Wilcoxon signed-rank on
+    the per-episode mean |d - d*|; ``studies/<run>_<step>/nominal`` holds each candidate's study)."""
+    from scipy.stats import wilcoxon
+
+    training = read_json(card).get("training", {})
+    if "confirmation" not in training:
+        raise SourceError(f"{card} records no confirmation (studies/confirm_ppo.py --ship writes it)")
+    c = training["confirmation"]
+
+    def errors(x: dict[str, Any]) -> dict[int, float]:
+        folder = studies / f"{x['run']}_{x['timesteps']}" / "nominal"
+        return {r.seed: r.metrics["mean_range_error"] for r in read_episodes(folder / "episodes.csv")
+                if r.controller == "ppo"}
+
+    chosen = errors(c["chosen"])
+    rows = []
+    for x in c["candidates"]:
+        shipped = {"run": x["run"], "timesteps": x["timesteps"]} == c["chosen"]
+        if shipped:
+            paired = "-"
+        else:
+            mine = errors(x)
+            seeds = sorted(chosen)
+            if sorted(mine) != seeds:
+                raise SourceError(f"{studies}: {x['run']} at {x['timesteps']} flew other episodes than the shipped one")
+            diff = [mine[k] - chosen[k] for k in seeds]
+            paired = f"{statistics.median(diff):+.2f} m median, p = {wilcoxon(diff).pvalue:.2g}"
+        rows.append([_bold(x["run"], shipped), str(x["seed"]), str(x["timesteps"]),
+                     f"{x['selection_kept']}/{x['selection_episodes']}", f"{x['selection_error']:.2f}",
+                     f"{x['kept']}/{x['episodes']}", _bold(f"{x['mean_abs_error']:.2f}", shipped), paired])
+    b = c["baseline"]
+    note = (f"\nThe bar: the {b['controller']} kept {b['kept']}/{b['episodes']} of the confirmation episodes "
+            f"(mean \\|d - d*\\| {b['mean_abs_error']:.2f} m).\n")
+    return table(list(CONFIRMATION_COLUMNS), rows) + note

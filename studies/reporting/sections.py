@@ -19,6 +19,8 @@ from studies.reporting.analysis_tables import (
 from studies.reporting.case_tables import ablation_table, case_table, comparison_table, plane_table, power_table
 from studies.reporting.perception_tables import detector_table, perception_table
 from studies.reporting.ppo_tables import (
+    bar_table,
+    confirmation_table,
     recipe_table,
     runs_table,
     seed_full_table,
@@ -26,6 +28,7 @@ from studies.reporting.ppo_tables import (
     seed_table,
     shipped_recipe,
 )
+from studies.training.ppo_selection import CASE_STUDY_SEEDS
 
 DISTRIBUTIONS = ("nominal", "low_amp", "high_amp")
 FULL = Path("docs/results/full")
@@ -63,6 +66,9 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
                                        **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
     "ppo_runs": lambda root: runs_table(root / CARD),
     "ppo_recipes": lambda root: recipe_table(root / CARD),
+    "ppo_confirmation": lambda root: confirmation_table(root / CARD, root / "docs/results/ppo/confirm"),
+    "ppo_bar": lambda root: bar_table({"full pipeline": per_dist(root, FULL), "projected": per_dist(root, PROJECTED)},
+                                      CASE_STUDY_SEEDS),
     "ppo_seed_rows": lambda root: seed_rows_table(ppo_seed_runs(root), per_dist(root, PROJECTED), root / CARD),
     "ppo_seed_full": lambda root: seed_full_table(ppo_seed_runs(root), per_dist(root, FULL),
                                                   per_dist(root, PROJECTED), root / CARD),

@@ -1,6 +1,6 @@
 perception: projected
 distribution: nominal
-seed: 1
+seed: 2
 n_envs: 2
 vec_env: dummy
 recipe: authors

@@ -1,0 +1,154 @@
+"""Confirm the PPO to ship: the best checkpoints of each seed, flown on 100 fresh held-out episodes.
+
+    python studies/case_study.py --dist nominal --controllers pid --perception projected \\
+        --seed 10100 --episodes 100 --no-plots --out docs/results/ppo/confirm_pid
+    python studies/confirm_ppo.py runs/ppo_dw6bar_s0 runs/ppo_dw6bar_s1 runs/ppo_dw6bar_s2 \\
+        --baseline docs/results/ppo/confirm_pid --out docs/results/ppo/confirm \\
+        --table docs/ppo_confirmation.md --ship controllers/data
+
+The rule is ``studies/training/ppo_confirmation.py``. Each candidate is exported from its
+checkpoint (tensors only) to ``OUT/<run>_<step>/policy.pt`` with its card, then flown by
+``case_study.py`` into ``OUT/<run>_<step>/nominal`` (a finished study is read, not flown again;
+an interrupted one resumes). The runs are the chosen recipe's seeds (``ppo_runs.py`` chooses the
+recipe); ``--ship`` replaces the shipped policy with the confirmed checkpoint and adds the
+confirmation to its card, keeping the card's recipe choice.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+from controllers.atomic_files import write_text_atomic
+from controllers.ppo import PolicyCard
+from studies.figures.learning_curves import read_rows, run_bar
+from studies.harness.cli import OneLineParser, run_cli
+from studies.training.policy_export import copy_training_logs, export_policy
+from studies.training.ppo_confirmation import (
+    CONFIRMATION_EPISODES,
+    CONFIRMATION_SEED,
+    CONFIRMATION_TOP,
+    Candidate,
+    confirmation_seeds,
+    confirmed,
+    top_checkpoints,
+)
+from studies.training.ppo_setup import checkpoint_normalization, checkpoint_path, load_setup
+from studies.training.recipe_choice import Baseline, read_baseline
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def parser() -> OneLineParser:
+    p = OneLineParser(prog="confirm_ppo.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("runs", nargs="+", type=Path, help="the chosen recipe's training run folders")
+    p.add_argument("--baseline", type=Path, required=True,
+                   help=f"case study of the PID on the confirmation episodes (--seed {CONFIRMATION_SEED} "
+                        f"--episodes {CONFIRMATION_EPISODES} --perception projected)")
+    p.add_argument("--out", type=Path, required=True, help="folder for the candidates' policies and studies")
+    p.add_argument("--top", type=int, default=CONFIRMATION_TOP,
+                   help=f"checkpoints per run, best by its selection (default: {CONFIRMATION_TOP})")
+    p.add_argument("--workers", type=int, default=0, help="case-study workers (default: 0 = one per core)")
+    p.add_argument("--table", type=Path, help="write the table here (Markdown); it is printed either way")
+    p.add_argument("--ship", type=Path, help="replace ppo_policy.pt and its card in this folder with the confirmed one")
+    return p
+
+
+def _candidate_card(folder: Path, timesteps: int) -> PolicyCard:
+    setup = load_setup(folder)
+    training = {"candidate_of": folder.name, "timesteps": timesteps, "seed": setup.seed}
+    return setup.card(training, checkpoint_normalization(checkpoint_path(folder, timesteps)))
+
+
+def _fly(policy: Path, study: Path, workers: int) -> None:
+    command = [sys.executable, str(ROOT / "studies" / "case_study.py"), "--dist", "nominal", "--controllers", "ppo",
+               "--perception", "projected", "--seed", str(CONFIRMATION_SEED), "--episodes", str(CONFIRMATION_EPISODES),
+               "--workers", str(workers), "--no-plots", "--quiet", "--set", f"ppo.policy={policy}", "--out", str(study)]
+    subprocess.run(command, check=True)
+
+
+def candidates(folder: Path, out: Path, top: int, workers: int) -> list[Candidate]:
+    """``folder``'s best ``top`` checkpoints, each exported and flown on the confirmation episodes."""
+    seed = load_setup(folder).seed
+    found = []
+    for row in top_checkpoints(read_rows(folder / "evaluations.csv"), run_bar(folder), top):
+        timesteps = int(row["timesteps"])
+        policy = out / f"{folder.name}_{timesteps}" / "policy.pt"
+        if not policy.exists():
+            export_policy(checkpoint_path(folder, timesteps), policy, _candidate_card(folder, timesteps))
+        study = policy.parent / "nominal"
+        config = {"ppo": {"policy": str(policy)}}
+        try:
+            score = read_baseline(study, "ppo", confirmation_seeds(), config)
+        except (FileNotFoundError, ValueError):
+            _fly(policy, study, workers)
+            score = read_baseline(study, "ppo", confirmation_seeds(), config)
+        found.append(Candidate(folder.name, seed, timesteps, int(row["kept"]), int(row["episodes"]),
+                               float(row["mean_abs_error"]), score.kept, score.episodes, score.mean_abs_error))
+    return found
+
+
+COLUMNS = ("run", "seed", "step", "selection kept", "selection mean |d - d*| (m)", "confirmation kept",
+           "confirmation mean |d - d*| (m)", "ships")
+
+
+def table(found: list[Candidate], chosen: Candidate, baseline: Baseline) -> str:
+    rows = [[c.run, str(c.seed), str(c.timesteps), f"{c.selection_kept}/{c.selection_episodes}",
+             f"{c.selection_error:.2f}", f"{c.kept}/{c.episodes}", f"{c.mean_abs_error:.2f}",
+             "**yes**" if c == chosen else "no"] for c in found]
+    head = "| " + " | ".join(COLUMNS) + " |\n| " + " | ".join("---" for _ in COLUMNS) + " |\n"
+    note = (f"\nThe bar: the {baseline.controller} keeps {baseline.kept}/{baseline.episodes} of the confirmation "
+            f"episodes (seeds {CONFIRMATION_SEED}-{CONFIRMATION_SEED + baseline.episodes - 1}; mean |d - d*| "
+            f"{baseline.mean_abs_error:.2f} m). Kept counts up to the bar, then the lowest mean |d - d*| ships.\n")
+    return head + "".join("| " + " | ".join(r) + " |\n" for r in rows) + note
+
+
+def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseline, runs: list[Path]) -> Path:
+    """The confirmed checkpoint as ``dest/ppo_policy.pt``; its card is its run's, with the stage-1 row of
+    that checkpoint as the selection, the confirmation added and the shipped card's recipe choice kept."""
+    folder = next(f for f in runs if f.name == chosen.run)
+    shipped = json.loads((dest / "ppo_policy.json").read_text())
+    choice = shipped["training"].get("recipe_choice")
+    if not choice or chosen.run not in {r["run"] for r in choice["runs"]}:
+        raise ValueError(f"--ship: {dest / 'ppo_policy.json'} records no recipe choice that judged {chosen.run} "
+                         f"(ship the recipe with studies/ppo_runs.py --ship first)")
+    card = json.loads((folder / "policy.json").read_text())
+    training: dict[str, Any] = card["training"]
+    row = next(r for r in read_rows(folder / "evaluations.csv") if int(r["timesteps"]) == chosen.timesteps)
+    training["selection"]["selected"] = {k: (int(v) if k in ("timesteps", "kept", "episodes") else v)
+                                         for k, v in row.items()}
+    training["confirmation"] = {
+        "rule": f"the {len(found) // len(runs)} best checkpoints of each seed by its selection, flown on "
+                f"{baseline.episodes} nominal episodes from seed {CONFIRMATION_SEED}; kept up to the PID's "
+                f"fraction there, then lowest mean |d - d*|; ties: earliest step, lowest seed",
+        "baseline": dataclasses.asdict(baseline),
+        "candidates": [dataclasses.asdict(c) for c in found],
+        "chosen": {"run": chosen.run, "timesteps": chosen.timesteps}}
+    training["recipe_choice"] = choice
+    export_policy(checkpoint_path(folder, chosen.timesteps), dest / "ppo_policy.pt",
+                  PolicyCard.from_json(card, str(folder / "policy.json")))
+    copy_training_logs(folder, dest / "ppo_training")
+    return dest / "ppo_policy.pt"
+
+
+def main() -> int:
+    args = parser().parse_args()
+    baseline = read_baseline(args.baseline, "pid", confirmation_seeds())
+    found = [c for folder in args.runs for c in candidates(folder, args.out, args.top, args.workers)]
+    chosen = confirmed(found, baseline.kept / baseline.episodes)
+    text = table(found, chosen, baseline)
+    sys.stdout.write(text)
+    if args.table:
+        write_text_atomic(args.table, text)
+    if args.ship:
+        path = ship(args.ship, found, chosen, baseline, args.runs)
+        sys.stdout.write(f"shipped {chosen.run} at {chosen.timesteps} steps: {path}\n")
+    return 0
+
+
+if __name__ == "__main__":
+    run_cli("confirm_ppo.py", main)

@@ -1,0 +1,103 @@
+"""The confirmation: the best checkpoints re-flown on 100 fresh held-out episodes, never on the case studies."""
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+import torch
+
+from controllers.policy_file import read_state_dict
+from controllers.typed_config import ConfigError
+from studies.training.ppo_confirmation import (
+    CONFIRMATION_TOP,
+    Candidate,
+    confirmation_seeds,
+    confirmed,
+    top_checkpoints,
+)
+from studies.training.ppo_selection import CASE_STUDY_SEEDS, selection_seeds
+from studies.training.recipe_choice import read_baseline
+
+ROOT = Path(__file__).resolve().parents[2]
+PID = ROOT / "docs" / "results" / "ppo" / "confirm_pid"
+CANDIDATES = ROOT / "docs" / "results" / "ppo" / "confirm"
+CARD = ROOT / "controllers" / "data" / "ppo_policy.json"
+
+
+def row(step: int, kept: int, error: float) -> dict[str, float]:
+    return {"timesteps": step, "kept": kept, "episodes": 20, "mean_abs_error": error}
+
+
+def candidate(seed: int, step: int, kept: int, error: float) -> Candidate:
+    return Candidate(f"s{seed}", seed, step, 14, 20, 2.5, kept, 100, error)
+
+
+def test_the_confirmation_seeds_are_fresh():
+    seeds = set(confirmation_seeds())
+    assert len(seeds) == 100
+    assert not seeds & set(selection_seeds()), "the first ranking's episodes would favour its own winners"
+    assert not seeds & set(CASE_STUDY_SEEDS), "the case studies never select anything"
+
+
+def test_each_run_offers_its_best_checkpoints_by_its_own_selection_rule():
+    rows = [row(1, 15, 3.0), row(2, 12, 2.2), row(3, 11, 1.0), row(4, 14, 2.2), row(5, 2, 0.5)]
+    # at the 0.6 bar 12-15 of 20 all count as 12: closeness decides (2.2, 2.2 with the earlier first, then 3.0)
+    assert [r["timesteps"] for r in top_checkpoints(rows, 0.6, 3)] == [2, 4, 1]
+    assert [r["timesteps"] for r in top_checkpoints(rows, 1.0, 2)] == [1, 4]  # most kept first
+    with pytest.raises(ValueError, match="--top 0 is invalid"):
+        top_checkpoints(rows, 0.6, 0)
+
+
+def test_the_confirmed_candidate_is_best_by_the_key_with_the_pids_bar():
+    found = [candidate(0, 450_000, 60, 3.1), candidate(1, 650_000, 49, 2.6), candidate(2, 600_000, 47, 1.9)]
+    # 47/100 is under the PID's 48: more kept wins below the bar, so the closest one (1.9 m) does not ship
+    assert confirmed(found, 0.48) == found[1]
+    assert confirmed(found, 0.45) == found[2]  # every one clears 45/100: closeness alone
+    tie = [candidate(2, 500_000, 50, 2.0), candidate(1, 500_000, 50, 2.0), candidate(1, 400_000, 50, 2.0)]
+    assert confirmed(tie, 0.48) == tie[2]  # the earliest step, then the lowest seed
+    assert confirmed(tie[:2], 0.48) == tie[1]
+    with pytest.raises(ValueError, match="no candidates"):
+        confirmed([], 0.48)
+
+
+def test_the_committed_pid_bar_is_the_pid_on_the_confirmation_episodes():
+    pid = read_baseline(PID, "pid", confirmation_seeds())
+    # 48 of 100: the committed episodes.csv (projected perception, deterministic), so exact
+    assert (pid.kept, pid.episodes) == (48, 100)
+    with pytest.raises(ConfigError, match="not a study of the held-out episodes"):
+        read_baseline(PID)  # the 20 selection episodes are another study
+
+
+def test_a_candidate_study_must_have_flown_that_policy(tmp_path):
+    study = next(CANDIDATES.glob("*/nominal"))
+    policy = str(study.parent.relative_to(ROOT) / "policy.pt")
+    assert read_baseline(study, "ppo", confirmation_seeds(), {"ppo": {"policy": policy}}).episodes == 100
+    with pytest.raises(ConfigError, match="controller configs"):
+        read_baseline(study, "ppo", confirmation_seeds(), {"ppo": {"policy": "another.pt"}})
+    copy = tmp_path / "nominal"
+    shutil.copytree(study, copy)
+    (copy / "episodes.csv").write_text("".join((copy / "episodes.csv").read_text().splitlines(True)[:-1]))
+    with pytest.raises(ConfigError, match="no complete 'ppo' rows"):
+        read_baseline(copy, "ppo", confirmation_seeds(), {"ppo": {"policy": policy}})
+
+
+def test_the_shipped_policy_is_the_confirmed_candidate_of_the_committed_studies():
+    """The card's confirmation, judged again from the committed studies, and the shipped weights are its."""
+    confirmation = json.loads(CARD.read_text())["training"]["confirmation"]
+    pid = read_baseline(PID, "pid", confirmation_seeds())
+    assert confirmation["baseline"]["kept"] == pid.kept
+    found = []
+    for c in confirmation["candidates"]:
+        folder = CANDIDATES / f"{c['run']}_{c['timesteps']}"
+        policy = str(folder.relative_to(ROOT) / "policy.pt")
+        score = read_baseline(folder / "nominal", "ppo", confirmation_seeds(), {"ppo": {"policy": policy}})
+        assert (score.kept, score.mean_abs_error) == (c["kept"], pytest.approx(c["mean_abs_error"], abs=1e-9))
+        found.append(Candidate(**c))
+    assert len(found) == CONFIRMATION_TOP * len({c.run for c in found})
+    best = confirmed(found, pid.kept / pid.episodes)
+    assert confirmation["chosen"] == {"run": best.run, "timesteps": best.timesteps}
+    shipped = read_state_dict(CARD.with_suffix(".pt"))
+    flown = read_state_dict(CANDIDATES / f"{best.run}_{best.timesteps}" / "policy.pt")
+    assert shipped.keys() == flown.keys()
+    assert all(torch.equal(shipped[k], flown[k]) for k in shipped)
