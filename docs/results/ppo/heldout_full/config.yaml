@@ -8,7 +8,7 @@ study:
   perception: yolo_kcf
   hardware: none
   seed: 10000
-  workers: 2
+  workers: 0
   env: {}
   controller_config: {}
   save_episodes: none

@@ -8,7 +8,7 @@ study:
   perception: projected
   hardware: none
   seed: 10000
-  workers: 2
+  workers: 0
   env: {}
   controller_config: {}
   save_episodes: none

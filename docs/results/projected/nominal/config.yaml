@@ -12,9 +12,7 @@ study:
   seed: 0
   workers: 2
   env: {}
-  controller_config:
-    ppo:
-      policy: docs/results/ppo/dw6bar/s1/policy.pt
+  controller_config: {}
   save_episodes: none
   step_budget_s: 1.0
   executor: local
@@ -206,7 +204,7 @@ controllers:
   ppo:
     class: controllers.ppo:PpoPolicy
     config:
-      policy: docs/results/ppo/dw6bar/s1/policy.pt
+      policy: ''
       sample: false
 merged:
 - controllers:
@@ -234,11 +232,9 @@ merged:
   perception: projected
   hardware: none
   seed: 0
-  workers: 2
+  workers: 0
   env: {}
-  controller_config:
-    ppo:
-      policy: docs/results/ppo/dw6bar/s1/policy.pt
+  controller_config: {}
   save_episodes: none
   step_budget_s: 1.0
   executor: local
