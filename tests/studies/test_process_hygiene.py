@@ -40,12 +40,16 @@ def _alive(pid: int) -> bool:
 
 
 def _workers_started(proc: subprocess.Popen, n: int, timeout: float = 120) -> list[int]:
-    """The parent's children once ``n`` of them run episodes (spawned workers take seconds to import)."""
+    """The parent's children once ``n`` of them run episodes (spawned workers take seconds to import)
+    and the study has begun: its fingerprint (``study.json``) is written after the CLI's signal
+    handlers are installed, so a signal sent earlier would test Python's default, not the CLI (seen
+    with three training runs on the two cores: the CLI took more than 8 s to import)."""
+    out = Path(proc.args[proc.args.index("--out") + 1])
     t0 = time.time()
     while time.time() - t0 < timeout:
         assert proc.poll() is None, proc.communicate()
         kids = _children(proc.pid)
-        if len(kids) >= n and time.time() - t0 > 8:
+        if len(kids) >= n and (out / "study.json").exists() and time.time() - t0 > 8:
             return kids
         time.sleep(0.2)
     raise AssertionError("the workers did not start")
