@@ -68,7 +68,9 @@ def _fly(policy: Path, study: Path, workers: int) -> None:
     command = [sys.executable, str(ROOT / "studies" / "case_study.py"), "--dist", "nominal", "--controllers", "ppo",
                "--perception", "projected", "--seed", str(CONFIRMATION_SEED), "--episodes", str(CONFIRMATION_EPISODES),
                "--workers", str(workers), "--no-plots", "--quiet", "--set", f"ppo.policy={policy}", "--out", str(study)]
-    subprocess.run(command, check=True)
+    if subprocess.run(command).returncode != 0:
+        raise ValueError(f"the confirmation study of {policy} failed (its error is above); a folder {study} "
+                         "left by another policy or setting must be removed first")
 
 
 def candidates(folder: Path, out: Path, top: int, workers: int) -> list[Candidate]:
