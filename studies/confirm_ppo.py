@@ -27,6 +27,7 @@ from controllers.atomic_files import write_text_atomic
 from controllers.ppo import PolicyCard
 from studies.figures.learning_curves import read_rows, run_bar
 from studies.harness.cli import OneLineParser, run_cli
+from studies.reporting.formats import table as markdown_table
 from studies.training.policy_export import copy_training_logs, export_policy
 from studies.training.ppo_confirmation import (
     CONFIRMATION_EPISODES,
@@ -102,14 +103,14 @@ def table(found: list[Candidate], chosen: Candidate, baseline: Baseline) -> str:
     rows = [[c.run, str(c.seed), str(c.timesteps), f"{c.selection_kept}/{c.selection_episodes}",
              f"{c.selection_error:.2f}", f"{c.kept}/{c.episodes}", f"{c.mean_abs_error:.2f}",
              "**yes**" if c == chosen else "no"] for c in found]
-    head = "| " + " | ".join(COLUMNS) + " |\n| " + " | ".join("---" for _ in COLUMNS) + " |\n"
     note = (f"\nThe bar: the {baseline.controller} keeps {baseline.kept}/{baseline.episodes} of the confirmation "
             f"episodes (seeds {CONFIRMATION_SEED}-{CONFIRMATION_SEED + baseline.episodes - 1}; mean |d - d*| "
             f"{baseline.mean_abs_error:.2f} m). Kept counts up to the bar, then the lowest mean |d - d*| ships.\n")
-    return head + "".join("| " + " | ".join(r) + " |\n" for r in rows) + note
+    return markdown_table(list(COLUMNS), rows) + note
 
 
-def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseline, runs: list[Path]) -> Path:
+def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseline, runs: list[Path],
+         top: int) -> Path:
     """The confirmed checkpoint as ``dest/ppo_policy.pt``; its card is its run's, with the stage-1 row of
     that checkpoint as the selection, the confirmation added and the shipped card's recipe choice kept."""
     folder = next(f for f in runs if f.name == chosen.run)
@@ -124,7 +125,7 @@ def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseli
     training["selection"]["selected"] = {k: (int(v) if k in ("timesteps", "kept", "episodes") else v)
                                          for k, v in row.items()}
     training["confirmation"] = {
-        "rule": f"the {len(found) // len(runs)} best checkpoints of each seed by its selection, flown on "
+        "rule": f"the {top} best checkpoints of each seed by its selection, flown on "
                 f"{baseline.episodes} nominal episodes from seed {CONFIRMATION_SEED}; kept up to the PID's "
                 f"fraction there, then lowest mean |d - d*|; ties: earliest step, lowest seed",
         "baseline": dataclasses.asdict(baseline),
@@ -147,7 +148,7 @@ def main() -> int:
     if args.table:
         write_text_atomic(args.table, text)
     if args.ship:
-        path = ship(args.ship, found, chosen, baseline, args.runs)
+        path = ship(args.ship, found, chosen, baseline, args.runs, args.top)
         sys.stdout.write(f"shipped {chosen.run} at {chosen.timesteps} steps: {path}\n")
     return 0
 
