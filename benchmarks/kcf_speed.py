@@ -4,8 +4,8 @@ appearance NCC per result.
     python benchmarks/kcf_speed.py [--repeats 500]
 
 The target box is sized so that the padded search window is the given size, with max_window raised
-so no resampling happens; the last row is the 100 px window under the default max_window (96), which
-the tracker resamples to 96 px before its FFTs (what the pipeline pays for a close target). Frames
+so no resampling happens; the last row is the 100 px window under the default max_window (64), which
+the tracker resamples to 64 px before its FFTs (what the pipeline pays for a close target). Frames
 are 400 x 300 RGB, what the pipeline gives KCF. Prints median microseconds.
 
 The reference a user would compare with is OpenCV's own KCF (``cv2.TrackerKCF``, in
@@ -36,7 +36,11 @@ from perception.confidence import apce, box_patch, ncc, psr
 from perception.kcf import Kcf, KcfConfig
 
 
-def median_us(fn, repeats: int) -> float:
+def median_us(fn, repeats: int, warmup: int = 50) -> float:
+    """Median over ``repeats`` calls after ``warmup`` untimed ones, so no row pays first-call costs
+    (the committed table's first row, 48 px, had read slower than its 64 px row)."""
+    for _ in range(warmup):
+        fn()
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()

@@ -14,8 +14,11 @@ Defaults and why:
   error where the TPAMI 0.1 lost two of four (measured on this project's synthetic sequences).
 - ``kernel_sigma = 0.2``, ``lambda_ = 1e-4``: the TPAMI values for raw pixels.
 - ``interp_factor = 0.075``: the TPAMI value; the model adapts over about 13 frames.
-- ``max_window = 96``: a larger window (a close target) is resampled down to 96 px before the FFTs,
-  which bounds the cost (0.4 ms at 100 x 100, measured) without losing the peak.
+- ``max_window = 64``: a larger window (a close target, its box above 18 px) is resampled down to
+  64 px before the FFTs, as OpenCV's own KCF caps its patch (at 80 x 80). At 64 px the box is
+  still 12 px or more, and a 100 px window costs about a 64 px one's time plus the resampling,
+  not 2.5 times it (``benchmarks/kcf_speed.py``); on the development sequences the YOLO calls,
+  RMSE and lost frames did not move measurably against 96 (``docs/perception_tuning.md``).
 - Window sizes come from ``cv2.getOptimalDFTSize``. Spectra are OpenCV's packed real DFT (CCS) in
   float32, multiplied by ``cv2.mulSpectrums`` as OpenCV's own KCF does (``cv2.dft`` took half the
   time of ``scipy.fft.rfft2``/``irfft2`` at 100 x 100 here); the regression's one division is in
@@ -55,7 +58,7 @@ class KcfConfig:
     kernel_sigma: float = 0.2
     interp_factor: float = 0.075
     min_window: int = 48
-    max_window: int = 96
+    max_window: int = 64
     scale_step: float = 1.0
     scale_weight: float = 0.95
 
@@ -89,14 +92,16 @@ def _gaussian_labels(h: int, w: int, sigma: float) -> np.ndarray:
 
 
 @lru_cache(maxsize=32)
-def _window_constants(h: int, w: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _window_constants(h: int, w: int, lambda_: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Per template size, built once: the cosine window's gain and offset (``_features``), and the
-    packed-spectrum mask of real slots with the denominator's offset (``_solve``). Read-only."""
+    packed-spectrum mask of real slots with the regression's denominator offset (``_solve``):
+    lambda on the real slots, 1 on the imaginary. Read-only."""
     cos = np.outer(np.hanning(h), np.hanning(w)).astype(np.float32)
     delta = np.zeros((h, w), dtype=np.float32)
     delta[0, 0] = 1.0
     real = cv2.dft(delta)  # a delta's spectrum: 1 on every real slot of the packed layout, 0 on the imaginary
-    out = (cos * np.float32(1 / 255.0), cos * np.float32(0.5), real, np.float32(1.0) - real)
+    den_offset = real * np.float32(lambda_) + (np.float32(1.0) - real)
+    out = (cos * np.float32(1 / 255.0), cos * np.float32(0.5), real, den_offset)
     for a in out:
         a.flags.writeable = False
     return out
@@ -147,8 +152,8 @@ class Kcf:
         c = self.config
         self._scale, self._tw, self._th = self._geometry(box)
         self._win = (self._tw / self._scale, self._th / self._scale)  # window size in frame pixels
-        self._cos_gain, self._cos_offset, self._real, imag = _window_constants(self._th, self._tw)
-        self._den_offset = self._real * np.float32(c.lambda_) + imag  # lambda on real slots, 1 on imaginary
+        self._cos_gain, self._cos_offset, self._real, self._den_offset = _window_constants(self._th, self._tw,
+                                                                                            c.lambda_)
         sigma = np.sqrt(box.width * box.height) * self._scale * c.output_sigma_factor
         self._yf = cv2.dft(_gaussian_labels(self._th, self._tw, max(sigma, 0.5))) * self._real
         self.box = box

@@ -59,7 +59,9 @@ class PipelineConfig:
     re-detection search the whole frame. ``ego_motion``: the env passes the camera's motion between
     processed frames (the tracker uses any motion it is given; a tracker that takes none ignores it).
     ``verify_every = N > 0``: every N-th KCF frame after a (re)training that passes the checks is
-    verified by YOLO as if rejected (region first), a bound on how long a drifted filter can go unseen.
+    verified by YOLO as if rejected (region first), a bound on how long a drifted filter can go unseen;
+    ``verify_side > 0`` is the side of that region, centred on the box that passed (0: a rejection's
+    region, sized to cover the physics threshold); an empty square falls back to the whole frame.
     ``lost_search_every = K > 1``: once ``lost_search_after`` searches running have found nothing
     (the target has left the view), the whole frame is searched on every K-th frame only, and the
     frames between search the region around the propagated prediction (where a target that left
@@ -85,7 +87,8 @@ class PipelineConfig:
     velocity_smoothing: float = 0.0
     search_at_prediction: bool = False
     ego_motion: bool = True
-    verify_every: int = 5
+    verify_every: int = 7
+    verify_side: int = 96
     lost_search_after: int = 3
     lost_search_every: int = 2
 
@@ -103,6 +106,9 @@ class PipelineConfig:
                              f"{self.redetect_factor}: allowed side >= 0 (0: whole frame) and factor > 0")
         if self.verify_every < 0:
             raise ValueError(f"pipeline.verify_every={self.verify_every} is invalid: allowed >= 0 (0: never)")
+        if self.verify_side < 0:
+            raise ValueError(f"pipeline.verify_side={self.verify_side} is invalid: allowed >= 0 "
+                             "(0: a rejection's region)")
         if self.lost_search_after < 0 or self.lost_search_every < 1:
             raise ValueError(f"pipeline.lost_search_after={self.lost_search_after}, lost_search_every="
                              f"{self.lost_search_every}: allowed after >= 0 and every >= 1 (1: every frame)")
@@ -251,7 +257,7 @@ class YoloKcfTracker(Tracker):
         n = self.config.verify_every
         if physics_ok and apce_ok and appearance_ok and n and (self._since_init + 1) % n == 0:
             self.stats["verifications"] += 1
-            return self._detect(px, np.array(res.box.center))
+            return self._detect(px, np.array(res.box.center), side=self.config.verify_side)
         if physics_ok and apce_ok and appearance_ok:
             px.need(*self.kcf.read_rect(res.box.center))
             self.kcf.update(px.rgb, res.box)
@@ -271,11 +277,13 @@ class YoloKcfTracker(Tracker):
             self.stats["rejected_several"] += 1
         return self._detect(px, u_p)
 
-    def redetect_region(self, frame_shape: tuple[int, ...], center: np.ndarray) -> tuple[int, int, int] | None:
-        """(x0, y0, side) of the square YOLO searches first after a rejection, inside the frame;
-        None when it would not be smaller than the frame."""
+    def redetect_region(self, frame_shape: tuple[int, ...], center: np.ndarray, side: int = 0
+                        ) -> tuple[int, int, int] | None:
+        """(x0, y0, side) of the square YOLO searches first after a rejection (or of ``side``, a
+        verification's), inside the frame; None when it would not be smaller than the frame."""
         c = self.config
-        side = max(c.redetect_side, c.redetect_factor * (self.physics_threshold() + max(self._size)))
+        if not side:
+            side = max(c.redetect_side, c.redetect_factor * (self.physics_threshold() + max(self._size)))
         side = int(ROI_ALIGN * math.ceil(side / ROI_ALIGN))
         h, w = frame_shape[:2]
         if c.redetect_side == 0 or side >= min(h, w):
@@ -301,9 +309,11 @@ class YoloKcfTracker(Tracker):
             return None
         return Detection(BoundingBox(b.xmin + x0, b.ymin + y0, b.xmax + x0, b.ymax + y0), det.confidence, det.source)
 
-    def _detect(self, px: Pixels, near: np.ndarray | None, whole_frame: bool = True) -> Detection | None:
-        """YOLO: the region around ``near`` first, then (unless not ``whole_frame``) the whole frame."""
-        region = None if near is None else self.redetect_region(px.rgb.shape, near)
+    def _detect(self, px: Pixels, near: np.ndarray | None, whole_frame: bool = True, side: int = 0
+                ) -> Detection | None:
+        """YOLO: the region around ``near`` first (``side``: its side, 0 for a rejection's), then
+        (unless not ``whole_frame``) the whole frame."""
+        region = None if near is None else self.redetect_region(px.rgb.shape, near, side)
         if region is not None or whole_frame:
             self.stats["yolo_calls"] += 1
         det = None if region is None else self._best_in_region(px, region)

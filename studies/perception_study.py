@@ -52,7 +52,7 @@ from studies.training.detector_data import load_rgb, read_labels
 
 TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf", "yolo_kcf_ego")
 # the ego-motion row's settings, chosen on the development sequences (docs/perception_tuning.md)
-EGO = PipelineConfig()  # the default: camera motion, verification every 5th KCF frame, lost search every 2nd
+EGO = PipelineConfig()  # the default: camera motion, a 96 px verification every 7th KCF frame, lost search every 2nd
 PLOT_SEQUENCE = "random_complex_0"
 
 
@@ -160,9 +160,8 @@ def main() -> int:
                    help=f"comma-separated subset of {','.join(TRACKERS)} (default: all; yolo is always run, "
                         "the reference of the RMSE vs YOLO)")
     p.add_argument("--ego-set", action="append", default=[], metavar="KEY=VALUE",
-                   help="a PipelineConfig setting of yolo_kcf_ego over its defaults (ego_motion, verify_every=5, "
-                        "lost_search_every=2), "
-                        "e.g. physics_px=8 (repeat for more)")
+                   help="a PipelineConfig setting of yolo_kcf_ego over its defaults (ego_motion, verify_every=7, "
+                        "verify_side=96, lost_search_every=2), e.g. physics_px=8 (repeat for more)")
     p.add_argument("--kcf-set", action="append", default=[], metavar="KEY=VALUE",
                    help="a KcfConfig setting of yolo_kcf_ego's filter, e.g. scale_step=1.05 (repeat for more)")
     args = p.parse_args()

@@ -190,8 +190,29 @@ def test_region_covers_the_physics_threshold_and_the_frame_bounds_it():
                           ScriptedKcf([])).redetect_region((300, 400), np.array([50.0, 50.0])) is None
 
 
+def test_a_verification_searches_its_own_square_and_a_rejection_the_usual_one():
+    """``verify_side`` sizes the square YOLO checks a passing KCF box in; a rejection still gets the
+    region that covers the physics threshold (96 px here)."""
+    big = np.zeros((300, 400, 3), np.uint8)
+    cfg = PipelineConfig(appearance_min=-1.0, physics_px=12.0, physics_box_factor=0.0, apce_min=10.0,
+                         apce_warmup=100, verify_every=2, verify_side=48)
+    det = ScriptedDetector([(box_at(200, 150), 0.9),  # frame 0: the whole frame
+                            (box_at(20, 20), 0.9),  # frame 2: the verification's square (region pixels)
+                            (box_at(40, 40), 0.9)])  # frame 3: the rejection's region
+    kcf = ScriptedKcf([(box_at(201, 150), 30.0), (box_at(202, 150), 30.0), (box_at(260, 150), 30.0)])
+    tr = YoloKcfTracker(det, cfg, kcf)
+    assert tr.update(big).source == "yolo"
+    assert tr.update(big).source == "kcf"
+    verified = tr.update(big)  # the second KCF frame passes and is handed to YOLO: x 178-226, y 126-174
+    assert verified.source == "yolo" and verified.box.center == pytest.approx((198, 146))
+    assert tr.update(big).source == "yolo"  # (260, 150) is 65 px from u_P: rejected
+    assert det.shapes == [(300, 400), (48, 48), (96, 96)]
+    assert tr.stats["verifications"] == 1 and tr.stats["rejected_physics"] == 1
+
+
 @pytest.mark.parametrize("field,value", [("appearance_min", 1.5), ("appearance_pad", -1),
-                                         ("redetect_side", -8), ("redetect_factor", 0.0)])
+                                         ("redetect_side", -8), ("redetect_factor", 0.0),
+                                         ("verify_side", -1)])
 def test_pipeline_config_names_the_bad_value(field, value):
     with pytest.raises(ValueError, match=field):
         PipelineConfig(**{field: value})
