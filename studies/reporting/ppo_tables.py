@@ -4,6 +4,7 @@ recipe's training seeds against the PID, with intervals over seeds x episodes.""
 from __future__ import annotations
 
 import statistics
+from collections.abc import Collection
 from pathlib import Path
 from typing import Any
 
@@ -104,9 +105,7 @@ def seed_full_table(runs: dict[str, Path], baseline: dict[str, Path], projected:
 
 
 def _subset_cell(episodes: Path, controller: str, seeds: set[int]) -> str:
-    rows = [r for r in read_episodes(episodes) if r.controller == controller and r.seed in seeds and not r.failed]
-    if {r.seed for r in rows} != seeds:
-        raise SourceError(f"{episodes} lacks {controller} episodes for seeds {sorted(seeds - {r.seed for r in rows})}")
+    rows = _on_seeds(read_episodes(episodes), controller, seeds, episodes)
     kept_n = sum(r.termination == "max_steps" for r in rows)
     return f"{kept_n}/{len(rows)}, {num(statistics.median(r.metrics['avg_distance'] for r in rows))} m"
 
@@ -205,10 +204,13 @@ def bar_table(fronts: dict[str, dict[str, Path]], seeds: range) -> str:
                   "nominal median avg distance", "low_amp kept (PID)", "low_amp median avg distance", "meets"], rows)
 
 
-def _on_seeds(episodes: list[EpisodeResult], controller: str, seeds: range, folder: Path) -> list[EpisodeResult]:
-    rows = [r for r in episodes if r.controller == controller and r.seed in seeds]
-    if sorted(r.seed for r in rows) != list(seeds) or any(r.failed for r in rows):
-        raise SourceError(f"{folder} lacks finished {controller} episodes for seeds {seeds.start}-{seeds.stop - 1}")
+def _on_seeds(episodes: list[EpisodeResult], controller: str, seeds: Collection[int], source: Path
+              ) -> list[EpisodeResult]:
+    """``controller``'s episodes on exactly ``seeds``, every one finished, or a SourceError naming the gap."""
+    rows = [r for r in episodes if r.controller == controller and r.seed in seeds and not r.failed]
+    missing = sorted(set(seeds) - {r.seed for r in rows})
+    if missing or len(rows) != len(set(seeds)):
+        raise SourceError(f"{source} lacks finished {controller} episodes for seeds {missing}")
     return rows
 
 
