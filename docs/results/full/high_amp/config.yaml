@@ -10,7 +10,7 @@ study:
   perception: yolo_kcf
   hardware: none
   seed: 0
-  workers: 0
+  workers: 2
   env: {}
   controller_config: {}
   save_episodes: none
@@ -120,7 +120,8 @@ env:
     velocity_smoothing: 0.0
     search_at_prediction: false
     ego_motion: true
-    verify_every: 5
+    verify_every: 7
+    verify_side: 96
     lost_search_after: 3
     lost_search_every: 2
   airframe: x450
@@ -206,36 +207,3 @@ controllers:
     config:
       policy: ''
       sample: false
-merged:
-- controllers:
-  - pid
-  - ekf_ibvs
-  - mpc
-  distribution: high_amp
-  episodes: 25
-  max_steps: 1000
-  perception: yolo_kcf
-  hardware: none
-  seed: 0
-  workers: 0
-  env: {}
-  controller_config: {}
-  save_episodes: none
-  step_budget_s: 1.0
-  executor: local
-  ray_address: null
-- controllers:
-  - ppo
-  distribution: high_amp
-  episodes: 25
-  max_steps: 1000
-  perception: yolo_kcf
-  hardware: none
-  seed: 0
-  workers: 0
-  env: {}
-  controller_config: {}
-  save_episodes: none
-  step_budget_s: 1.0
-  executor: local
-  ray_address: null

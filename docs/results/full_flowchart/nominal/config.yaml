@@ -9,7 +9,7 @@ study:
   perception: yolo_kcf
   hardware: none
   seed: 0
-  workers: 0
+  workers: 2
   env:
     pipeline:
       appearance_min: -1
@@ -126,6 +126,7 @@ env:
     search_at_prediction: false
     ego_motion: false
     verify_every: 0
+    verify_side: 96
     lost_search_after: 3
     lost_search_every: 1
   airframe: x450
