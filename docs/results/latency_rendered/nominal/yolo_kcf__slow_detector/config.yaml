@@ -8,7 +8,7 @@ study:
   perception: yolo_kcf
   hardware: slow_detector
   seed: 0
-  workers: 0
+  workers: 2
   env: {}
   controller_config: {}
   save_episodes: none
@@ -118,7 +118,8 @@ env:
     velocity_smoothing: 0.0
     search_at_prediction: false
     ego_motion: true
-    verify_every: 5
+    verify_every: 7
+    verify_side: 96
     lost_search_after: 3
     lost_search_every: 2
   airframe: x450
