@@ -282,9 +282,8 @@ class YoloKcfTracker(Tracker):
         """(x0, y0, side) of the square YOLO searches first after a rejection (or of ``side``, a
         verification's), inside the frame; None when it would not be smaller than the frame."""
         c = self.config
-        if not side:
-            side = max(c.redetect_side, c.redetect_factor * (self.physics_threshold() + max(self._size)))
-        side = int(ROI_ALIGN * math.ceil(side / ROI_ALIGN))
+        wanted = side or max(c.redetect_side, c.redetect_factor * (self.physics_threshold() + max(self._size)))
+        side = int(ROI_ALIGN * math.ceil(wanted / ROI_ALIGN))
         h, w = frame_shape[:2]
         if c.redetect_side == 0 or side >= min(h, w):
             return None
