@@ -15,10 +15,11 @@ Defaults and why:
 - ``kernel_sigma = 0.2``, ``lambda_ = 1e-4``: the TPAMI values for raw pixels.
 - ``interp_factor = 0.075``: the TPAMI value; the model adapts over about 13 frames.
 - ``max_window = 64``: a larger window (a close target, its box above 18 px) is resampled down to
-  64 px before the FFTs, as OpenCV's own KCF caps its patch (at 80 x 80). At 64 px the box is
-  still 12 px or more, and a 100 px window costs about a 64 px one's time plus the resampling,
-  not 2.5 times it (``benchmarks/kcf_speed.py``); on the development sequences the YOLO calls,
-  RMSE and lost frames did not move measurably against 96 (``docs/perception_tuning.md``).
+  64 px before the FFTs, as OpenCV's own KCF caps its patch (at 80 x 80). Resampled, the box
+  still spans 18 px (64 / 3.5), and a 100 px window costs a 64 px one's time plus the resampling
+  (0.27 against 0.18 ms), not twice it (0.36 ms unresampled; ``benchmarks/kcf_speed.py``); on the
+  development sequences the YOLO calls, RMSE and lost frames did not move measurably against 96
+  (``docs/perception_tuning.md``).
 - Window sizes come from ``cv2.getOptimalDFTSize``. Spectra are OpenCV's packed real DFT (CCS) in
   float32, multiplied by ``cv2.mulSpectrums`` as OpenCV's own KCF does (``cv2.dft`` took half the
   time of ``scipy.fft.rfft2``/``irfft2`` at 100 x 100 here); the regression's one division is in
