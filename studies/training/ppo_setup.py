@@ -104,7 +104,10 @@ class TrainingOptions:
     ``normalize_observation`` / ``normalize_reward``: SB3's ``VecNormalize``. ``mix``: comma-separated
     maneuver distributions (``sim.maneuvers``), one drawn uniformly per training episode (empty: the
     run's ``--distribution`` only); a curriculum of distributions that touches training only, since
-    selection and the case studies fly their own."""
+    selection and the case studies fly their own. ``jitter_scale``: the training envs' detector box
+    jitter (``sensing.jitter_px`` and ``jitter_frac``) times this, so a policy trained on YOLO-like
+    boxes meets the noisier boxes of YOLO-KCF in training; selection and the studies keep the
+    fitted model."""
 
     max_steps: int = 500
     shaping: float = 0.0
@@ -112,8 +115,11 @@ class TrainingOptions:
     normalize_observation: bool = False
     normalize_reward: bool = False
     mix: str = ""
+    jitter_scale: float = 1.0
 
     def __post_init__(self) -> None:
+        if not (math.isfinite(self.jitter_scale) and self.jitter_scale > 0):
+            raise ConfigError(f"training.jitter_scale={self.jitter_scale} is invalid: allowed a number > 0")
         if self.max_steps < 1:
             raise ConfigError(f"training.max_steps={self.max_steps} is invalid: allowed >= 1")
         if not (math.isfinite(self.shaping) and self.shaping >= 0):
@@ -199,6 +205,16 @@ class TrainingSetup:
             return dataclasses.replace(base, scenario=scenario, perception=self.perception)
         except ValueError as exc:
             raise ConfigError(str(exc)) from exc
+
+    def training_env_config(self) -> EnvConfig:
+        """The training envs' config: ``env_config()`` with the training-only sensing change."""
+        config = self.env_config()
+        scale = self.training.jitter_scale
+        if scale == 1.0:
+            return config
+        sensing = dataclasses.replace(config.sensing, jitter_px=config.sensing.jitter_px * scale,
+                                      jitter_frac=config.sensing.jitter_frac * scale)
+        return dataclasses.replace(config, sensing=sensing)
 
     def card(self, training: dict[str, Any], normalization: ObservationNormalization | None) -> PolicyCard:
         return PolicyCard(self.env_config().observation, 1.0, 0.5, training, normalization)
@@ -307,7 +323,7 @@ def make_vec(setup: TrainingSetup, seed: int, n_envs: int | None = None, monitor
     cls: type[DummyVecEnv] | type[SubprocVecEnv] = VEC_ENVS[setup.vec_env] if n > 1 else DummyVecEnv
     kwargs = {"start_method": "spawn"} if cls is SubprocVecEnv else None
     t = setup.training
-    maker = env_factory(setup.env_config(), t.shaping, setup.sb3.gamma, t.distance_weight, t.mix_names())
+    maker = env_factory(setup.training_env_config(), t.shaping, setup.sb3.gamma, t.distance_weight, t.mix_names())
     venv = make_vec_env(maker, n_envs=n, seed=seed, vec_env_cls=cls, vec_env_kwargs=kwargs,
                         monitor_dir=monitor_dir, monitor_kwargs={"override_existing": not append_monitor})
     if t.normalize_observation or t.normalize_reward:

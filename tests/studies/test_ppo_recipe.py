@@ -16,6 +16,7 @@ from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
 from sim.maneuvers import SineManeuver
 from studies.train_ppo import parser, train
+from studies.training.ppo_selection import evaluation_config
 from studies.training.ppo_setup import (
     RECIPES,
     DistanceShaping,
@@ -192,3 +193,37 @@ def test_a_named_maneuver_is_kept_and_a_bad_mix_is_refused():
     with pytest.raises(ConfigError, match="training.mix='nominal,medium'.*'medium' is not a distribution"):
         TrainingOptions(mix="nominal,medium")
     assert TrainingOptions(mix="nominal, high_amp").mix_names() == ("nominal", "high_amp")
+
+
+def test_jitter_scale_widens_the_training_envs_box_errors_only():
+    """Same seed, same draws: every box edge error of the training env is the fitted one times the
+    scale (to float rounding, 1e-9 px), while selection evaluates on the fitted detector model."""
+    setup = TrainingSetup(recipe="authors", training=TrainingOptions(jitter_scale=2.6))
+    fitted = EnvConfig().sensing
+    assert setup.training_env_config().sensing.jitter_px == pytest.approx(2.6 * fitted.jitter_px)
+    assert setup.training_env_config().sensing.jitter_frac == pytest.approx(2.6 * fitted.jitter_frac)
+    assert evaluation_config(setup.env_config()).sensing == fitted
+    venv = make_vec(dataclasses.replace(setup, n_envs=1, vec_env="dummy"), 0)
+    assert venv.envs[0].unwrapped.config.sensing == setup.training_env_config().sensing
+    venv.close()
+    wide, plain = ActiveTrackingEnv(setup.training_env_config()), ActiveTrackingEnv(setup.env_config())
+    compared = 0
+    for env in (wide, plain):
+        env.reset(seed=5)
+    for _ in range(40):
+        (_, _, tw, rw, iw), (_, _, tp, rp, ip) = wide.step(np.zeros(4)), plain.step(np.zeros(4))
+        true_box, bw, bp = ip["truth"].view.box, iw["measurement"].box, ip["measurement"].box
+        if true_box is None or bw is None or bp is None:
+            continue
+        for edge in ("xmin", "ymin", "xmax", "ymax"):
+            error_w = getattr(bw, edge) - getattr(true_box, edge)
+            error_p = getattr(bp, edge) - getattr(true_box, edge)
+            assert error_w == pytest.approx(2.6 * error_p, abs=1e-9)
+        compared += 1
+        if tw or rw or tp or rp:
+            break
+    wide.close()
+    plain.close()
+    assert compared >= 10  # the comparison really ran on detected frames
+    with pytest.raises(ConfigError, match="training.jitter_scale=0.0 is invalid: allowed a number > 0"):
+        TrainingOptions(jitter_scale=0.0)
