@@ -29,10 +29,11 @@ from pathlib import Path
 from typing import Any
 
 from controllers.atomic_files import dump_yaml, write_text_atomic
+from controllers.policy_file import read_state_dict
 from controllers.typed_config import ConfigError, to_dict
 from sim.frontends import FRONT_ENDS
 from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
-from studies.harness.content_hash import CheckpointLedger
+from studies.harness.content_hash import CheckpointLedger, sha256_file
 from studies.training.policy_export import export_policy
 from studies.training.ppo_selection import (
     SCORE_HEADER,
@@ -52,6 +53,7 @@ from studies.training.ppo_setup import (
     TrainingSetup,
     checkpoint_normalization,
     checkpoint_path,
+    initial_weights,
     load_setup,
     make_vec,
     normalization_state,
@@ -77,6 +79,9 @@ def parser() -> OneLineParser:
                    help="parallel envs, each with n_steps per rollout (default: 2)")
     p.add_argument("--vec-env", default="dummy", choices=list(VEC_ENVS),
                    help="SB3 vectorisation (default: dummy: one core per run; benchmarks/ppo_throughput.py)")
+    p.add_argument("--init", type=Path,
+                   help="start from this policy's tensors (a .pt state dict or an SB3 .zip, read as tensors only) "
+                        "instead of a fresh network: a fine-tune; step 0 is evaluated, so the start is a candidate")
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its newest checkpoint")
     p.add_argument("--checkpoint-every", type=int, default=100_000, help="steps between checkpoints (default: 1e5)")
     p.add_argument("--eval-every", type=int, default=50_000,
@@ -124,8 +129,22 @@ def _setup_from_args(args: Any) -> TrainingSetup:
             if unknown[0] == "ppo" else ""
         raise ConfigError(f"override section {unknown[0]!r} is unknown: allowed sb3, training, env{hint}")
     sb3, training = recipe(args.recipe, overrides)
+    init, digest = "", ""
+    if args.init is not None:
+        read_state_dict(args.init)  # a clear error now for a file that is missing or holds no tensors
+        init, digest = str(args.init), sha256_file(args.init)
     return TrainingSetup(perception=args.perception, seed=args.seed, n_envs=args.n_envs, vec_env=args.vec_env,
-                         recipe=args.recipe, sb3=sb3, training=training, env=overrides.get("env", {}))
+                         recipe=args.recipe, sb3=sb3, training=training, env=overrides.get("env", {}),
+                         init=init, init_sha256=digest)
+
+
+def _initialised(model: Any, setup: TrainingSetup) -> None:
+    """``--init``'s tensors into a fresh model, checked against the hash the setup recorded."""
+    path = Path(setup.init)
+    if not path.is_file() or sha256_file(path) != setup.init_sha256:
+        raise ConfigError(f"--init {path} is missing or changed since the run began (sha256 "
+                          f"{setup.init_sha256[:12]}...): restore that file to start the run")
+    initial_weights(model, path)
 
 
 def _load_setup(out: Path) -> TrainingSetup:
@@ -287,12 +306,16 @@ def train(args: Any) -> dict[str, Any]:
         print(f"resuming from {checkpoint} at {model.num_timesteps} steps", flush=True)
     else:
         model = PPO("MlpPolicy", env, seed=setup.seed, device="cpu", verbose=0, **setup.sb3.sb3_kwargs())
+        if setup.init:
+            _initialised(model, setup)
     formats = ["csv"] if args.no_tensorboard else ["csv", "tensorboard"]
     model.set_logger(configure(str(out / f"progress_{model.num_timesteps}"), formats))
     remaining = args.steps - model.num_timesteps
     logs.truncate(model.num_timesteps)
     segments = Segments(out, model.num_timesteps, checkpoint)
     run = _Run(setup, out, args, env, logs)
+    if setup.init and checkpoint is None:
+        run.evaluate(model)
     if remaining > 0:
         model.learn(remaining, callback=_callbacks(run, segments), progress_bar=not args.quiet,
                     reset_num_timesteps=checkpoint is None)
@@ -319,7 +342,8 @@ def _ship_selected(setup: TrainingSetup, out: Path, logs: _Logs, segments: list[
     command = "python studies/train_ppo.py " + " ".join(sys.argv[1:])
     card = setup.card({
         "command": command, "seed": setup.seed, "timesteps": scores[-1].timesteps, "setup": to_dict(setup),
-        "selection": {"protocol": f"deterministic policy, nominal, seeds from 10000, most episodes kept to the "
+        "selection": {"protocol": f"deterministic policy, nominal, {setup.perception} perception, seeds from 10000, "
+                                  f"most episodes kept to the "
                                   f"end up to {bar:g} of them, then lowest mean |d - d*|; the earliest of ties",
                       "bar": bar,
                       "seeds": [selection_seeds(best.episodes)[0], selection_seeds(best.episodes)[-1]],

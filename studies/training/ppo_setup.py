@@ -39,6 +39,7 @@ from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
 
+from controllers.policy_file import read_state_dict
 from controllers.ppo import ObservationNormalization, PolicyCard
 from controllers.typed_config import ConfigError, from_dict, load_yaml, merge
 from sim.config import EnvConfig
@@ -182,8 +183,12 @@ class TrainingSetup:
     sb3: PpoHyperparameters = field(default_factory=PpoHyperparameters)
     training: TrainingOptions = field(default_factory=TrainingOptions)
     env: dict[str, Any] = field(default_factory=dict)
+    init: str = ""  # a policy (.pt state dict or SB3 .zip) whose tensors start the run: a fine-tune
+    init_sha256: str = ""  # of that file, so the run names exactly what it started from
 
     def __post_init__(self) -> None:
+        if bool(self.init) != bool(self.init_sha256):
+            raise ConfigError("init and init_sha256 go together: give --init PATH and the trainer records its hash")
         if self.perception not in FRONT_ENDS:
             raise ConfigError(f"--perception {self.perception!r} is invalid: allowed {', '.join(FRONT_ENDS)}")
         if self.vec_env not in VEC_ENVS:
@@ -218,6 +223,20 @@ class TrainingSetup:
 
     def card(self, training: dict[str, Any], normalization: ObservationNormalization | None) -> PolicyCard:
         return PolicyCard(self.env_config().observation, 1.0, 0.5, training, normalization)
+
+
+def initial_weights(model: Any, path: Path) -> None:
+    """Start ``model`` (an SB3 PPO of this setup) from the actor-critic tensors in ``path``, read as
+    tensors only; a file of another network or observation is refused with its mismatched keys."""
+    state = read_state_dict(path)
+    own = model.policy.state_dict()
+    missing, extra = sorted(set(own) - set(state)), sorted(set(state) - set(own))
+    shapes = sorted(k for k in set(own) & set(state) if tuple(own[k].shape) != tuple(state[k].shape))
+    if missing or extra or shapes:
+        raise ConfigError(f"--init {path} does not fit this run's network: missing {missing[:3]}, unexpected "
+                          f"{extra[:3]}, other shapes {shapes[:3]}; allowed a policy of the same sb3.net_arch "
+                          f"and observation")
+    model.policy.load_state_dict(state, strict=True)
 
 
 def env_factory(config: EnvConfig, shaping: float = 0.0, gamma: float = 0.99,
