@@ -12,6 +12,15 @@ checkpoint (tensors only) to ``OUT/<run>_<step>/policy.pt`` with its card, then 
 an interrupted one resumes). The runs are the chosen recipe's seeds (``ppo_runs.py`` chooses the
 recipe); ``--ship`` replaces the shipped policy with the confirmed checkpoint and adds the
 confirmation to its card, keeping the card's recipe choice.
+
+The candidates fly the runs' own perception (all runs must share it; the baseline must have flown it
+too), so a fine-tune on the full pipeline is confirmed on the full pipeline. ``--with-start`` adds
+the step-0 checkpoint of runs begun from ``--init`` (the policy they started from), flown once per
+start file, so a fine-tune ships only if it beats what it started from (``docs/ppo_finetune.md``):
+
+    python studies/confirm_ppo.py runs/ppo_ft_s0 runs/ppo_ft_s1 runs/ppo_ft_s2 --top 1 --with-start \
+        --baseline docs/results/ppo/confirm_pid_full --out docs/results/ppo/confirm_ft \
+        --table docs/ppo_finetune_confirmation.md
 """
 
 from __future__ import annotations
@@ -25,6 +34,7 @@ from typing import Any
 
 from controllers.atomic_files import write_text_atomic
 from controllers.ppo import PolicyCard
+from controllers.typed_config import ConfigError
 from studies.figures.learning_curves import read_rows, run_bar
 from studies.harness.cli import OneLineParser, run_cli
 from studies.reporting.formats import table as markdown_table
@@ -53,6 +63,8 @@ def parser() -> OneLineParser:
     p.add_argument("--out", type=Path, required=True, help="folder for the candidates' policies and studies")
     p.add_argument("--top", type=int, default=CONFIRMATION_TOP,
                    help=f"checkpoints per run, best by its selection (default: {CONFIRMATION_TOP})")
+    p.add_argument("--with-start", action="store_true",
+                   help="also fly step 0 of runs begun from --init (their start, once per start file)")
     p.add_argument("--workers", type=int, default=0, help="case-study workers (default: 0 = one per core)")
     p.add_argument("--table", type=Path, help="write the table here (Markdown); it is printed either way")
     p.add_argument("--ship", type=Path, help="replace ppo_policy.pt and its card in this folder with the confirmed one")
@@ -65,20 +77,42 @@ def _candidate_card(folder: Path, timesteps: int) -> PolicyCard:
     return setup.card(training, checkpoint_normalization(checkpoint_path(folder, timesteps)))
 
 
-def _fly(policy: Path, study: Path, workers: int) -> None:
+def _fly(policy: Path, study: Path, workers: int, perception: str) -> None:
     command = [sys.executable, str(ROOT / "studies" / "case_study.py"), "--dist", "nominal", "--controllers", "ppo",
-               "--perception", "projected", "--seed", str(CONFIRMATION_SEED), "--episodes", str(CONFIRMATION_EPISODES),
+               "--perception", perception, "--seed", str(CONFIRMATION_SEED), "--episodes", str(CONFIRMATION_EPISODES),
                "--workers", str(workers), "--no-plots", "--quiet", "--set", f"ppo.policy={policy}", "--out", str(study)]
     if subprocess.run(command).returncode != 0:
         raise ValueError(f"the confirmation study of {policy} failed (its error is above); a folder {study} "
                          "left by another policy or setting must be removed first")
 
 
-def candidates(folder: Path, out: Path, top: int, workers: int) -> list[Candidate]:
-    """``folder``'s best ``top`` checkpoints, each exported and flown on the confirmation episodes."""
-    seed = load_setup(folder).seed
+def run_perception(runs: list[Path]) -> str:
+    """The one perception all ``runs`` trained and selected on (the confirmation flies it)."""
+    found = {folder: load_setup(folder).perception for folder in runs}
+    if len(set(found.values())) != 1:
+        raise ConfigError(f"the runs trained on different perceptions ({found}): allowed runs of one perception")
+    return next(iter(found.values()))
+
+
+def candidate_rows(folder: Path, top: int, with_start: bool, starts: set[str]) -> list[dict[str, float]]:
+    """``folder``'s best ``top`` evaluation rows, and with ``with_start`` its step 0 when the run began
+    from an ``--init`` file not yet in ``starts`` (which it joins)."""
+    setup = load_setup(folder)
+    rows = read_rows(folder / "evaluations.csv")
+    chosen = top_checkpoints(rows, run_bar(folder), top)
+    if with_start and setup.init and setup.init_sha256 not in starts:
+        starts.add(setup.init_sha256)
+        chosen += [r for r in rows if int(r["timesteps"]) == 0 and r not in chosen]
+    return chosen
+
+
+def candidates(folder: Path, out: Path, top: int, workers: int, with_start: bool = False,
+               starts: set[str] | None = None) -> list[Candidate]:
+    """``folder``'s candidates (``candidate_rows``), each exported and flown on the confirmation episodes."""
+    setup = load_setup(folder)
+    seed, perception = setup.seed, setup.perception
     found = []
-    for row in top_checkpoints(read_rows(folder / "evaluations.csv"), run_bar(folder), top):
+    for row in candidate_rows(folder, top, with_start, starts if starts is not None else set()):
         timesteps = int(row["timesteps"])
         policy = out / f"{folder.name}_{timesteps}" / "policy.pt"
         if not policy.exists():
@@ -86,10 +120,10 @@ def candidates(folder: Path, out: Path, top: int, workers: int) -> list[Candidat
         study = policy.parent / "nominal"
         config = {"ppo": {"policy": str(policy)}}
         try:
-            score = read_baseline(study, "ppo", confirmation_seeds(), config)
+            score = read_baseline(study, "ppo", confirmation_seeds(), config, perception)
         except (FileNotFoundError, ValueError):
-            _fly(policy, study, workers)
-            score = read_baseline(study, "ppo", confirmation_seeds(), config)
+            _fly(policy, study, workers, perception)
+            score = read_baseline(study, "ppo", confirmation_seeds(), config, perception)
         found.append(Candidate(folder.name, seed, timesteps, int(row["kept"]), int(row["episodes"]),
                                float(row["mean_abs_error"]), score.kept, score.episodes, score.mean_abs_error))
     return found
@@ -99,12 +133,13 @@ COLUMNS = ("run", "seed", "step", "selection kept", "selection mean |d - d*| (m)
            "confirmation mean |d - d*| (m)", "ships")
 
 
-def table(found: list[Candidate], chosen: Candidate, baseline: Baseline) -> str:
+def table(found: list[Candidate], chosen: Candidate, baseline: Baseline, perception: str = "projected") -> str:
     rows = [[c.run, str(c.seed), str(c.timesteps), f"{c.selection_kept}/{c.selection_episodes}",
              f"{c.selection_error:.2f}", f"{c.kept}/{c.episodes}", f"{c.mean_abs_error:.2f}",
              "**yes**" if c == chosen else "no"] for c in found]
     note = (f"\nThe bar: the {baseline.controller} keeps {baseline.kept}/{baseline.episodes} of the confirmation "
-            f"episodes (seeds {CONFIRMATION_SEED}-{CONFIRMATION_SEED + baseline.episodes - 1}; mean |d - d*| "
+            f"episodes (seeds {CONFIRMATION_SEED}-{CONFIRMATION_SEED + baseline.episodes - 1}, {perception} "
+            f"perception; mean |d - d*| "
             f"{baseline.mean_abs_error:.2f} m). Kept counts up to the bar, then the lowest mean |d - d*| ships.\n")
     return markdown_table(list(COLUMNS), rows) + note
 
@@ -140,10 +175,13 @@ def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseli
 
 def main() -> int:
     args = parser().parse_args()
-    baseline = read_baseline(args.baseline, "pid", confirmation_seeds())
-    found = [c for folder in args.runs for c in candidates(folder, args.out, args.top, args.workers)]
+    perception = run_perception(args.runs)
+    baseline = read_baseline(args.baseline, "pid", confirmation_seeds(), perception=perception)
+    starts: set[str] = set()
+    found = [c for folder in args.runs
+             for c in candidates(folder, args.out, args.top, args.workers, args.with_start, starts)]
     chosen = confirmed(found, baseline.kept / baseline.episodes)
-    text = table(found, chosen, baseline)
+    text = table(found, chosen, baseline, perception)
     sys.stdout.write(text)
     if args.table:
         write_text_atomic(args.table, text)

@@ -189,6 +189,9 @@ class TrainingSetup:
     def __post_init__(self) -> None:
         if bool(self.init) != bool(self.init_sha256):
             raise ConfigError("init and init_sha256 go together: give --init PATH and the trainer records its hash")
+        if self.init and self.training.normalize_observation:
+            raise ConfigError(f"--init {self.init} with training.normalize_observation=true is invalid: the start "
+                              f"never saw normalised observations; allowed --init with it false")
         if self.perception not in FRONT_ENDS:
             raise ConfigError(f"--perception {self.perception!r} is invalid: allowed {', '.join(FRONT_ENDS)}")
         if self.vec_env not in VEC_ENVS:
@@ -227,7 +230,12 @@ class TrainingSetup:
 
 def initial_weights(model: Any, path: Path) -> None:
     """Start ``model`` (an SB3 PPO of this setup) from the actor-critic tensors in ``path``, read as
-    tensors only; a file of another network or observation is refused with its mismatched keys."""
+    tensors only; a file of another network or observation is refused with its mismatched keys, and
+    one whose card or checkpoint JSON records an observation normalisation is refused too."""
+    beside = path.with_suffix(".json")
+    if beside.is_file() and json.loads(beside.read_text()).get("normalization"):
+        raise ConfigError(f"--init {path} was trained on normalised observations ({beside}): allowed a policy "
+                          f"without them, since a new run's VecNormalize would start its statistics over")
     state = read_state_dict(path)
     own = model.policy.state_dict()
     missing, extra = sorted(set(own) - set(state)), sorted(set(state) - set(own))

@@ -37,17 +37,18 @@ class Baseline:
 
 
 def read_baseline(folder: Path, controller: str = "pid", seeds: Sequence[int] | None = None,
-                  controller_config: dict[str, Any] | None = None) -> Baseline:
+                  controller_config: dict[str, Any] | None = None, perception: str = "projected") -> Baseline:
     """The ``controller`` rows of ``case_study.py --seed 10000 --episodes 20 --perception projected``
-    (or of the study of ``seeds``, e.g. the confirmation's), flown with no ``--set`` but
-    ``controller_config`` (a candidate policy's ``ppo.policy``).
+    (or of the study of ``seeds``, e.g. the confirmation's, or of another ``perception``, the one a
+    fine-tune trained on), flown with no ``--set`` but ``controller_config`` (a candidate policy's
+    ``ppo.policy``).
 
     Refused unless the study flew exactly those episodes, so the bar and the runs it judges are
     measured on the same targets.
     """
     seeds = list(seeds) if seeds is not None else selection_seeds()
     study = load_yaml(folder / "config.yaml")["study"]
-    wanted = {"distribution": "nominal", "perception": "projected", "hardware": "none",
+    wanted = {"distribution": "nominal", "perception": perception, "hardware": "none",
               "max_steps": SELECTION_MAX_STEPS, "seed": seeds[0], "episodes": len(seeds)}
     wrong = {k: study.get(k) for k, v in wanted.items() if study.get(k) != v}
     overrides = study.get("controller_config") or {}

@@ -167,6 +167,7 @@ def test_incompatible_policy_is_refused(trained, tmp_path):
     (["--set", "ppo.gamma=0.9"], "the PPO hyperparameters are sb3.*"),
     (["--set", "nope.x=1"], "'nope' is unknown"),
     (["--resume"], "is not a training run folder"),
+    (["--init", "missing.pt"], "policy missing.pt is not a file"),
 ])
 def test_train_cli_bad_input_is_one_line_and_exit_2(tmp_path, argv, needle):
     out = tmp_path / "run"
@@ -217,3 +218,46 @@ def test_resume_unpickles_nothing_and_continues_from_the_checkpoint_s_weights(tr
     assert all(torch.equal(model.policy.state_dict()[k], saved[k]) for k in saved)
     train(_args(run, 4096, resume=True))  # and a whole resumed run, with PPO.load refusing
     assert json.loads((run / "segments.json").read_text())[-1]["until_timesteps"] == 4096
+
+
+def test_init_starts_the_run_from_the_files_tensors_and_scores_that_start(tmp_path):
+    """A fine-tune: step 0's checkpoint holds exactly the --init file's tensors, it is evaluated (so the
+    start is a candidate of the selection), and the setup names the file by its sha256."""
+    from studies.harness.content_hash import sha256_file
+    from studies.training.ppo_setup import load_setup
+
+    out = tmp_path / "ft"
+    args = parser().parse_args(["--out", str(out), "--steps", "512", "--n-envs", "1", "--eval-every", "0",
+                                "--eval-episodes", "1", "--eval-max-steps", "30", "--init", str(SHIPPED_POLICY),
+                                "--no-tensorboard", "--quiet", "--set", "sb3.n_steps=256", "--set", "sb3.n_epochs=1"])
+    train(args)
+    start, shipped = read_state_dict(checkpoint_path(out, 0)), read_state_dict(SHIPPED_POLICY)
+    assert sorted(start) == sorted(shipped) and all(torch.equal(start[k], shipped[k]) for k in shipped)
+    evals = np.loadtxt(out / "evaluations.csv", delimiter=",", skiprows=1, ndmin=2)
+    assert evals[:, 0].tolist() == [0, 512]
+    setup = load_setup(out)
+    assert (setup.init, setup.init_sha256) == (str(SHIPPED_POLICY), sha256_file(SHIPPED_POLICY))
+    moved = read_state_dict(checkpoint_path(out, 512))
+    assert not torch.equal(moved["action_net.weight"], shipped["action_net.weight"])  # and training moved it
+
+
+def test_init_refuses_another_network_and_a_normalised_start(trained, tmp_path):
+    from stable_baselines3 import PPO
+
+    from controllers.policy_file import write_state_dict
+    from studies.training.ppo_setup import TrainingSetup, initial_weights, make_vec, recipe
+
+    sb3, options = recipe("authors", {})
+    setup = TrainingSetup(n_envs=1, vec_env="dummy", recipe="authors", sb3=sb3, training=options)
+    env = make_vec(setup, 0)
+    model = PPO("MlpPolicy", env, seed=0, device="cpu", **sb3.sb3_kwargs())
+    wide = {k: torch.zeros(v.shape[0] + 1, *v.shape[1:]) if k == "action_net.weight" else v
+            for k, v in read_state_dict(SHIPPED_POLICY).items()}
+    write_state_dict(wide, tmp_path / "wide.pt")
+    with pytest.raises(ConfigError, match=r"does not fit this run's network: .*other shapes \['action_net.weight'\]"):
+        initial_weights(model, tmp_path / "wide.pt")
+    with pytest.raises(ConfigError, match="trained on normalised observations"):
+        initial_weights(model, trained / "policy.pt")  # the shaped recipe's card records its statistics
+    env.close()
+    with pytest.raises(ConfigError, match="never saw normalised observations"):
+        TrainingSetup(recipe="shaped", training=recipe("shaped", {})[1], init="p.pt", init_sha256="0" * 64)

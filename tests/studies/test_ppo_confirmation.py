@@ -101,3 +101,41 @@ def test_the_shipped_policy_is_the_confirmed_candidate_of_the_committed_studies(
     flown = read_state_dict(CANDIDATES / f"{best.run}_{best.timesteps}" / "policy.pt")
     assert shipped.keys() == flown.keys()
     assert all(torch.equal(shipped[k], flown[k]) for k in shipped)
+
+
+def _run_folder(folder: Path, rows: list[tuple[int, int, float]], init: str = "",
+                perception: str = "projected") -> Path:
+    from controllers.atomic_files import dump_yaml
+    from controllers.typed_config import to_dict
+    from studies.training.ppo_setup import TrainingSetup
+
+    folder.mkdir(parents=True)
+    setup = TrainingSetup(perception=perception, init=init, init_sha256="ab" * 32 if init else "")
+    dump_yaml(to_dict(setup), folder / "setup.yaml")
+    lines = ["timesteps,kept,episodes,mean_abs_error,mean_length,mean_return"]
+    lines += [f"{step},{kept},20,{error},1000.0,0.0" for step, kept, error in rows]
+    (folder / "evaluations.csv").write_text("\n".join(lines) + "\n")
+    return folder
+
+
+def test_with_start_adds_a_fine_tunes_step_0_once_per_start_file(tmp_path):
+    """Runs begun from one --init file share their step 0 (the same tensors): it is flown once, so a
+    fine-tune ships only by beating its start on the same episodes."""
+    from studies.confirm_ppo import candidate_rows, run_perception
+
+    scores = [(0, 15, 2.6), (30_000, 14, 2.1), (60_000, 9, 1.0)]
+    runs = [_run_folder(tmp_path / f"ft_s{k}", scores, init="start.pt", perception="yolo_kcf") for k in (0, 1)]
+    starts: set[str] = set()
+    assert [r["timesteps"] for r in candidate_rows(runs[0], 1, True, starts)] == [30_000, 0]
+    assert [r["timesteps"] for r in candidate_rows(runs[1], 1, True, starts)] == [30_000]  # its start is flown
+    assert [r["timesteps"] for r in candidate_rows(runs[0], 1, False, set())] == [30_000]
+    fresh = _run_folder(tmp_path / "fresh", scores)
+    assert [r["timesteps"] for r in candidate_rows(fresh, 1, True, set())] == [30_000]  # no --init: no start
+    assert run_perception(runs) == "yolo_kcf"
+    with pytest.raises(ConfigError, match="different perceptions"):
+        run_perception([*runs, fresh])
+
+
+def test_a_baseline_must_have_flown_the_runs_perception():
+    with pytest.raises(ConfigError, match="'perception': 'projected'"):
+        read_baseline(PID, "pid", confirmation_seeds(), perception="yolo_kcf")
