@@ -76,12 +76,17 @@ def ship(folder: Path, dest: Path, rows: list[dict[str, Any]], baseline: Baselin
 
 def changes(setup: TrainingSetup, bar: float = 1.0) -> str:
     """What a run changed from its named recipe, as ``--set`` items, and its selection bar when it
-    is not the earlier rule's (most kept first): the same training selected otherwise is another row."""
+    is not the earlier rule's (most kept first): the same training selected otherwise is another row;
+    a perception other than projected and an ``--init`` start are named too."""
     sb3, training = recipe(setup.recipe, {})
     base = {"sb3": to_dict(sb3), "training": to_dict(training)}
     mine = {"sb3": to_dict(setup.sb3), "training": to_dict(setup.training)}
     diff = [f"{section}.{k}={v}" for section in ("sb3", "training") for k, v in mine[section].items()
             if base[section][k] != v]
+    if setup.perception != "projected":
+        diff.append(f"perception {setup.perception}")
+    if setup.init:
+        diff.append(f"init {Path(setup.init).parent.name}/{Path(setup.init).name}")
     if bar != 1.0:
         diff.append(f"selection bar {bar:g}")
     return ", ".join(diff) or "-"
@@ -133,6 +138,11 @@ def main() -> int:
     text = table(rows)
     baseline = read_baseline(args.baseline) if args.baseline else None
     if baseline:
+        judged = [r["run"] for r in fresh if "perception " in r["changes"] or "init " in r["changes"]]
+        if judged:
+            raise ValueError(f"--baseline: {judged[0]} is not a projected run from scratch, whose scores the PID's "
+                             f"projected bar can judge: allowed such runs only (judge a fine-tune with "
+                             f"studies/confirm_ppo.py --with-start)")
         text += recipe_table(rows, baseline)
     sys.stdout.write(text)
     if args.ship and baseline:

@@ -100,3 +100,24 @@ def test_a_run_row_reads_its_bar_from_its_card(tmp_path):
     # the same evaluations under the bar: 14/20 at 2.44 m (950k) beats 17/20 at 3.18 m
     assert (after["bar"], after["selected_step"], after["kept"]) == (0.6, 950_000, "14/20")
     assert after["changes"] == before["changes"] + ", selection bar 0.6"
+
+
+def test_a_fine_tune_names_its_start_and_perception_and_the_projected_rule_refuses_it(tmp_path):
+    """A fine-tune on the full pipeline selects on other episodes' figures than the PID's projected
+    bar: its row says so, and the recipe rule will not judge it (the confirmation does)."""
+    import subprocess
+
+    import yaml
+    from cli_scripts import command
+
+    from studies.ppo_runs import run_row
+
+    folder = tmp_path / "ppo_ft_s0"
+    shutil.copytree(COMMITTED.parent / "dw6bar" / "s2", folder, ignore=shutil.ignore_patterns("projected", "full"))
+    setup = yaml.safe_load((folder / "setup.yaml").read_text())
+    setup.update(perception="yolo_kcf", init="docs/results/ppo/start/policy.pt", init_sha256="ab" * 32)
+    (folder / "setup.yaml").write_text(yaml.safe_dump(setup))
+    assert run_row(folder)["changes"].endswith("perception yolo_kcf, init start/policy.pt, selection bar 0.6")
+    proc = subprocess.run([*command("ppo_runs.py"), str(folder), "--baseline", str(COMMITTED)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "ppo_ft_s0 is not a projected run from scratch" in proc.stderr, proc.stderr
