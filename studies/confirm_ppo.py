@@ -96,14 +96,17 @@ def run_perception(runs: list[Path]) -> str:
 
 def candidate_rows(folder: Path, top: int, with_start: bool, starts: set[str]) -> list[dict[str, float]]:
     """``folder``'s best ``top`` evaluation rows, and with ``with_start`` its step 0 when the run began
-    from an ``--init`` file not yet in ``starts`` (which it joins)."""
+    from an ``--init`` file not yet in ``starts`` (which it joins); a run whose start is already in
+    ``starts`` offers no step 0, since those are the same tensors."""
     setup = load_setup(folder)
     rows = read_rows(folder / "evaluations.csv")
     chosen = top_checkpoints(rows, run_bar(folder), top)
-    if with_start and setup.init and setup.init_sha256 not in starts:
-        starts.add(setup.init_sha256)
-        chosen += [r for r in rows if int(r["timesteps"]) == 0 and r not in chosen]
-    return chosen
+    if not (with_start and setup.init):
+        return chosen
+    if setup.init_sha256 in starts:  # its step 0 is the start another run already offers
+        return [r for r in chosen if int(r["timesteps"]) != 0]
+    starts.add(setup.init_sha256)
+    return chosen + [r for r in rows if int(r["timesteps"]) == 0 and r not in chosen]
 
 
 def candidates(folder: Path, out: Path, top: int, workers: int, with_start: bool = False,

@@ -128,6 +128,7 @@ def test_with_start_adds_a_fine_tunes_step_0_once_per_start_file(tmp_path):
     starts: set[str] = set()
     assert [r["timesteps"] for r in candidate_rows(runs[0], 1, True, starts)] == [30_000, 0]
     assert [r["timesteps"] for r in candidate_rows(runs[1], 1, True, starts)] == [30_000]  # its start is flown
+    assert [r["timesteps"] for r in candidate_rows(runs[1], 3, True, starts)] == [30_000, 60_000]  # not twice
     assert [r["timesteps"] for r in candidate_rows(runs[0], 1, False, set())] == [30_000]
     fresh = _run_folder(tmp_path / "fresh", scores)
     assert [r["timesteps"] for r in candidate_rows(fresh, 1, True, set())] == [30_000]  # no --init: no start
