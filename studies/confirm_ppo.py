@@ -33,6 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from controllers.atomic_files import write_text_atomic
+from controllers.policy_file import read_state_dict
 from controllers.ppo import PolicyCard
 from controllers.typed_config import ConfigError
 from studies.figures.learning_curves import read_rows, run_bar
@@ -152,9 +153,12 @@ def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseli
     """The confirmed checkpoint as ``dest/ppo_policy.pt``; its card is its run's, with the stage-1 row of
     that checkpoint as the selection, the confirmation added and the shipped card's recipe choice kept."""
     folder = next(f for f in runs if f.name == chosen.run)
+    setup = load_setup(folder)
     shipped = json.loads((dest / "ppo_policy.json").read_text())
     choice = shipped["training"].get("recipe_choice")
-    if not choice or chosen.run not in {r["run"] for r in choice["runs"]}:
+    if setup.init:
+        _check_start(Path(setup.init), dest / "ppo_policy.pt")
+    elif not choice or chosen.run not in {r["run"] for r in choice["runs"]}:
         raise ValueError(f"--ship: {dest / 'ppo_policy.json'} records no recipe choice that judged {chosen.run} "
                          f"(ship the recipe with studies/ppo_runs.py --ship first)")
     card = json.loads((folder / "policy.json").read_text())
@@ -168,12 +172,26 @@ def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseli
                 f"fraction there, then lowest mean |d - d*|; ties: earliest step, lowest seed",
         "baseline": dataclasses.asdict(baseline),
         "candidates": [dataclasses.asdict(c) for c in found],
-        "chosen": {"run": chosen.run, "timesteps": chosen.timesteps}}
+        "chosen": {"run": chosen.run, "timesteps": chosen.timesteps}, "perception": setup.perception,
+        "with_start": bool(setup.init)}
     training["recipe_choice"] = choice
+    if setup.init:  # what the fine-tune started from: the card it replaces, less what is kept above
+        training["start"] = {"policy": setup.init, "sha256": setup.init_sha256,
+                             **{k: v for k, v in shipped["training"].items() if k not in ("recipe_choice", "start")}}
     export_policy(checkpoint_path(folder, chosen.timesteps), dest / "ppo_policy.pt",
                   PolicyCard.from_json(card, str(folder / "policy.json")))
     copy_training_logs(folder, dest / "ppo_training")
     return dest / "ppo_policy.pt"
+
+
+def _check_start(start: Path, shipped: Path) -> None:
+    """A fine-tune ships only over the policy it started from (the same tensors)."""
+    import torch
+
+    a, b = read_state_dict(start), read_state_dict(shipped)
+    if a.keys() != b.keys() or not all(torch.equal(a[k], b[k]) for k in a):
+        raise ValueError(f"--ship: the fine-tune started from {start}, which is not the shipped {shipped}: "
+                         f"allowed only a fine-tune of the shipped policy")
 
 
 def main() -> int:
@@ -188,7 +206,9 @@ def main() -> int:
     sys.stdout.write(text)
     if args.table:
         write_text_atomic(args.table, text)
-    if args.ship:
+    if args.ship and chosen.timesteps == 0 and load_setup(next(f for f in args.runs if f.name == chosen.run)).init:
+        sys.stdout.write("the start is confirmed: the shipped policy stays\n")
+    elif args.ship:
         path = ship(args.ship, found, chosen, baseline, args.runs, args.top)
         sys.stdout.write(f"shipped {chosen.run} at {chosen.timesteps} steps: {path}\n")
     return 0

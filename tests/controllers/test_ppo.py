@@ -220,17 +220,23 @@ def test_resume_unpickles_nothing_and_continues_from_the_checkpoint_s_weights(tr
     assert json.loads((run / "segments.json").read_text())[-1]["until_timesteps"] == 4096
 
 
-def test_init_starts_the_run_from_the_files_tensors_and_scores_that_start(tmp_path):
+@pytest.fixture(scope="module")
+def fine_tuned(tmp_path_factory) -> Path:
+    """512 steps from the shipped policy's tensors (a fine-tune, a few seconds)."""
+    out = tmp_path_factory.mktemp("ft") / "ppo_ft_s0"
+    train(parser().parse_args(["--out", str(out), "--steps", "512", "--n-envs", "1", "--eval-every", "0",
+                               "--eval-episodes", "1", "--eval-max-steps", "30", "--init", str(SHIPPED_POLICY),
+                               "--no-tensorboard", "--quiet", "--set", "sb3.n_steps=256", "--set", "sb3.n_epochs=1"]))
+    return out
+
+
+def test_init_starts_the_run_from_the_files_tensors_and_scores_that_start(fine_tuned):
     """A fine-tune: step 0's checkpoint holds exactly the --init file's tensors, it is evaluated (so the
     start is a candidate of the selection), and the setup names the file by its sha256."""
     from studies.harness.content_hash import sha256_file
     from studies.training.ppo_setup import load_setup
 
-    out = tmp_path / "ft"
-    args = parser().parse_args(["--out", str(out), "--steps", "512", "--n-envs", "1", "--eval-every", "0",
-                                "--eval-episodes", "1", "--eval-max-steps", "30", "--init", str(SHIPPED_POLICY),
-                                "--no-tensorboard", "--quiet", "--set", "sb3.n_steps=256", "--set", "sb3.n_epochs=1"])
-    train(args)
+    out = fine_tuned
     start, shipped = read_state_dict(checkpoint_path(out, 0)), read_state_dict(SHIPPED_POLICY)
     assert sorted(start) == sorted(shipped) and all(torch.equal(start[k], shipped[k]) for k in shipped)
     evals = np.loadtxt(out / "evaluations.csv", delimiter=",", skiprows=1, ndmin=2)
@@ -261,3 +267,25 @@ def test_init_refuses_another_network_and_a_normalised_start(trained, tmp_path):
     env.close()
     with pytest.raises(ConfigError, match="never saw normalised observations"):
         TrainingSetup(recipe="shaped", training=recipe("shaped", {})[1], init="p.pt", init_sha256="0" * 64)
+
+
+def test_a_fine_tune_ships_only_over_its_start_and_its_card_keeps_the_starts_record(fine_tuned, tmp_path):
+    from studies.confirm_ppo import ship
+    from studies.training.ppo_confirmation import Candidate
+    from studies.training.recipe_choice import Baseline
+
+    dest = tmp_path / "data"
+    dest.mkdir()
+    for name in ("ppo_policy.pt", "ppo_policy.json"):
+        shutil.copyfile(SHIPPED_POLICY.parent / name, dest / name)
+    before = json.loads((dest / "ppo_policy.json").read_text())["training"]
+    chosen = Candidate(fine_tuned.name, 0, 512, 1, 1, 2.0, 60, 100, 2.5)
+    ship(dest, [chosen], chosen, Baseline("pid", 49, 100, 1.06), [fine_tuned], 1)
+    new, flown = read_state_dict(dest / "ppo_policy.pt"), read_state_dict(checkpoint_path(fine_tuned, 512))
+    assert all(torch.equal(new[k], flown[k]) for k in flown)
+    card = json.loads((dest / "ppo_policy.json").read_text())["training"]
+    assert card["recipe_choice"] == before["recipe_choice"]
+    assert card["start"]["confirmation"] == before["confirmation"] and card["start"]["policy"] == str(SHIPPED_POLICY)
+    assert card["confirmation"]["chosen"] == {"run": fine_tuned.name, "timesteps": 512}
+    with pytest.raises(ValueError, match="allowed only a fine-tune of the shipped policy"):
+        ship(dest, [chosen], chosen, Baseline("pid", 49, 100, 1.06), [fine_tuned], 1)  # dest now holds another
