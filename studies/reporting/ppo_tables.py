@@ -68,7 +68,11 @@ def seed_rows_table(runs: dict[str, Path], baseline: dict[str, Path], card: Path
 
 
 def shipped_run(card: Path) -> str:
-    """The name of the run whose weights the card describes: the chosen recipe's run at the card's seed."""
+    """The name of the run whose weights the card describes: the chosen recipe's run at the card's seed,
+    or for a fine-tune (a card with a ``start``) the run its confirmation chose."""
+    training = read_json(card)["training"]
+    if "start" in training:
+        return str(training["confirmation"]["chosen"]["run"])
     choice = _choice(card)
     seed = read_json(card)["training"]["seed"]
     chosen = [(r["recipe"], r["changes"]) for r in choice["recipes"] if r["chosen"]]
@@ -127,9 +131,13 @@ def _label(name: str, shipped: bool) -> str:
 def _held_out(held: dict[str, dict[str, Any]], run: Path) -> dict[str, Any]:
     """The card's row of the run whose folder name ends like ``run`` (``shape2/s2`` -> ``ppo_shape2_s2``)."""
     name = f"ppo_{run.parent.name}_{run.name}"
-    if name not in held:
-        raise SourceError(f"the shipped card records no run {name!r} for {run}")
-    return held[name]
+    if name in held:
+        return held[name]
+    card = run / "policy.json"
+    if not card.exists():  # a fine-tune's run is judged by its confirmation, not the recipe choice
+        raise SourceError(f"the shipped card records no run {name!r} for {run}, and {card} is missing")
+    best = read_json(card)["training"]["selection"]["selected"]
+    return {"run": name, "kept": f"{best['kept']}/{best['episodes']}", "mean_abs_error": best["mean_abs_error"]}
 
 
 def _kept_and_distance(folder: Path, controller: str) -> str:
@@ -219,18 +227,21 @@ def _bold(text: str, bold: bool) -> str:
 
 
 CONFIRMATION_COLUMNS = ("run", "seed", "step", "selection kept", "selection mean |d - d*| (m)",
-                        "confirmation kept", "confirmation mean |d - d*| (m)", "paired against the shipped one")
+                        "confirmation kept", "confirmation mean |d - d*| (m)", "paired against the chosen one")
 
 
-def confirmation_table(card: Path, studies: Path) -> str:
-    """The confirmation the shipped card records: every candidate's two scores, the shipped one bold,
-    and each other candidate against the shipped one on the same 100 episodes (Wilcoxon signed-rank on
-    the per-episode mean |d - d*|; ``studies/<run>_<step>/nominal`` holds each candidate's study)."""
+def confirmation_table(card: Path, studies: Path, stage: str = "recipe") -> str:
+    """A confirmation the shipped card records (``stage``: ``recipe``, the chosen recipe's seeds, or
+    ``fine-tune``, a fine-tune's seeds and its start): every candidate's two scores, the chosen one
+    bold, and each other candidate against it on the same 100 episodes (Wilcoxon signed-rank on the
+    per-episode mean |d - d*|; ``studies/<run>_<step>/nominal`` holds each candidate's study)."""
     from scipy.stats import wilcoxon
 
     training = read_json(card).get("training", {})
-    if "confirmation" not in training:
-        raise SourceError(f"{card} records no confirmation (studies/confirm_ppo.py --ship writes it)")
+    if stage == "recipe" and "start" in training:
+        training = training["start"]  # the recipe's confirmation chose the fine-tune's start
+    if "confirmation" not in training or (stage == "fine-tune" and "start" not in read_json(card)["training"]):
+        raise SourceError(f"{card} records no {stage} confirmation (studies/confirm_ppo.py --ship writes it)")
     c = training["confirmation"]
 
     def errors(x: dict[str, Any]) -> dict[int, float]:
@@ -248,7 +259,7 @@ def confirmation_table(card: Path, studies: Path) -> str:
             mine = errors(x)
             seeds = sorted(chosen)
             if sorted(mine) != seeds:
-                raise SourceError(f"{studies}: {x['run']} at {x['timesteps']} flew other episodes than the shipped one")
+                raise SourceError(f"{studies}: {x['run']} at {x['timesteps']} flew other episodes than the chosen one")
             diff = [mine[k] - chosen[k] for k in seeds]
             paired = f"{statistics.median(diff):+.2f} m median, p = {wilcoxon(diff).pvalue:.2g}"
         rows.append([_bold(x["run"], shipped), str(x["seed"]), str(x["timesteps"]),

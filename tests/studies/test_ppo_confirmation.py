@@ -22,6 +22,8 @@ from studies.training.recipe_choice import read_baseline
 ROOT = Path(__file__).resolve().parents[2]
 PID = ROOT / "docs" / "results" / "ppo" / "confirm_pid"
 CANDIDATES = ROOT / "docs" / "results" / "ppo" / "confirm"
+PID_FULL = ROOT / "docs" / "results" / "ppo" / "confirm_pid_full"
+CANDIDATES_FT = ROOT / "docs" / "results" / "ppo" / "confirm_ft"
 CARD = ROOT / "controllers" / "data" / "ppo_policy.json"
 
 
@@ -82,25 +84,43 @@ def test_a_candidate_study_must_have_flown_that_policy(tmp_path):
         read_baseline(copy, "ppo", confirmation_seeds(), {"ppo": {"policy": policy}})
 
 
-def test_the_shipped_policy_is_the_confirmed_candidate_of_the_committed_studies():
-    """The card's confirmation, judged again from the committed studies, and the shipped weights are its."""
-    confirmation = json.loads(CARD.read_text())["training"]["confirmation"]
-    pid = read_baseline(PID, "pid", confirmation_seeds())
-    assert confirmation["baseline"]["kept"] == pid.kept
+def _judged_again(confirmation: dict, studies: Path, pid: Path, perception: str) -> Candidate:
+    """A recorded confirmation judged again from the committed studies: its bar, every candidate's
+    score, and the candidate its rule picks."""
+    baseline = read_baseline(pid, "pid", confirmation_seeds(), perception=perception)
+    assert confirmation["baseline"]["kept"] == baseline.kept
     found = []
     for c in confirmation["candidates"]:
-        folder = CANDIDATES / f"{c['run']}_{c['timesteps']}"
+        folder = studies / f"{c['run']}_{c['timesteps']}"
         policy = str(folder.relative_to(ROOT) / "policy.pt")
-        score = read_baseline(folder / "nominal", "ppo", confirmation_seeds(), {"ppo": {"policy": policy}})
+        score = read_baseline(folder / "nominal", "ppo", confirmation_seeds(), {"ppo": {"policy": policy}}, perception)
         assert (score.kept, score.mean_abs_error) == (c["kept"], pytest.approx(c["mean_abs_error"], abs=1e-9))
         found.append(Candidate(**c))
-    assert len(found) == CONFIRMATION_TOP * len({c.run for c in found})
-    best = confirmed(found, pid.kept / pid.episodes)
+    best = confirmed(found, baseline.kept / baseline.episodes)
     assert confirmation["chosen"] == {"run": best.run, "timesteps": best.timesteps}
-    shipped = read_state_dict(CARD.with_suffix(".pt"))
-    flown = read_state_dict(CANDIDATES / f"{best.run}_{best.timesteps}" / "policy.pt")
-    assert shipped.keys() == flown.keys()
-    assert all(torch.equal(shipped[k], flown[k]) for k in shipped)
+    return best
+
+
+def _same_tensors(a: Path, b: Path) -> bool:
+    x, y = read_state_dict(a), read_state_dict(b)
+    return x.keys() == y.keys() and all(torch.equal(x[k], y[k]) for k in x)
+
+
+def test_the_shipped_policy_is_the_confirmed_fine_tune_of_the_confirmed_recipe_seed():
+    """Both confirmations, judged again from the committed studies: the recipe's (projected, 3 best
+    checkpoints per seed) chose the fine-tune's start, and the fine-tune's (full pipeline, each seed's
+    best and the start, flown once) chose the shipped weights."""
+    training = json.loads(CARD.read_text())["training"]
+    start = _judged_again(training["start"]["confirmation"], CANDIDATES, PID, "projected")
+    assert len(training["start"]["confirmation"]["candidates"]) == CONFIRMATION_TOP * 3
+    started = ROOT / training["setup"]["init"]
+    assert _same_tensors(started, CANDIDATES / f"{start.run}_{start.timesteps}" / "policy.pt")
+    fine = training["confirmation"]
+    assert fine["perception"] == "yolo_kcf" and fine["with_start"]
+    best = _judged_again(fine, CANDIDATES_FT, PID_FULL, "yolo_kcf")
+    starts = [c for c in fine["candidates"] if c["timesteps"] == 0]
+    assert len(starts) == 1 and len(fine["candidates"]) == 3  # each seed's best, the start once (seed 0's best)
+    assert _same_tensors(CARD.with_suffix(".pt"), CANDIDATES_FT / f"{best.run}_{best.timesteps}" / "policy.pt")
 
 
 def _run_folder(folder: Path, rows: list[tuple[int, int, float]], init: str = "",

@@ -76,11 +76,13 @@ def test_the_shipped_cards_runs_reproduce_its_recorded_choice():
     training = json.loads(card.read_text())["training"]
     stage_one = chosen_run(rows, base)
     # the confirmation (studies/confirm_ppo.py) re-flies the chosen recipe's best checkpoints on fresh
-    # held-out episodes and may ship another seed of that recipe; without one, the rule's seed ships
-    confirmed = training.get("confirmation", {}).get("chosen", {}).get("run", stage_one["run"])
+    # held-out episodes and may ship another seed of that recipe; without one, the rule's seed ships.
+    # A fine-tune of that seed keeps the recipe's confirmation under "start" (its seed is its own)
+    recipe_stage = training.get("start", training)
+    confirmed = recipe_stage.get("confirmation", {}).get("chosen", {}).get("run", stage_one["run"])
     assert confirmed in {r["run"] for r in rows if (r["recipe"], r["changes"]) == (stage_one["recipe"],
                                                                                    stage_one["changes"])}
-    assert training["seed"] == next(r["seed"] for r in rows if r["run"] == confirmed)
+    assert recipe_stage["seed"] == next(r["seed"] for r in rows if r["run"] == confirmed)
 
 
 def test_a_run_row_reads_its_bar_from_its_card(tmp_path):

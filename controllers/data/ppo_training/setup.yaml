@@ -1,6 +1,6 @@
-perception: projected
+perception: yolo_kcf
 distribution: nominal
-seed: 2
+seed: 1
 n_envs: 2
 vec_env: dummy
 recipe: authors
@@ -17,10 +17,15 @@ sb3:
   - 128
   - 128
   target_kl: 0.0
+  lr_schedule: constant
 training:
   max_steps: 1000
   shaping: 2.0
   distance_weight: 6.0
   normalize_observation: false
   normalize_reward: false
+  mix: ''
+  jitter_scale: 1.0
 env: {}
+init: docs/results/ppo/confirm/ppo_dw6bar_s2_650000/policy.pt
+init_sha256: eb913e3ba64e9c171926563d05bca97a3c516eda0d21550fb4a09fdfebd0db66

@@ -7,11 +7,9 @@ study:
   perception: yolo_kcf
   hardware: none
   seed: 0
-  workers: 0
+  workers: 2
   env: {}
-  controller_config:
-    ppo:
-      policy: docs/results/ppo/dw6bar/s2/policy.pt
+  controller_config: {}
   save_episodes: none
   step_budget_s: 1.0
   executor: local
@@ -119,7 +117,8 @@ env:
     velocity_smoothing: 0.0
     search_at_prediction: false
     ego_motion: true
-    verify_every: 5
+    verify_every: 7
+    verify_side: 96
     lost_search_after: 3
     lost_search_every: 2
   airframe: x450
@@ -128,5 +127,5 @@ controllers:
   ppo:
     class: controllers.ppo:PpoPolicy
     config:
-      policy: docs/results/ppo/dw6bar/s2/policy.pt
+      policy: ''
       sample: false
