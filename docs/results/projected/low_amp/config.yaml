@@ -10,7 +10,7 @@ study:
   perception: projected
   hardware: none
   seed: 0
-  workers: 2
+  workers: 0
   env: {}
   controller_config: {}
   save_episodes: none
@@ -120,7 +120,8 @@ env:
     velocity_smoothing: 0.0
     search_at_prediction: false
     ego_motion: true
-    verify_every: 5
+    verify_every: 7
+    verify_side: 96
     lost_search_after: 3
     lost_search_every: 2
   airframe: x450
@@ -217,7 +218,7 @@ merged:
   perception: projected
   hardware: none
   seed: 0
-  workers: 2
+  workers: 0
   env: {}
   controller_config: {}
   save_episodes: none
