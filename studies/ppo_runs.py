@@ -106,6 +106,7 @@ def run_row(folder: Path) -> dict[str, Any]:
             "kept": f"{int(best['kept'])}/{int(best['episodes'])}" if best else "-",
             "mean_abs_error": round(best["mean_abs_error"], 2) if best else None,
             "label": f"{setup.recipe} seed {setup.seed}" + ("" if changed == "-" else f" ({changed})"),
+            "from_scratch_projected": setup.perception == "projected" and not setup.init,
             "folder": folder}
 
 
@@ -138,7 +139,7 @@ def main() -> int:
     text = table(rows)
     baseline = read_baseline(args.baseline) if args.baseline else None
     if baseline:
-        judged = [r["run"] for r in fresh if "perception " in r["changes"] or "init " in r["changes"]]
+        judged = [r["run"] for r in fresh if not r["from_scratch_projected"]]
         if judged:
             raise ValueError(f"--baseline: {judged[0]} is not a projected run from scratch, whose scores the PID's "
                              f"projected bar can judge: allowed such runs only (judge a fine-tune with "

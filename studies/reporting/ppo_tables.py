@@ -237,10 +237,10 @@ def confirmation_table(card: Path, studies: Path, stage: str = "recipe") -> str:
     per-episode mean |d - d*|; ``studies/<run>_<step>/nominal`` holds each candidate's study)."""
     from scipy.stats import wilcoxon
 
-    training = read_json(card).get("training", {})
-    if stage == "recipe" and "start" in training:
-        training = training["start"]  # the recipe's confirmation chose the fine-tune's start
-    if "confirmation" not in training or (stage == "fine-tune" and "start" not in read_json(card)["training"]):
+    shipped = read_json(card).get("training", {})
+    # a fine-tune's card keeps the recipe's confirmation, which chose its start, under "start"
+    training = shipped if stage == "fine-tune" else shipped.get("start", shipped)
+    if "confirmation" not in training or (stage == "fine-tune" and "start" not in shipped):
         raise SourceError(f"{card} records no {stage} confirmation (studies/confirm_ppo.py --ship writes it)")
     c = training["confirmation"]
 
