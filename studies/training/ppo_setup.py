@@ -105,10 +105,12 @@ class TrainingOptions:
     ``normalize_observation`` / ``normalize_reward``: SB3's ``VecNormalize``. ``mix``: comma-separated
     maneuver distributions (``sim.maneuvers``), one drawn uniformly per training episode (empty: the
     run's ``--distribution`` only); a curriculum of distributions that touches training only, since
-    selection and the case studies fly their own. ``jitter_scale``: the training envs' detector box
-    jitter (``sensing.jitter_px`` and ``jitter_frac``) times this, so a policy trained on YOLO-like
-    boxes meets the noisier boxes of YOLO-KCF in training; selection and the studies keep the
-    fitted model."""
+    selection and the case studies fly their own. ``yz_fraction``: the probability that a training
+    episode's sine is vertical (the task's draw is 50/50); a curriculum of maneuvers that touches
+    training only, for a policy that loses most of its targets in the vertical plane.
+    ``jitter_scale``: the training envs' detector box jitter (``sensing.jitter_px`` and
+    ``jitter_frac``) times this, so a policy trained on YOLO-like boxes meets the noisier boxes of
+    YOLO-KCF in training; selection and the studies keep the fitted model."""
 
     max_steps: int = 500
     shaping: float = 0.0
@@ -116,6 +118,7 @@ class TrainingOptions:
     normalize_observation: bool = False
     normalize_reward: bool = False
     mix: str = ""
+    yz_fraction: float = 0.5
     jitter_scale: float = 1.0
 
     def __post_init__(self) -> None:
@@ -127,6 +130,8 @@ class TrainingOptions:
             raise ConfigError(f"training.shaping={self.shaping} is invalid: allowed a number >= 0")
         if not (math.isfinite(self.distance_weight) and self.distance_weight >= 0):
             raise ConfigError(f"training.distance_weight={self.distance_weight} is invalid: allowed a number >= 0")
+        if not (math.isfinite(self.yz_fraction) and 0 <= self.yz_fraction <= 1):
+            raise ConfigError(f"training.yz_fraction={self.yz_fraction} is invalid: allowed a number in [0, 1]")
         if self.mix:
             for name in self.mix_names():
                 if name not in DISTRIBUTIONS:
@@ -135,6 +140,14 @@ class TrainingOptions:
 
     def mix_names(self) -> tuple[str, ...]:
         return tuple(n.strip() for n in self.mix.split(",")) if self.mix else ()
+
+    def maneuver_draw(self, distribution_name: str) -> tuple[tuple[str, ...], float | None]:
+        """The training envs' maneuver curriculum, ``(names, yz_fraction)`` for ``MixedManeuvers``:
+        no names when training flies the run's own distribution with the task's plane draw."""
+        plane = None if self.yz_fraction == 0.5 else self.yz_fraction
+        if self.mix_names():
+            return self.mix_names(), plane
+        return ((distribution_name,), plane) if plane is not None else ((), None)
 
 
 _SB3_DEFAULTS = {"learning_rate": 3e-4, "n_steps": 2048, "batch_size": 64, "ent_coef": 0.0}
@@ -248,21 +261,24 @@ def initial_weights(model: Any, path: Path) -> None:
 
 
 def env_factory(config: EnvConfig, shaping: float = 0.0, gamma: float = 0.99,
-                distance_weight: float = 1.0, mix: tuple[str, ...] = ()) -> Callable[[], gym.Env]:
+                distance_weight: float = 1.0, mix: tuple[str, ...] = (),
+                yz_fraction: float | None = None) -> Callable[[], gym.Env]:
     """A picklable maker of one discrete-action training env (for SubprocVecEnv workers)."""
-    return _EnvMaker(config, shaping, gamma, distance_weight, mix)
+    return _EnvMaker(config, shaping, gamma, distance_weight, mix, yz_fraction)
 
 
 class MixedManeuvers(gym.Wrapper):
     """Each episode's maneuver from one of ``names`` (uniformly), drawn by a generator seeded at the
     first seeded reset, so a training env's sequence of episodes is fixed by its seed; a reset that
-    names its own maneuver keeps it."""
+    names its own maneuver keeps it. With ``yz_fraction`` the plane is drawn again from the same
+    generator, vertical with that probability."""
 
     MIX_STREAM = 7_919  # separates this generator from the env's own streams of the same seed
 
-    def __init__(self, env: gym.Env, names: Sequence[str]) -> None:
+    def __init__(self, env: gym.Env, names: Sequence[str], yz_fraction: float | None = None) -> None:
         super().__init__(env)
         self.distributions = [distribution(n) for n in names]
+        self.yz_fraction = yz_fraction
         self._rng = np.random.default_rng(self.MIX_STREAM)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -271,7 +287,11 @@ class MixedManeuvers(gym.Wrapper):
         options = dict(options or {})
         if "maneuver" not in options:
             chosen = self.distributions[int(self._rng.integers(len(self.distributions)))]
-            options["maneuver"] = chosen.sample(self._rng)
+            maneuver = chosen.sample(self._rng)
+            if self.yz_fraction is not None:
+                vertical = self._rng.uniform() < self.yz_fraction
+                maneuver = dataclasses.replace(maneuver, plane="yz" if vertical else "xy")
+            options["maneuver"] = maneuver
         return self.env.reset(seed=seed, options=options)
 
 
@@ -332,11 +352,12 @@ class _EnvMaker:
     gamma: float = 0.99
     distance_weight: float = 1.0
     mix: tuple[str, ...] = ()
+    yz_fraction: float | None = None
 
     def __call__(self) -> gym.Env:
         env: gym.Env = DiscreteActions(ActiveTrackingEnv(self.config))
         if self.mix:
-            env = MixedManeuvers(env, self.mix)
+            env = MixedManeuvers(env, self.mix, self.yz_fraction)
         if self.shaping > 0 or self.distance_weight != 1.0:
             env = DistanceShaping(env, self.shaping, self.gamma, self.distance_weight)
         return LeanInfo(env)
@@ -350,7 +371,9 @@ def make_vec(setup: TrainingSetup, seed: int, n_envs: int | None = None, monitor
     cls: type[DummyVecEnv] | type[SubprocVecEnv] = VEC_ENVS[setup.vec_env] if n > 1 else DummyVecEnv
     kwargs = {"start_method": "spawn"} if cls is SubprocVecEnv else None
     t = setup.training
-    maker = env_factory(setup.training_env_config(), t.shaping, setup.sb3.gamma, t.distance_weight, t.mix_names())
+    names, yz_fraction = t.maneuver_draw(setup.distribution)
+    maker = env_factory(setup.training_env_config(), t.shaping, setup.sb3.gamma, t.distance_weight, names,
+                        yz_fraction)
     venv = make_vec_env(maker, n_envs=n, seed=seed, vec_env_cls=cls, vec_env_kwargs=kwargs,
                         monitor_dir=monitor_dir, monitor_kwargs={"override_existing": not append_monitor})
     if t.normalize_observation or t.normalize_reward:

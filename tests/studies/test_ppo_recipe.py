@@ -195,6 +195,22 @@ def test_a_named_maneuver_is_kept_and_a_bad_mix_is_refused():
     assert TrainingOptions(mix="nominal, high_amp").mix_names() == ("nominal", "high_amp")
 
 
+def test_yz_fraction_sets_the_training_planes_and_the_default_leaves_the_task_draw():
+    names, plane = TrainingOptions(yz_fraction=0.8).maneuver_draw("nominal")
+    env = MixedManeuvers(_Recorder(), names, plane)
+    env.reset(seed=2)
+    for _ in range(399):
+        env.reset()
+    vertical = sum(m.plane == "yz" for m in env.unwrapped.maneuvers)
+    # 400 draws at p = 0.8: sd 8 episodes, so 0.8 +- 0.06 is beyond 3 sd; the amplitudes stay nominal's
+    assert abs(vertical / 400 - 0.8) <= 0.06
+    assert all(abs(m.amplitude - 5.0) <= 3.0 for m in env.unwrapped.maneuvers)
+    assert TrainingOptions().maneuver_draw("nominal") == ((), None)  # no wrapper: the env's own draw
+    assert TrainingOptions(mix="low_amp").maneuver_draw("nominal") == (("low_amp",), None)
+    with pytest.raises(ConfigError, match=r"training.yz_fraction=1.5 is invalid: allowed a number in \[0, 1\]"):
+        TrainingOptions(yz_fraction=1.5)
+
+
 def test_jitter_scale_widens_the_training_envs_box_errors_only():
     """Same seed, same draws: every box edge error of the training env is the fitted one times the
     scale (to float rounding, 1e-9 px), while selection evaluates on the fitted detector model."""
