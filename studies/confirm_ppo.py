@@ -14,7 +14,8 @@ recipe); ``--ship`` replaces the shipped policy with the confirmed checkpoint an
 confirmation to its card, keeping the card's recipe choice.
 
 The candidates fly the runs' own perception (all runs must share it; the baseline must have flown it
-too), so a fine-tune on the full pipeline is confirmed on the full pipeline. ``--with-start`` adds
+too), so a fine-tune on the full pipeline is confirmed on the full pipeline; ``--perception`` flies
+another one, e.g. the full pipeline for runs trained on projected perception. ``--with-start`` adds
 the step-0 checkpoint of runs begun from ``--init`` (the policy they started from), flown once per
 start file, so a fine-tune ships only if it beats what it started from (``docs/ppo_finetune.md``):
 
@@ -36,6 +37,7 @@ from controllers.atomic_files import write_text_atomic
 from controllers.policy_file import read_state_dict
 from controllers.ppo import PolicyCard
 from controllers.typed_config import ConfigError
+from sim.frontends import FRONT_ENDS
 from studies.figures.learning_curves import read_rows, run_bar
 from studies.harness.cli import OneLineParser, run_cli
 from studies.reporting.formats import table as markdown_table
@@ -66,6 +68,8 @@ def parser() -> OneLineParser:
                    help=f"checkpoints per run, best by its selection (default: {CONFIRMATION_TOP})")
     p.add_argument("--with-start", action="store_true",
                    help="also fly step 0 of runs begun from --init (their start, once per start file)")
+    p.add_argument("--perception", choices=list(FRONT_ENDS),
+                   help="fly the confirmation with this perception (default: the one the runs trained on)")
     p.add_argument("--workers", type=int, default=0, help="case-study workers (default: 0 = one per core)")
     p.add_argument("--table", type=Path, help="write the table here (Markdown); it is printed either way")
     p.add_argument("--ship", type=Path, help="replace ppo_policy.pt and its card in this folder with the confirmed one")
@@ -111,10 +115,11 @@ def candidate_rows(folder: Path, top: int, with_start: bool, starts: set[str]) -
 
 
 def candidates(folder: Path, out: Path, top: int, workers: int, with_start: bool = False,
-               starts: set[str] | None = None) -> list[Candidate]:
-    """``folder``'s candidates (``candidate_rows``), each exported and flown on the confirmation episodes."""
+               starts: set[str] | None = None, perception: str | None = None) -> list[Candidate]:
+    """``folder``'s candidates (``candidate_rows``), each exported and flown on the confirmation episodes
+    with ``perception`` (default: the run's own)."""
     setup = load_setup(folder)
-    seed, perception = setup.seed, setup.perception
+    seed, perception = setup.seed, perception or setup.perception
     found = []
     for row in candidate_rows(folder, top, with_start, starts if starts is not None else set()):
         timesteps = int(row["timesteps"])
@@ -149,7 +154,7 @@ def table(found: list[Candidate], chosen: Candidate, baseline: Baseline, percept
 
 
 def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseline, runs: list[Path],
-         top: int) -> Path:
+         top: int, perception: str | None = None) -> Path:
     """The confirmed checkpoint as ``dest/ppo_policy.pt``; its card is its run's, with the stage-1 row of
     that checkpoint as the selection, the confirmation added and the shipped card's recipe choice kept."""
     folder = next(f for f in runs if f.name == chosen.run)
@@ -172,7 +177,7 @@ def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseli
                 f"fraction there, then lowest mean |d - d*|; ties: earliest step, lowest seed",
         "baseline": dataclasses.asdict(baseline),
         "candidates": [dataclasses.asdict(c) for c in found],
-        "chosen": {"run": chosen.run, "timesteps": chosen.timesteps}, "perception": setup.perception,
+        "chosen": {"run": chosen.run, "timesteps": chosen.timesteps}, "perception": perception or setup.perception,
         "with_start": bool(setup.init)}
     training["recipe_choice"] = choice
     if setup.init:  # what the fine-tune started from: the card it replaces, less what is kept above
@@ -196,11 +201,12 @@ def _check_start(start: Path, shipped: Path) -> None:
 
 def main() -> int:
     args = parser().parse_args()
-    perception = run_perception(args.runs)
+    trained = run_perception(args.runs)  # the runs must share one, whichever the confirmation flies
+    perception = args.perception or trained
     baseline = read_baseline(args.baseline, "pid", confirmation_seeds(), perception=perception)
     starts: set[str] = set()
     found = [c for folder in args.runs
-             for c in candidates(folder, args.out, args.top, args.workers, args.with_start, starts)]
+             for c in candidates(folder, args.out, args.top, args.workers, args.with_start, starts, perception)]
     chosen = confirmed(found, baseline.kept / baseline.episodes)
     text = table(found, chosen, baseline, perception)
     sys.stdout.write(text)
@@ -209,7 +215,7 @@ def main() -> int:
     if args.ship and chosen.timesteps == 0 and load_setup(next(f for f in args.runs if f.name == chosen.run)).init:
         sys.stdout.write("the start is confirmed: the shipped policy stays\n")
     elif args.ship:
-        path = ship(args.ship, found, chosen, baseline, args.runs, args.top)
+        path = ship(args.ship, found, chosen, baseline, args.runs, args.top, perception)
         sys.stdout.write(f"shipped {chosen.run} at {chosen.timesteps} steps: {path}\n")
     return 0
 

@@ -280,12 +280,14 @@ def test_a_fine_tune_ships_only_over_its_start_and_its_card_keeps_the_starts_rec
         shutil.copyfile(SHIPPED_POLICY.parent / name, dest / name)
     before = json.loads((dest / "ppo_policy.json").read_text())["training"]
     chosen = Candidate(fine_tuned.name, 0, 512, 1, 1, 2.0, 60, 100, 2.5)
-    ship(dest, [chosen], chosen, Baseline("pid", 49, 100, 1.06), [fine_tuned], 1)
+    ship(dest, [chosen], chosen, Baseline("pid", 49, 100, 1.06), [fine_tuned], 1, "yolo_kcf")
     new, flown = read_state_dict(dest / "ppo_policy.pt"), read_state_dict(checkpoint_path(fine_tuned, 512))
     assert all(torch.equal(new[k], flown[k]) for k in flown)
     card = json.loads((dest / "ppo_policy.json").read_text())["training"]
     assert card["recipe_choice"] == before["recipe_choice"]
     assert card["start"]["confirmation"] == before["confirmation"] and card["start"]["policy"] == str(SHIPPED_POLICY)
     assert card["confirmation"]["chosen"] == {"run": fine_tuned.name, "timesteps": 512}
+    # trained on projected perception, confirmed (--perception) on the full pipeline: the card says which
+    assert card["setup"]["perception"] == "projected" and card["confirmation"]["perception"] == "yolo_kcf"
     with pytest.raises(ValueError, match="allowed only a fine-tune of the shipped policy"):
         ship(dest, [chosen], chosen, Baseline("pid", 49, 100, 1.06), [fine_tuned], 1)  # dest now holds another

@@ -206,6 +206,13 @@ def test_yz_fraction_sets_the_training_planes_and_the_default_leaves_the_task_dr
     assert abs(vertical / 400 - 0.8) <= 0.06
     assert all(abs(m.amplitude - 5.0) <= 3.0 for m in env.unwrapped.maneuvers)
     assert TrainingOptions().maneuver_draw("nominal") == ((), None)  # no wrapper: the env's own draw
+    setup = TrainingSetup(recipe="authors", n_envs=1, vec_env="dummy", training=TrainingOptions(yz_fraction=0.8))
+    venv = make_vec(setup, 0)
+    wrapper = venv.envs[0].env
+    while not isinstance(wrapper, MixedManeuvers):
+        wrapper = wrapper.env
+    assert wrapper.yz_fraction == 0.8 and [d.amp_mean for d in wrapper.distributions] == [5.0]
+    venv.close()
     assert TrainingOptions(mix="low_amp").maneuver_draw("nominal") == (("low_amp",), None)
     with pytest.raises(ConfigError, match=r"training.yz_fraction=1.5 is invalid: allowed a number in \[0, 1\]"):
         TrainingOptions(yz_fraction=1.5)
