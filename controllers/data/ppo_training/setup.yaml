@@ -1,4 +1,4 @@
-perception: yolo_kcf
+perception: projected
 distribution: nominal
 seed: 1
 n_envs: 2
@@ -25,7 +25,8 @@ training:
   normalize_observation: false
   normalize_reward: false
   mix: ''
+  yz_fraction: 0.8
   jitter_scale: 1.0
 env: {}
-init: docs/results/ppo/confirm/ppo_dw6bar_s2_650000/policy.pt
-init_sha256: eb913e3ba64e9c171926563d05bca97a3c516eda0d21550fb4a09fdfebd0db66
+init: docs/results/ppo/confirm_ft/ppo_ft_s1_60000/policy.pt
+init_sha256: 434f9f234cf9cc89400693713702ff72e7a6315bcef33f04083a1fcf76ffe51a
