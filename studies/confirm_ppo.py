@@ -180,9 +180,9 @@ def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseli
         "chosen": {"run": chosen.run, "timesteps": chosen.timesteps}, "perception": perception or setup.perception,
         "with_start": bool(setup.init)}
     training["recipe_choice"] = choice
-    if setup.init:  # what the fine-tune started from: the card it replaces, less what is kept above
+    if setup.init:  # what the fine-tune started from: the card it replaces (its own start too), less the choice
         training["start"] = {"policy": setup.init, "sha256": setup.init_sha256,
-                             **{k: v for k, v in shipped["training"].items() if k not in ("recipe_choice", "start")}}
+                             **{k: v for k, v in shipped["training"].items() if k != "recipe_choice"}}
     export_policy(checkpoint_path(folder, chosen.timesteps), dest / "ppo_policy.pt",
                   PolicyCard.from_json(card, str(folder / "policy.json")))
     copy_training_logs(folder, dest / "ppo_training")

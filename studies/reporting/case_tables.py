@@ -60,9 +60,7 @@ def plane_table(folders: dict[str, Path]) -> str:
     return table(["distribution", "controller", *(f"kept, {p.upper()} sines" for p in PLANES)], rows)
 
 
-def ablation_table(variant: Path, default: Path, label: str) -> str:
-    """Kept to the end by each controller of ``variant`` against the same controller in ``default``,
-    paired by seed (exact McNemar, Holm over the controllers)."""
+def _ablation_rows(variant: Path, default: Path) -> tuple[list[list[str]], list[dict[str, float]]]:
     config, varied = load_study(variant)
     _, base = load_study(default)
     rows, tests = [], []
@@ -74,10 +72,28 @@ def ablation_table(variant: Path, default: Path, label: str) -> str:
         tests.append(t)
         rows.append([name, f"{sum(kept_to_end(a[s]) for s in seeds)}/{len(seeds)}",
                      f"{sum(kept_to_end(b[s]) for s in seeds)}/{len(seeds)}", f"{t['a_only']} / {t['b_only']}"])
+    return rows, tests
+
+
+def ablation_table(variant: Path, default: Path, label: str) -> str:
+    """Kept to the end by each controller of ``variant`` against the same controller in ``default``,
+    paired by seed (exact McNemar, Holm over the controllers)."""
+    return ablations_table({"": (variant, default)}, label)
+
+
+def ablations_table(pairs: dict[str, tuple[Path, Path]], label: str) -> str:
+    """``ablation_table`` over several distributions (``pairs``: distribution -> (variant, default)
+    studies), Holm over every controller and distribution; one unnamed distribution has no column."""
+    rows, tests = [], []
+    for dist, (variant, default) in pairs.items():
+        mine, found = _ablation_rows(variant, default)
+        rows += [[dist, *row] if dist else row for row in mine]
+        tests += found
     for row, p in zip(rows, holm([t["p"] for t in tests]), strict=True):
         row.append(pvalue(p))
-    return table(["controller", f"kept, {label}", "kept, default", "kept by only one: variant / default",
-                  "McNemar p (Holm)"], rows)
+    head = ["controller", f"kept, {label}", "kept, default", "kept by only one: variant / default",
+            "McNemar p (Holm)"]
+    return table(["distribution", *head] if any(pairs) else head, rows)
 
 
 def discordance(folders: dict[str, Path]) -> list[float]:

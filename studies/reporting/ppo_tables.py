@@ -230,19 +230,31 @@ CONFIRMATION_COLUMNS = ("run", "seed", "step", "selection kept", "selection mean
                         "confirmation kept", "confirmation mean |d - d*| (m)", "paired against the chosen one")
 
 
-def confirmation_table(card: Path, studies: Path, stage: str = "recipe") -> str:
-    """A confirmation the shipped card records (``stage``: ``recipe``, the chosen recipe's seeds, or
-    ``fine-tune``, a fine-tune's seeds and its start): every candidate's two scores, the chosen one
-    bold, and each other candidate against it on the same 100 episodes (Wilcoxon signed-rank on the
-    per-episode mean |d - d*|; ``studies/<run>_<step>/nominal`` holds each candidate's study)."""
+def confirmation_chain(card: Path) -> list[dict[str, Any]]:
+    """The confirmations behind the shipped policy, the recipe's first: a fine-tune's card keeps what it
+    started from under ``start``, which keeps its own start, down to the recipe's choice."""
+    chain, training = [], read_json(card).get("training", {})
+    while True:
+        if "confirmation" in training:
+            chain.append(training["confirmation"])
+        if "start" not in training:
+            return chain[::-1]
+        training = training["start"]
+
+
+def confirmation_table(card: Path, studies: Path, level: int = 0) -> str:
+    """A confirmation the shipped card records (``level`` 0: the recipe's, which judged the chosen
+    recipe's seeds; ``level`` k: the k-th fine-tune's, which judged its seeds and its start): every
+    candidate's two scores, the chosen one bold, and each other candidate against it on the same 100
+    episodes (Wilcoxon signed-rank on the per-episode mean |d - d*|; ``studies/<run>_<step>/nominal``
+    holds each candidate's study)."""
     from scipy.stats import wilcoxon
 
-    shipped = read_json(card).get("training", {})
-    # a fine-tune's card keeps the recipe's confirmation, which chose its start, under "start"
-    training = shipped if stage == "fine-tune" else shipped.get("start", shipped)
-    if "confirmation" not in training or (stage == "fine-tune" and "start" not in shipped):
-        raise SourceError(f"{card} records no {stage} confirmation (studies/confirm_ppo.py --ship writes it)")
-    c = training["confirmation"]
+    chain = confirmation_chain(card)
+    if not 0 <= level < len(chain):
+        raise SourceError(f"{card} records {len(chain)} confirmation(s), not one at level {level} "
+                          f"(studies/confirm_ppo.py --ship writes them)")
+    c = chain[level]
 
     def errors(x: dict[str, Any]) -> dict[int, float]:
         folder = studies / f"{x['run']}_{x['timesteps']}" / "nominal"

@@ -34,7 +34,7 @@ DISTRIBUTIONS = ("nominal", "low_amp", "high_amp")
 FULL = Path("docs/results/full")
 PROJECTED = Path("docs/results/projected")
 CARD = Path("controllers/data/ppo_policy.json")
-THREE_SEED_RECIPES = ("shape2", "dw6", "dw12", "dw6bar", "dw6lin", "dw6mix", "dw6jit", "ft")
+THREE_SEED_RECIPES = ("shape2", "dw6", "dw12", "dw6bar", "dw6lin", "dw6mix", "dw6jit", "ft", "ftyz")
 PPO_RECIPES = {name: Path(f"docs/results/ppo/{name}") for name in THREE_SEED_RECIPES}
 CONTROL = Path("docs/control_analysis/summary.json")
 LATENCY = Path("docs/results/latency")
@@ -67,7 +67,8 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
     "ppo_runs": lambda root: runs_table(root / CARD),
     "ppo_recipes": lambda root: recipe_table(root / CARD),
     "ppo_confirmation": lambda root: confirmation_table(root / CARD, root / "docs/results/ppo/confirm"),
-    "ppo_finetune": lambda root: confirmation_table(root / CARD, root / "docs/results/ppo/confirm_ft", "fine-tune"),
+    "ppo_finetune": lambda root: confirmation_table(root / CARD, root / "docs/results/ppo/confirm_ft", 1),
+    "ppo_finetune_yz": lambda root: confirmation_table(root / CARD, root / "docs/results/ppo/confirm_ftyz", 2),
     "ppo_bar": lambda root: bar_table({"full pipeline": per_dist(root, FULL), "projected": per_dist(root, PROJECTED)},
                                       CASE_STUDY_SEEDS),
     "ppo_seed_rows": lambda root: seed_rows_table(ppo_seed_runs(root), per_dist(root, PROJECTED), root / CARD),

@@ -286,6 +286,7 @@ def test_a_fine_tune_ships_only_over_its_start_and_its_card_keeps_the_starts_rec
     card = json.loads((dest / "ppo_policy.json").read_text())["training"]
     assert card["recipe_choice"] == before["recipe_choice"]
     assert card["start"]["confirmation"] == before["confirmation"] and card["start"]["policy"] == str(SHIPPED_POLICY)
+    assert card["start"]["start"] == before["start"]  # a fine-tune of a fine-tune keeps the whole chain
     assert card["confirmation"]["chosen"] == {"run": fine_tuned.name, "timesteps": 512}
     # trained on projected perception, confirmed (--perception) on the full pipeline: the card says which
     assert card["setup"]["perception"] == "projected" and card["confirmation"]["perception"] == "yolo_kcf"

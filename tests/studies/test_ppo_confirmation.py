@@ -24,6 +24,7 @@ PID = ROOT / "docs" / "results" / "ppo" / "confirm_pid"
 CANDIDATES = ROOT / "docs" / "results" / "ppo" / "confirm"
 PID_FULL = ROOT / "docs" / "results" / "ppo" / "confirm_pid_full"
 CANDIDATES_FT = ROOT / "docs" / "results" / "ppo" / "confirm_ft"
+CANDIDATES_FTYZ = ROOT / "docs" / "results" / "ppo" / "confirm_ftyz"
 CARD = ROOT / "controllers" / "data" / "ppo_policy.json"
 
 
@@ -106,21 +107,31 @@ def _same_tensors(a: Path, b: Path) -> bool:
     return x.keys() == y.keys() and all(torch.equal(x[k], y[k]) for k in x)
 
 
-def test_the_shipped_policy_is_the_confirmed_fine_tune_of_the_confirmed_recipe_seed():
-    """Both confirmations, judged again from the committed studies: the recipe's (projected, 3 best
-    checkpoints per seed) chose the fine-tune's start, and the fine-tune's (full pipeline, each seed's
-    best and the start, flown once) chose the shipped weights."""
+def test_the_shipped_policy_is_the_end_of_a_chain_of_committed_confirmations():
+    """Every confirmation behind the shipped weights, judged again from the committed studies: the
+    recipe's (projected, 3 best checkpoints per seed) chose the first fine-tune's start; each fine-tune's
+    (full pipeline, each seed's best and the start, flown once) chose the next start, and the last one
+    the shipped weights."""
     training = json.loads(CARD.read_text())["training"]
-    start = _judged_again(training["start"]["confirmation"], CANDIDATES, PID, "projected")
-    assert len(training["start"]["confirmation"]["candidates"]) == CONFIRMATION_TOP * 3
-    started = ROOT / training["setup"]["init"]
-    assert _same_tensors(started, CANDIDATES / f"{start.run}_{start.timesteps}" / "policy.pt")
-    fine = training["confirmation"]
-    assert fine["perception"] == "yolo_kcf" and fine["with_start"]
-    best = _judged_again(fine, CANDIDATES_FT, PID_FULL, "yolo_kcf")
-    starts = [c for c in fine["candidates"] if c["timesteps"] == 0]
-    assert len(starts) == 1 and len(fine["candidates"]) == 3  # each seed's best, the start once (seed 0's best)
-    assert _same_tensors(CARD.with_suffix(".pt"), CANDIDATES_FT / f"{best.run}_{best.timesteps}" / "policy.pt")
+    chain = [training]
+    while "start" in chain[-1]:
+        chain.append(chain[-1]["start"])
+    chain.reverse()  # the recipe's choice first
+    recipe = chain[0]["confirmation"]
+    chosen = _judged_again(recipe, CANDIDATES, PID, "projected")
+    assert len(recipe["candidates"]) == CONFIRMATION_TOP * 3
+    chosen_policy = CANDIDATES / f"{chosen.run}_{chosen.timesteps}" / "policy.pt"
+    assert [c["confirmation"]["chosen"]["run"].rsplit("_s", 1)[0] for c in chain[1:]] == ["ppo_ft", "ppo_ftyz"]
+    for level, (studies, fine_tune) in enumerate(zip((CANDIDATES_FT, CANDIDATES_FTYZ), chain[1:], strict=True)):
+        started = ROOT / fine_tune["setup"]["init"]
+        assert _same_tensors(started, chosen_policy), f"fine-tune {level + 1} did not start from the last choice"
+        fine = fine_tune["confirmation"]
+        assert fine["perception"] == "yolo_kcf" and fine["with_start"]
+        chosen = _judged_again(fine, studies, PID_FULL, "yolo_kcf")
+        starts = [c for c in fine["candidates"] if c["timesteps"] == 0]
+        assert len(starts) == 1 and len(fine["candidates"]) in (3, 4)  # each seed's best, the start once
+        chosen_policy = studies / f"{chosen.run}_{chosen.timesteps}" / "policy.pt"
+    assert _same_tensors(CARD.with_suffix(".pt"), chosen_policy)
 
 
 def _run_folder(folder: Path, rows: list[tuple[int, int, float]], init: str = "",
