@@ -16,7 +16,14 @@ from studies.reporting.analysis_tables import (
     latency_kept_table,
     margins_table,
 )
-from studies.reporting.case_tables import ablation_table, case_table, comparison_table, plane_table, power_table
+from studies.reporting.case_tables import (
+    ablation_table,
+    ablations_table,
+    case_table,
+    comparison_table,
+    plane_table,
+    power_table,
+)
 from studies.reporting.perception_tables import detector_table, perception_table
 from studies.reporting.ppo_tables import (
     bar_table,
@@ -58,6 +65,9 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
     "case_projected": lambda root: case_table(per_dist(root, PROJECTED)),
     "flowchart": lambda root: ablation_table(root / "docs/results/full_flowchart/nominal", root / FULL / "nominal",
                                              "paper's flowchart"),
+    "before_camera_motion": lambda root: ablations_table(
+        {d: (root / "docs/results/full_previous" / d, f) for d, f in per_dist(root, FULL).items()},
+        "before camera motion"),
     "planes": lambda root: plane_table({**{f"full {d}": f for d, f in per_dist(root, FULL).items()},
                                         **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
     "compare_full": lambda root: comparison_table(per_dist(root, FULL)),

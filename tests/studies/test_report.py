@@ -59,3 +59,24 @@ def test_the_bold_shipped_row_is_the_run_that_made_the_shipped_weights():
     assert f"--out runs/{run} " in json.loads(card.read_text())["training"]["command"]
     seed = run.rsplit("_s", 1)[1]
     assert f"| **{shipped_recipe(card)} seed {seed} (shipped)** |" in (ROOT / "README.md").read_text()
+
+
+def test_an_ablation_over_distributions_corrects_over_every_row():
+    """Two distributions in one table: Holm runs over all their controllers' McNemar tests, so no
+    row's p is below the same row's in a table of its distribution alone."""
+    from studies.reporting.case_tables import ablation_table, ablations_table
+
+    variant, default = ROOT / "docs/results/full_flowchart/nominal", ROOT / "docs/results/full/nominal"
+
+    def rows(text: str) -> list[list[str]]:
+        return [[c.strip() for c in line.strip("|").split("|")] for line in text.splitlines()[2:] if line]
+
+    alone = rows(ablation_table(variant, default, "flowchart"))
+    both = rows(ablations_table({"a": (variant, default), "b": (variant, default)}, "flowchart"))
+    assert [r[1:-1] for r in both] == [r[:-1] for r in alone] * 2  # same counts, a distribution column
+    assert [r[0] for r in both] == ["a"] * len(alone) + ["b"] * len(alone)
+    def p(cell: str) -> float:
+        return 0.0 if cell == "<0.001" else float(cell)
+
+    assert all(p(joint[-1]) >= p(single[-1]) for single, joint in zip(alone * 2, both, strict=True))
+    assert any(p(joint[-1]) > p(single[-1]) for single, joint in zip(alone * 2, both, strict=True))
