@@ -77,8 +77,11 @@ def test_the_shipped_cards_runs_reproduce_its_recorded_choice():
     stage_one = chosen_run(rows, base)
     # the confirmation (studies/confirm_ppo.py) re-flies the chosen recipe's best checkpoints on fresh
     # held-out episodes and may ship another seed of that recipe; without one, the rule's seed ships.
-    # A fine-tune of that seed keeps the recipe's confirmation under "start" (its seed is its own)
-    recipe_stage = training.get("start", training)
+    # A fine-tune keeps what it started from under "start", down to the recipe's confirmation (the
+    # deepest start; a fine-tune's seed is its own)
+    recipe_stage = training
+    while "start" in recipe_stage:
+        recipe_stage = recipe_stage["start"]
     confirmed = recipe_stage.get("confirmation", {}).get("chosen", {}).get("run", stage_one["run"])
     assert confirmed in {r["run"] for r in rows if (r["recipe"], r["changes"]) == (stage_one["recipe"],
                                                                                    stage_one["changes"])}
