@@ -14,6 +14,7 @@ from studies.harness.results import read_episodes
 from studies.harness.rollout import EpisodeResult
 from studies.reporting.formats import num, table
 from studies.reporting.sources import SourceError, read_json, study_summary
+from studies.training.ppo_confirmation import start_chain
 
 RUN_COLUMNS = ("run", "recipe", "changes", "seed", "steps", "wall_min", "evaluations", "selected_step", "kept",
                "mean_abs_error")
@@ -231,15 +232,8 @@ CONFIRMATION_COLUMNS = ("run", "seed", "step", "selection kept", "selection mean
 
 
 def confirmation_chain(card: Path) -> list[dict[str, Any]]:
-    """The confirmations behind the shipped policy, the recipe's first: a fine-tune's card keeps what it
-    started from under ``start``, which keeps its own start, down to the recipe's choice."""
-    chain, training = [], read_json(card).get("training", {})
-    while True:
-        if "confirmation" in training:
-            chain.append(training["confirmation"])
-        if "start" not in training:
-            return chain[::-1]
-        training = training["start"]
+    """The confirmations behind the shipped policy, the recipe's first (``start_chain``)."""
+    return [t["confirmation"] for t in start_chain(read_json(card).get("training", {})) if "confirmation" in t]
 
 
 def confirmation_table(card: Path, studies: Path, level: int = 0) -> str:

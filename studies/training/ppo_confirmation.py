@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from studies.training.ppo_selection import selection_key
 
@@ -60,3 +61,12 @@ def confirmed(candidates: Sequence[Candidate], bar: float) -> Candidate:
     if not candidates:
         raise ValueError("no candidates to confirm")
     return max(candidates, key=lambda c: c.key(bar))
+
+
+def start_chain(training: dict[str, Any]) -> list[dict[str, Any]]:
+    """A card's training records from the recipe's choice to the shipped weights: ``confirm_ppo.py
+    --ship`` keeps what a fine-tune started from under ``start``, which keeps its own start in turn."""
+    chain = [training]
+    while "start" in chain[-1]:
+        chain.append(chain[-1]["start"])
+    return chain[::-1]

@@ -14,6 +14,7 @@ from studies.training.ppo_confirmation import (
     Candidate,
     confirmation_seeds,
     confirmed,
+    start_chain,
     top_checkpoints,
 )
 from studies.training.ppo_selection import CASE_STUDY_SEEDS, selection_seeds
@@ -112,11 +113,7 @@ def test_the_shipped_policy_is_the_end_of_a_chain_of_committed_confirmations():
     recipe's (projected, 3 best checkpoints per seed) chose the first fine-tune's start; each fine-tune's
     (full pipeline, each seed's best and the start, flown once) chose the next start, and the last one
     the shipped weights."""
-    training = json.loads(CARD.read_text())["training"]
-    chain = [training]
-    while "start" in chain[-1]:
-        chain.append(chain[-1]["start"])
-    chain.reverse()  # the recipe's choice first
+    chain = start_chain(json.loads(CARD.read_text())["training"])  # the recipe's choice first
     recipe = chain[0]["confirmation"]
     chosen = _judged_again(recipe, CANDIDATES, PID, "projected")
     assert len(recipe["candidates"]) == CONFIRMATION_TOP * 3
