@@ -45,6 +45,7 @@ THREE_SEED_RECIPES = ("shape2", "dw6", "dw12", "dw6bar", "dw6lin", "dw6mix", "dw
 PPO_RECIPES = {name: Path(f"docs/results/ppo/{name}") for name in THREE_SEED_RECIPES}
 CONTROL = Path("docs/control_analysis/summary.json")
 LATENCY = Path("docs/results/latency")
+HELDOUT = Path("docs/results/camera_motion_heldout")  # both pipelines on the confirmation seeds
 
 
 def per_dist(root: Path, base: Path) -> dict[str, Path]:
@@ -67,6 +68,11 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
                                              "paper's flowchart"),
     "before_camera_motion": lambda root: ablations_table(
         {d: (root / "docs/results/full_previous" / d, f) for d, f in per_dist(root, FULL).items()},
+        "before camera motion"),
+    "camera_motion_heldout": lambda root: ablations_table(
+        {"nominal": (root / HELDOUT / "previous/nominal",
+                     root / "docs/results/ppo/confirm_ftyz/ppo_ftyz_s1_90000/nominal"),
+         "high_amp": (root / HELDOUT / "previous/high_amp", root / HELDOUT / "default/high_amp")},
         "before camera motion"),
     "planes": lambda root: plane_table({**{f"full {d}": f for d, f in per_dist(root, FULL).items()},
                                         **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
