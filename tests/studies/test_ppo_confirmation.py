@@ -18,7 +18,7 @@ from studies.training.ppo_confirmation import (
     start_chain,
     top_checkpoints,
 )
-from studies.training.ppo_selection import CASE_STUDY_SEEDS, selection_seeds
+from studies.training.ppo_selection import CASE_STUDY_SEEDS, SELECTION_BAR, selection_seeds
 from studies.training.recipe_choice import read_baseline
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -144,7 +144,7 @@ def test_the_unshipped_ftxy_confirmation_keeps_the_start():
     for k in range(3):
         with (FTXY_SEEDS / f"s{k}" / "evaluations.csv").open() as f:
             rows = [{key: float(v) for key, v in r.items()} for r in csv.DictReader(f)]
-        best = top_checkpoints(rows, 0.6, top=1)[0]
+        best = top_checkpoints(rows, SELECTION_BAR, top=1)[0]
         step = int(best["timesteps"])
         folder = CANDIDATES_FTXY / f"ppo_ftxy_s{0 if step == 0 else k}_{step}"
         policy = str(folder.relative_to(ROOT) / "policy.pt")
