@@ -1,8 +1,8 @@
 """studies/action_table.py: a controller flown as it is and confined to the 13 actions, on held-out seeds."""
 
-import subprocess
 
-from cli_scripts import ROOT, command
+from cli_scripts import ROOT, script
+from forked_cli import run_many
 
 from studies.action_table import fly
 
@@ -16,10 +16,8 @@ def test_confining_the_pid_to_the_table_changes_what_it_flies():
 
 
 def test_cli_prints_both_rows_and_refuses_bad_input_in_one_line():
-    ok = subprocess.run(command("action_table.py", "--controllers", "pid", "--episodes", "1", "--max-steps", "20"),
-                        capture_output=True, text=True, cwd=ROOT, timeout=120)
+    ok, bad = run_many([(script("action_table.py"), ["--controllers", "pid", "--episodes", "1", "--max-steps", "20"],
+                         ROOT), (script("action_table.py"), ["--controllers", "nope"], ROOT)])
     assert ok.returncode == 0, ok.stderr
     assert "| pid | its own | 1/1 |" in ok.stdout and "| pid | nearest of the 13 actions |" in ok.stdout
-    bad = subprocess.run(command("action_table.py", "--controllers", "nope"), capture_output=True, text=True,
-                         cwd=ROOT, timeout=120)
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "nope" in bad.stderr

@@ -1,5 +1,8 @@
 """Bad input to every command line: one line on stderr naming the value and what is allowed, exit
-status 2, no traceback, and no output folder left behind."""
+status 2, no traceback, and no output folder left behind.
+
+The cases run through ``forked_cli``: one warm interpreter forks a real process per case (a cold
+start costs about 5 s of imports each); one case runs cold as a user would start it."""
 
 import json
 import os
@@ -10,7 +13,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cli_scripts import command
+from cli_scripts import command, script
+from forked_cli import run_many
 
 from controllers.ppo import SHIPPED_POLICY
 from sim.maneuvers import SineManeuver
@@ -106,16 +110,43 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize("script, argv, needle", CASES, ids=[f"{c[0]}:{' '.join(c[1])}" for c in CASES])
-def test_bad_input_is_one_line_and_exit_2(files, tmp_path, script, argv, needle):
-    out = tmp_path / "out"
-    args = [a.replace("{d}", str(files)) for a in argv]
-    proc = subprocess.run([*command(script, *args), "--out", str(out)], capture_output=True,
-                          text=True, timeout=180, cwd=tmp_path)
+def _args(argv: list[str], d) -> list[str]:
+    return [a.replace("{d}", str(d)) for a in argv]
+
+
+@pytest.fixture(scope="module")
+def runs(files, tmp_path_factory):
+    """Every case's process, run once: ``(result, its output folder)`` by case index."""
+    root = tmp_path_factory.mktemp("cases")
+    calls, outs = [], []
+    for i, (name, argv, _) in enumerate(CASES):
+        cwd = root / str(i)
+        cwd.mkdir()
+        outs.append(cwd / "out")
+        calls.append((script(name), [*_args(argv, files), "--out", str(outs[-1])], cwd))
+    return list(zip(run_many(calls), outs, strict=True))
+
+
+def _assert_one_line_exit_2(proc: subprocess.CompletedProcess, needle: str, out) -> None:
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr, proc.stderr
-    assert needle.replace("{d}", str(files)) in proc.stderr
+    assert needle in proc.stderr
     assert not out.exists()  # nothing half-written
+
+
+@pytest.mark.parametrize("case", range(len(CASES)), ids=[f"{c[0]}:{' '.join(c[1])}" for c in CASES])
+def test_bad_input_is_one_line_and_exit_2(files, runs, case):
+    proc, out = runs[case]
+    _assert_one_line_exit_2(proc, CASES[case][2].replace("{d}", str(files)), out)
+
+
+def test_a_cold_start_refuses_bad_input_as_the_forked_cases_do(files, tmp_path):
+    """The forked runner is a shortcut: one case as a user runs it, in a fresh interpreter."""
+    name, argv, needle = CASES[0]
+    out = tmp_path / "out"
+    proc = subprocess.run([*command(name, *_args(argv, files)), "--out", str(out)], capture_output=True,
+                          text=True, timeout=180, cwd=tmp_path)
+    _assert_one_line_exit_2(proc, needle, out)
 
 
 def test_a_sine_maneuver_refuses_a_non_positive_frequency():

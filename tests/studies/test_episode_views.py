@@ -1,13 +1,13 @@
 """Episode views: a replay is the study's episode, the video is readable, plots survive early ends."""
 
 import math
-import subprocess
 from pathlib import Path
 
 import cv2
 import numpy as np
 import pytest
-from cli_scripts import command
+from cli_scripts import script
+from forked_cli import run_many
 
 from studies import StudySpec, run_study
 from studies.figures.episode_plots import lost_steps, timeseries_figure, trajectory_figure
@@ -83,12 +83,10 @@ def test_plots_are_written_for_an_episode_that_ends_early(tmp_path):
 def test_episode_cli_plots_a_saved_log_and_rejects_a_corrupt_one(study, tmp_path):
     _, out = study
     saved = next((out / "episodes").glob("pid_*.npz"))
-    ok = subprocess.run([*command("episode.py"), "--from", str(saved),
-                         "--out", str(tmp_path / "view")], capture_output=True, text=True, cwd=ROOT, timeout=120)
-    assert ok.returncode == 0, ok.stderr
-    assert (tmp_path / "view" / "timeseries.png").exists() and (tmp_path / "view" / "trajectory.png").exists()
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"garbage")
-    proc = subprocess.run([*command("episode.py"), "--from", str(bad)],
-                          capture_output=True, text=True, cwd=ROOT, timeout=120)
+    ok, proc = run_many([(script("episode.py"), ["--from", str(saved), "--out", str(tmp_path / "view")], ROOT),
+                         (script("episode.py"), ["--from", str(bad)], ROOT)])
+    assert ok.returncode == 0, ok.stderr
+    assert (tmp_path / "view" / "timeseries.png").exists() and (tmp_path / "view" / "trajectory.png").exists()
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "unreadable" in proc.stderr

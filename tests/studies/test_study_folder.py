@@ -2,12 +2,12 @@
 
 import json
 import shutil
-import subprocess
 from pathlib import Path
 
 import pytest
 import yaml
-from cli_scripts import ROOT, command
+from cli_scripts import ROOT, script
+from forked_cli import run_many
 
 from controllers.typed_config import ConfigError
 from studies.harness.results import episodes_csv, read_episodes, summarize
@@ -80,16 +80,13 @@ def test_summarize_study_rewrites_a_folder_and_refuses_a_non_study(tmp_path):
     folder = tmp_path / "s"
     shutil.copytree(STUDY, folder)
     (folder / "summary.json").write_text("{}")
-    proc = subprocess.run(command("summarize_study.py", str(folder), "--no-plots"), capture_output=True, text=True,
-                          timeout=120)
-    assert proc.returncode == 0, proc.stderr
+    rewrite, not_a_study, no_ppo = run_many([  # in this order: the refusal comes after the rewrite
+        (script("summarize_study.py"), [str(folder), "--no-plots"], tmp_path),
+        (script("summarize_study.py"), [str(tmp_path / "nothing")], tmp_path),
+        (script("summarize_study.py"), [str(folder), "--drop", "ppo", "--no-plots"], tmp_path)])
+    assert rewrite.returncode == 0, rewrite.stderr
+    assert not_a_study.returncode == 2 and not_a_study.stderr.count("\n") == 1
+    assert "is not a study folder: config.yaml is missing" in not_a_study.stderr
+    assert no_ppo.returncode == 2 and no_ppo.stderr.count("\n") == 1 and "has no controller 'ppo'" in no_ppo.stderr
+    # rewritten by the first call, and the refusal wrote nothing
     assert (folder / "summary.json").read_text() == (STUDY / "summary.json").read_text()
-    proc = subprocess.run(command("summarize_study.py", str(tmp_path / "nothing")), capture_output=True, text=True,
-                          timeout=120)
-    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
-    assert "is not a study folder: config.yaml is missing" in proc.stderr
-    before = (folder / "summary.json").read_text()
-    proc = subprocess.run(command("summarize_study.py", str(folder), "--drop", "ppo", "--no-plots"),
-                          capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "has no controller 'ppo'" in proc.stderr
-    assert (folder / "summary.json").read_text() == before  # refused before anything was written
