@@ -44,7 +44,7 @@ from controllers.ppo import ObservationNormalization, PolicyCard
 from controllers.typed_config import ConfigError, from_dict, load_yaml, merge
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
-from sim.env import ActiveTrackingEnv
+from sim.env import ActiveTrackingEnv, Truth
 from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS, distribution
 
@@ -99,6 +99,10 @@ class TrainingOptions:
 
     ``max_steps``: training episode length (the paper 500, evaluation 1000). ``shaping``: the
     potential-based distance shaping coefficient per metre (0: the paper's reward only).
+    ``centring``: a second potential-based term per radian, ``Phi_c = -centring theta`` with
+    ``theta`` the true line of sight's angle off the optical axis (0: none); like the distance
+    shaping it keeps the paper's optimal policies, and rewards each step that turns the camera toward
+    the target, also while it is out of view.
     ``distance_weight``: the weight of the paper's distance term ``R_t`` in the training reward
     (1: the paper's). Unlike shaping it changes which policy is optimal: a named deviation, an
     ablation against the faithful reward, and the evaluation reward stays the paper's.
@@ -114,6 +118,7 @@ class TrainingOptions:
 
     max_steps: int = 500
     shaping: float = 0.0
+    centring: float = 0.0
     distance_weight: float = 1.0
     normalize_observation: bool = False
     normalize_reward: bool = False
@@ -128,6 +133,8 @@ class TrainingOptions:
             raise ConfigError(f"training.max_steps={self.max_steps} is invalid: allowed >= 1")
         if not (math.isfinite(self.shaping) and self.shaping >= 0):
             raise ConfigError(f"training.shaping={self.shaping} is invalid: allowed a number >= 0")
+        if not (math.isfinite(self.centring) and self.centring >= 0):
+            raise ConfigError(f"training.centring={self.centring} is invalid: allowed a number >= 0")
         if not (math.isfinite(self.distance_weight) and self.distance_weight >= 0):
             raise ConfigError(f"training.distance_weight={self.distance_weight} is invalid: allowed a number >= 0")
         if not (math.isfinite(self.yz_fraction) and 0 <= self.yz_fraction <= 1):
@@ -262,9 +269,9 @@ def initial_weights(model: Any, path: Path) -> None:
 
 def env_factory(config: EnvConfig, shaping: float = 0.0, gamma: float = 0.99,
                 distance_weight: float = 1.0, mix: tuple[str, ...] = (),
-                yz_fraction: float | None = None) -> Callable[[], gym.Env]:
+                yz_fraction: float | None = None, centring: float = 0.0) -> Callable[[], gym.Env]:
     """A picklable maker of one discrete-action training env (for SubprocVecEnv workers)."""
-    return _EnvMaker(config, shaping, gamma, distance_weight, mix, yz_fraction)
+    return _EnvMaker(config, shaping, gamma, distance_weight, mix, yz_fraction, centring)
 
 
 class MixedManeuvers(gym.Wrapper):
@@ -295,21 +302,32 @@ class MixedManeuvers(gym.Wrapper):
         return self.env.reset(seed=seed, options=options)
 
 
+def off_axis_angle(truth: Truth) -> float:
+    """The true line of sight's angle off the camera's optical axis, radians in [0, pi]."""
+    v = truth.camera_rotation.T @ (truth.target_position - truth.camera_position)
+    return math.atan2(math.hypot(v[0], v[1]), v[2])
+
+
 class DistanceShaping(gym.Wrapper):
-    """Adds ``gamma Phi(s') - Phi(s)`` with ``Phi = -coef |d - d*|`` (true distance), and ``Phi = 0``
-    at a terminal state, so the shaped task has the paper's optimal policies (Ng et al. 1999); a
-    time-limit truncation is not terminal (SB3 bootstraps there). With ``distance_weight`` w != 1
+    """Adds ``gamma Phi(s') - Phi(s)`` with ``Phi = -coef |d - d*| - centring theta`` (true distance,
+    true off-axis angle: ``off_axis_angle``), and ``Phi = 0`` at a terminal state, so the shaped
+    task has the paper's optimal policies (Ng et al. 1999); a time-limit truncation is not terminal
+    (SB3 bootstraps there). With ``distance_weight`` w != 1
     it also adds ``(w - 1) R_t``, which is not shaping: it changes the task (see ``TrainingOptions``).
     ``info["task_return"]`` at the episode's end is its return under the paper's reward alone, for
     the learning curves."""
 
-    def __init__(self, env: gym.Env, coef: float, gamma: float, distance_weight: float = 1.0) -> None:
+    def __init__(self, env: gym.Env, coef: float, gamma: float, distance_weight: float = 1.0,
+                 centring: float = 0.0) -> None:
         super().__init__(env)
         self.coef, self.gamma, self.extra_distance = coef, gamma, distance_weight - 1.0
+        self.centring = centring
         self.desired = cast(ActiveTrackingEnv, env.unwrapped).config.scenario.desired_distance
 
     def _potential(self, info: dict[str, Any]) -> float:
-        return -self.coef * abs(info["truth"].distance - self.desired)
+        truth = info["truth"]
+        phi = -self.coef * abs(truth.distance - self.desired)
+        return phi - self.centring * off_axis_angle(truth) if self.centring else phi
 
     def reset(self, **kwargs: Any):
         obs, info = self.env.reset(**kwargs)
@@ -353,13 +371,14 @@ class _EnvMaker:
     distance_weight: float = 1.0
     mix: tuple[str, ...] = ()
     yz_fraction: float | None = None
+    centring: float = 0.0
 
     def __call__(self) -> gym.Env:
         env: gym.Env = DiscreteActions(ActiveTrackingEnv(self.config))
         if self.mix:
             env = MixedManeuvers(env, self.mix, self.yz_fraction)
-        if self.shaping > 0 or self.distance_weight != 1.0:
-            env = DistanceShaping(env, self.shaping, self.gamma, self.distance_weight)
+        if self.shaping > 0 or self.centring > 0 or self.distance_weight != 1.0:
+            env = DistanceShaping(env, self.shaping, self.gamma, self.distance_weight, self.centring)
         return LeanInfo(env)
 
 
@@ -373,7 +392,7 @@ def make_vec(setup: TrainingSetup, seed: int, n_envs: int | None = None, monitor
     t = setup.training
     names, yz_fraction = t.maneuver_draw(setup.distribution)
     maker = env_factory(setup.training_env_config(), t.shaping, setup.sb3.gamma, t.distance_weight, names,
-                        yz_fraction)
+                        yz_fraction, t.centring)
     venv = make_vec_env(maker, n_envs=n, seed=seed, vec_env_cls=cls, vec_env_kwargs=kwargs,
                         monitor_dir=monitor_dir, monitor_kwargs={"override_existing": not append_monitor})
     if t.normalize_observation or t.normalize_reward:

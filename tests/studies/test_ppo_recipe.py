@@ -3,6 +3,7 @@ into the card and applied by the controller exactly as the training env applied 
 
 import dataclasses
 import json
+import math
 from pathlib import Path
 
 import gymnasium as gym
@@ -25,6 +26,7 @@ from studies.training.ppo_setup import (
     TrainingOptions,
     TrainingSetup,
     make_vec,
+    off_axis_angle,
     recipe,
     restore_normalization,
 )
@@ -49,6 +51,43 @@ def test_distance_shaping_adds_gamma_phi_next_minus_phi_and_zero_potential_when_
     env.close()
     assert terminated and info["termination"] == "lost"
     assert info["task_return"] == pytest.approx(task, abs=1e-9)  # the learning curves log the paper's return
+
+
+def test_centring_adds_its_potential_on_the_true_off_axis_angle():
+    """``training.centring`` c: Phi = -coef |d - d*| - c theta, theta the true line of sight's angle
+    off the optical axis, zero at a terminal state; exact to rounding (1e-12)."""
+    gamma, coef, centring = 0.9, 0.5, 16.0
+    env = DistanceShaping(DiscreteActions(ActiveTrackingEnv(EnvConfig(perception="projected"))), coef, gamma,
+                          centring=centring)
+
+    def phi(truth):
+        return -coef * abs(truth.distance - 8.0) - centring * off_axis_angle(truth)
+
+    _, info = env.reset(seed=4)
+    previous, turned = phi(info["truth"]), 0.0
+    for _ in range(40):  # turning left: the target moves off the axis, and the potential falls
+        _, shaped, terminated, truncated, info = env.step(2)
+        now = 0.0 if terminated else phi(info["truth"])
+        assert shaped - info["reward_terms"].total == pytest.approx(gamma * now - previous, abs=1e-12)
+        turned = max(turned, off_axis_angle(info["truth"]))
+        previous = now
+        if terminated or truncated:
+            break
+    env.close()
+    assert turned > 0.3  # the angle term was exercised: the target ended 17+ degrees off the axis
+
+
+def test_the_off_axis_angle_is_the_angle_to_the_optical_axis():
+    env = ActiveTrackingEnv(EnvConfig(perception="projected"))
+    _, info = env.reset(seed=1)
+    env.close()
+    truth = dataclasses.replace(info["truth"], camera_position=np.zeros(3), camera_rotation=np.eye(3))
+    for target, angle in (([0, 0, 5], 0.0), ([3, 0, 3], math.pi / 4), ([0, -2, 0], math.pi / 2),
+                          ([0, 0, -1], math.pi)):  # optical axes: x right, y down, z forward
+        moved = dataclasses.replace(truth, target_position=np.array(target, dtype=float))
+        assert off_axis_angle(moved) == pytest.approx(angle, abs=1e-12)
+    with pytest.raises(ConfigError, match="training.centring=-1"):
+        recipe("authors", {"training": {"centring": -1.0}})
 
 
 def test_distance_weight_adds_the_extra_distance_term_and_logs_the_papers_return():
