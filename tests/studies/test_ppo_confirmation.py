@@ -27,8 +27,7 @@ CANDIDATES = ROOT / "docs" / "results" / "ppo" / "confirm"
 PID_FULL = ROOT / "docs" / "results" / "ppo" / "confirm_pid_full"
 CANDIDATES_FT = ROOT / "docs" / "results" / "ppo" / "confirm_ft"
 CANDIDATES_FTYZ = ROOT / "docs" / "results" / "ppo" / "confirm_ftyz"
-CANDIDATES_FTXY = ROOT / "docs" / "results" / "ppo" / "confirm_ftxy"
-FTXY_SEEDS = ROOT / "docs" / "results" / "ppo" / "ftxy"
+RESULTS = ROOT / "docs" / "results" / "ppo"
 CARD = ROOT / "controllers" / "data" / "ppo_policy.json"
 
 
@@ -134,28 +133,38 @@ def test_the_shipped_policy_is_the_end_of_a_chain_of_committed_confirmations():
     assert _same_tensors(CARD.with_suffix(".pt"), chosen_policy)
 
 
-def test_the_unshipped_ftxy_confirmation_keeps_the_start():
-    """The third fine-tune's confirmation, which shipped nothing, judged again from the committed
-    studies: the candidates are each seed's selected checkpoint (its own evaluations) and the start,
-    flown once with the same tensors as the shipped policy and reproducing its own confirmation
-    episodes; the rule's key keeps the start, though seed 0 kept more of the 100 episodes."""
+UNSHIPPED = {  # fine-tune: each seed's selected step, and the confirmation's kept of 100 in seed order
+    "ftxy": ([150_000, 30_000, 0], [73, 53, 67]),  # seed 2's own choice is the start
+    "ftc": ([0, 60_000, 150_000], [67, 68, 72]),  # seed 0's own choice is the start
+}
+
+
+@pytest.mark.parametrize("name", UNSHIPPED)
+def test_the_unshipped_fine_tune_confirmations_keep_the_start(name):
+    """The confirmations that shipped nothing, judged again from the committed studies: the
+    candidates are each seed's selected checkpoint (its own evaluations) and the start, flown once
+    with the same tensors as the shipped policy and reproducing its own confirmation episodes; the
+    rule's key keeps the start, though fine-tuned seeds kept more of the 100 episodes."""
+    steps, kept = UNSHIPPED[name]
     bar = read_baseline(PID_FULL, "pid", confirmation_seeds(), perception="yolo_kcf")
     found = []
     for k in range(3):
-        with (FTXY_SEEDS / f"s{k}" / "evaluations.csv").open() as f:
+        with (RESULTS / name / f"s{k}" / "evaluations.csv").open() as f:
             rows = [{key: float(v) for key, v in r.items()} for r in csv.DictReader(f)]
         best = top_checkpoints(rows, SELECTION_BAR, top=1)[0]
         step = int(best["timesteps"])
-        folder = CANDIDATES_FTXY / f"ppo_ftxy_s{0 if step == 0 else k}_{step}"
+        folder = RESULTS / f"confirm_{name}" / f"ppo_{name}_s{0 if step == 0 else k}_{step}"
         policy = str(folder.relative_to(ROOT) / "policy.pt")
         score = read_baseline(folder / "nominal", "ppo", confirmation_seeds(), {"ppo": {"policy": policy}}, "yolo_kcf")
-        found.append(Candidate(f"ppo_ftxy_s{k}", k, step, int(best["kept"]), 20, best["mean_abs_error"],
+        found.append(Candidate(f"ppo_{name}_s{k}", k, step, int(best["kept"]), 20, best["mean_abs_error"],
                                score.kept, score.episodes, score.mean_abs_error))
-    start = CANDIDATES_FTXY / "ppo_ftxy_s0_0"
-    assert [c.timesteps for c in found] == [150_000, 30_000, 0]  # seed 2's own choice is the start
+        assert _same_tensors(RESULTS / name / f"s{k}" / "policy.pt", folder / "policy.pt")
+    start = RESULTS / f"confirm_{name}" / f"ppo_{name}_s0_0"
+    assert [c.timesteps for c in found] == steps
     assert _same_tensors(start / "policy.pt", CARD.with_suffix(".pt"))
-    assert [c.kept for c in found] == [73, 53, 67] and bar.kept == 49
-    assert confirmed(found, bar.kept / bar.episodes).timesteps == 0
+    assert [c.kept for c in found] == kept and bar.kept == 49
+    assert max(kept) > kept[steps.index(0)]  # a fine-tuned seed kept more, and still does not ship:
+    assert confirmed(found, bar.kept / bar.episodes).timesteps == 0  # above the bar, closeness decides
     shipped = CANDIDATES_FTYZ / "ppo_ftyz_s1_90000" / "nominal" / "episodes.csv"
     assert _outcomes(start / "nominal" / "episodes.csv") == _outcomes(shipped)
 
