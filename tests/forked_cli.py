@@ -1,7 +1,7 @@
 """Many command lines from one warm interpreter, each in a process of its own.
 
 A cold ``python studies/<name>.py`` spends about 5 s importing torch, scipy and matplotlib before it
-reads its first argument, which made the bad-input tests most of the suite's time. ``run_many``
+reads its first argument: 48 bad-input cases cost about 5 min of a 12.7 min suite. ``run_many``
 starts one runner (this file), which imports the scripts' modules once and then forks a child per
 call; the child runs the script as ``__main__`` exactly as ``python studies/<name>.py ARGS`` would
 (argv, working folder, ``sys.path[0]``), so its exit status, stdout and stderr are a real
