@@ -222,7 +222,7 @@ class _Run:
             x = norm.apply(obs) if norm is not None else obs
             return int(policy.predict(x, deterministic=True)[0])
 
-        score = evaluate(choose, self.eval_config, self.seeds, model.num_timesteps)
+        score = evaluate(choose, self.eval_config, self.seeds, model.num_timesteps, self.setup.training.yaw_fraction)
         self.logs.append(self.logs.evaluations, score.row())
         return score
 

@@ -80,9 +80,10 @@ def evaluation_config(config: EnvConfig, max_steps: int = SELECTION_MAX_STEPS) -
 
 
 def evaluate(choose: Callable[[np.ndarray], int], config: EnvConfig, seeds: Sequence[int],
-             timesteps: int = 0) -> SelectionScore:
-    """Fly ``choose`` (raw observation -> action index) on one episode per seed."""
-    env = DiscreteActions(ActiveTrackingEnv(config))
+             timesteps: int = 0, yaw_fraction: float = 0.5) -> SelectionScore:
+    """Fly ``choose`` (raw observation -> action index) on one episode per seed, with the action
+    table's turns at ``yaw_fraction`` of the yaw-rate limit (the policy's own)."""
+    env = DiscreteActions(ActiveTrackingEnv(config), yaw_fraction=yaw_fraction)
     desired = config.scenario.desired_distance
     kept, errors, lengths, returns = 0, [], [], []
     try:

@@ -95,7 +95,7 @@ class PpoHyperparameters:
 
 @dataclass(frozen=True)
 class TrainingOptions:
-    """Training-only help; none of it changes the task or the evaluation reward.
+    """Training help, and two named deviations from the paper's task (``distance_weight``, ``yaw_fraction``).
 
     ``max_steps``: training episode length (the paper 500, evaluation 1000). ``shaping``: the
     potential-based distance shaping coefficient per metre (0: the paper's reward only).
@@ -114,7 +114,12 @@ class TrainingOptions:
     training only, for a policy that loses most of its targets in the vertical plane.
     ``jitter_scale``: the training envs' detector box jitter (``sensing.jitter_px`` and
     ``jitter_frac``) times this, so a policy trained on YOLO-like boxes meets the noisier boxes of
-    YOLO-KCF in training; selection and the studies keep the fitted model."""
+    YOLO-KCF in training; selection and the studies keep the fitted model.
+    ``yaw_fraction``: the turn rate of the action table's turning actions, in units of the yaw-rate
+    limit (0.5: the paper's 30 deg/s). Unlike everything above it changes the actions themselves,
+    so it is carried by the policy's card: selection, confirmation and the studies fly the table
+    the policy was trained with. A named deviation, for a policy that loses sideways targets which
+    sweep across the view faster than 30 deg/s; the other controllers turn at up to the limit."""
 
     max_steps: int = 500
     shaping: float = 0.0
@@ -125,8 +130,11 @@ class TrainingOptions:
     mix: str = ""
     yz_fraction: float = 0.5
     jitter_scale: float = 1.0
+    yaw_fraction: float = 0.5
 
     def __post_init__(self) -> None:
+        if not (math.isfinite(self.yaw_fraction) and 0 < self.yaw_fraction <= 1):
+            raise ConfigError(f"training.yaw_fraction={self.yaw_fraction} is invalid: allowed a number in (0, 1]")
         if not (math.isfinite(self.jitter_scale) and self.jitter_scale > 0):
             raise ConfigError(f"training.jitter_scale={self.jitter_scale} is invalid: allowed a number > 0")
         if self.max_steps < 1:
@@ -245,7 +253,7 @@ class TrainingSetup:
         return dataclasses.replace(config, sensing=sensing)
 
     def card(self, training: dict[str, Any], normalization: ObservationNormalization | None) -> PolicyCard:
-        return PolicyCard(self.env_config().observation, 1.0, 0.5, training, normalization)
+        return PolicyCard(self.env_config().observation, 1.0, self.training.yaw_fraction, training, normalization)
 
 
 def initial_weights(model: Any, path: Path) -> None:
@@ -269,9 +277,10 @@ def initial_weights(model: Any, path: Path) -> None:
 
 def env_factory(config: EnvConfig, shaping: float = 0.0, gamma: float = 0.99,
                 distance_weight: float = 1.0, mix: tuple[str, ...] = (),
-                yz_fraction: float | None = None, centring: float = 0.0) -> Callable[[], gym.Env]:
+                yz_fraction: float | None = None, centring: float = 0.0,
+                yaw_fraction: float = 0.5) -> Callable[[], gym.Env]:
     """A picklable maker of one discrete-action training env (for SubprocVecEnv workers)."""
-    return _EnvMaker(config, shaping, gamma, distance_weight, mix, yz_fraction, centring)
+    return _EnvMaker(config, shaping, gamma, distance_weight, mix, yz_fraction, centring, yaw_fraction)
 
 
 class MixedManeuvers(gym.Wrapper):
@@ -372,9 +381,10 @@ class _EnvMaker:
     mix: tuple[str, ...] = ()
     yz_fraction: float | None = None
     centring: float = 0.0
+    yaw_fraction: float = 0.5
 
     def __call__(self) -> gym.Env:
-        env: gym.Env = DiscreteActions(ActiveTrackingEnv(self.config))
+        env: gym.Env = DiscreteActions(ActiveTrackingEnv(self.config), yaw_fraction=self.yaw_fraction)
         if self.mix:
             env = MixedManeuvers(env, self.mix, self.yz_fraction)
         if self.shaping > 0 or self.centring > 0 or self.distance_weight != 1.0:
@@ -392,7 +402,7 @@ def make_vec(setup: TrainingSetup, seed: int, n_envs: int | None = None, monitor
     t = setup.training
     names, yz_fraction = t.maneuver_draw(setup.distribution)
     maker = env_factory(setup.training_env_config(), t.shaping, setup.sb3.gamma, t.distance_weight, names,
-                        yz_fraction, t.centring)
+                        yz_fraction, t.centring, t.yaw_fraction)
     venv = make_vec_env(maker, n_envs=n, seed=seed, vec_env_cls=cls, vec_env_kwargs=kwargs,
                         monitor_dir=monitor_dir, monitor_kwargs={"override_existing": not append_monitor})
     if t.normalize_observation or t.normalize_reward:

@@ -17,6 +17,7 @@ from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
 from sim.maneuvers import SineManeuver
 from studies.train_ppo import parser, train
+from studies.training import ppo_selection
 from studies.training.ppo_selection import evaluation_config
 from studies.training.ppo_setup import (
     RECIPES,
@@ -32,6 +33,7 @@ from studies.training.ppo_setup import (
 )
 
 HOVER = 12
+TURN_LEFT = 2
 
 
 def test_distance_shaping_adds_gamma_phi_next_minus_phi_and_zero_potential_when_terminal():
@@ -289,3 +291,45 @@ def test_jitter_scale_widens_the_training_envs_box_errors_only():
     assert compared >= 10  # the comparison really ran on detected frames
     with pytest.raises(ConfigError, match="training.jitter_scale=0.0 is invalid: allowed a number > 0"):
         TrainingOptions(jitter_scale=0.0)
+
+
+def test_yaw_fraction_sets_the_turns_of_training_selection_and_the_card(monkeypatch):
+    """One turn rate for the training envs, the selection's env and the card the controller reads;
+    the paper's 30 deg/s (0.5 of the limit) stays the default."""
+    setup = TrainingSetup(recipe="authors", n_envs=1, vec_env="dummy", training=TrainingOptions(yaw_fraction=1.0))
+    venv = make_vec(setup, 0)
+    wrapper = venv.envs[0].env
+    while not isinstance(wrapper, DiscreteActions):
+        wrapper = wrapper.env
+    assert wrapper.commands[TURN_LEFT].tolist() == [0.0, 0.0, 0.0, 1.0]
+    venv.close()
+    assert setup.card({}, None).yaw_fraction == 1.0
+    assert TrainingSetup(recipe="authors").card({}, None).yaw_fraction == 0.5
+    seen: list[float] = []
+
+    class Recording(DiscreteActions):
+        def __init__(self, env, linear_fraction=1.0, yaw_fraction=0.5):
+            seen.append(yaw_fraction)
+            super().__init__(env, linear_fraction, yaw_fraction)
+
+    monkeypatch.setattr(ppo_selection, "DiscreteActions", Recording)
+    ppo_selection.evaluate(lambda obs: HOVER, evaluation_config(setup.env_config(), 2), [10000], yaw_fraction=1.0)
+    assert seen == [1.0]
+    with pytest.raises(ConfigError, match=r"training.yaw_fraction=0.0 is invalid: allowed a number in \(0, 1\]"):
+        TrainingOptions(yaw_fraction=0.0)
+
+
+def test_a_full_rate_turn_turns_the_chaser_twice_as_far():
+    """20 steps of turn_left from the same start: the yaw-rate loop is linear below the limit, so
+    the heading change doubles with the commanded rate; 5 % covers the loop's lag and the physics."""
+    turned = []
+    for fraction in (0.5, 1.0):
+        env = DiscreteActions(ActiveTrackingEnv(EnvConfig(perception="projected")), yaw_fraction=fraction)
+        _, info = env.reset(seed=3)
+        start = info["measurement"].yaw
+        for _ in range(20):
+            _, _, _, _, info = env.step(TURN_LEFT)
+        turned.append(math.remainder(info["measurement"].yaw - start, 2 * math.pi))
+        env.close()
+    assert turned[0] > 0.1
+    assert turned[1] / turned[0] == pytest.approx(2.0, rel=0.05)
