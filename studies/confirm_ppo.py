@@ -30,12 +30,13 @@ import dataclasses
 import json
 import subprocess
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from controllers.atomic_files import write_text_atomic
 from controllers.policy_file import read_state_dict
-from controllers.ppo import PolicyCard
+from controllers.ppo import PolicyCard, read_card
 from controllers.typed_config import ConfigError
 from sim.frontends import FRONT_ENDS
 from studies.figures.learning_curves import read_rows, run_bar
@@ -51,7 +52,7 @@ from studies.training.ppo_confirmation import (
     confirmed,
     top_checkpoints,
 )
-from studies.training.ppo_setup import checkpoint_normalization, checkpoint_path, load_setup
+from studies.training.ppo_setup import TrainingSetup, checkpoint_normalization, checkpoint_path, load_setup
 from studies.training.recipe_choice import Baseline, read_baseline
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -114,28 +115,69 @@ def candidate_rows(folder: Path, top: int, with_start: bool, starts: set[str]) -
     return chosen + [r for r in rows if int(r["timesteps"]) == 0 and r not in chosen]
 
 
+@dataclass(frozen=True)
+class Flight:
+    """One candidate to export and fly: its evaluation row, weights, destination and card."""
+
+    row: dict[str, float]
+    source: Path
+    policy: Path
+    card: PolicyCard
+    start: bool
+
+
+def flight_plan(folder: Path, out: Path, top: int, with_start: bool, starts: set[str]) -> list[Flight]:
+    """``folder``'s candidates (``candidate_rows``). A run that flies another action table than its
+    start (``training.yaw_fraction``) offers its step 0 as its own candidate, on its own table, and
+    the start is flown apart, on the start's own card, once per start file (``OUT/<run>_start``)."""
+    setup = load_setup(folder)
+    start = start_card(setup) if with_start else None
+    own_table = start is None or _actions(start) == _actions(setup.card({}, None))
+    plan = [Flight(row, checkpoint_path(folder, int(row["timesteps"])),
+                   out / f"{folder.name}_{int(row['timesteps'])}" / "policy.pt",
+                   _candidate_card(folder, int(row["timesteps"])),
+                   bool(with_start and own_table and setup.init and int(row["timesteps"]) == 0))
+            for row in candidate_rows(folder, top, with_start and own_table, starts)]
+    if start is not None and not own_table and setup.init_sha256 not in starts:
+        starts.add(setup.init_sha256)
+        plan.append(Flight(start.training["selection"]["selected"], ROOT / setup.init,
+                           out / f"{folder.name}_start" / "policy.pt", start, True))
+    return plan
+
+
 def candidates(folder: Path, out: Path, top: int, workers: int, with_start: bool = False,
                starts: set[str] | None = None, perception: str | None = None) -> list[Candidate]:
-    """``folder``'s candidates (``candidate_rows``), each exported and flown on the confirmation episodes
+    """``folder``'s candidates (``flight_plan``), each exported and flown on the confirmation episodes
     with ``perception`` (default: the run's own)."""
     setup = load_setup(folder)
     seed, perception = setup.seed, perception or setup.perception
     found = []
-    for row in candidate_rows(folder, top, with_start, starts if starts is not None else set()):
-        timesteps = int(row["timesteps"])
-        policy = out / f"{folder.name}_{timesteps}" / "policy.pt"
-        if not policy.exists():
-            export_policy(checkpoint_path(folder, timesteps), policy, _candidate_card(folder, timesteps))
-        study = policy.parent / "nominal"
-        config = {"ppo": {"policy": str(policy)}}
+    for f in flight_plan(folder, out, top, with_start, starts if starts is not None else set()):
+        if not f.policy.exists():
+            export_policy(f.source, f.policy, f.card)
+        study = f.policy.parent / "nominal"
+        config = {"ppo": {"policy": str(f.policy)}}
         try:
             score = read_baseline(study, "ppo", confirmation_seeds(), config, perception)
         except (FileNotFoundError, ValueError):
-            _fly(policy, study, workers, perception)
+            _fly(f.policy, study, workers, perception)
             score = read_baseline(study, "ppo", confirmation_seeds(), config, perception)
-        found.append(Candidate(folder.name, seed, timesteps, int(row["kept"]), int(row["episodes"]),
-                               float(row["mean_abs_error"]), score.kept, score.episodes, score.mean_abs_error))
+        found.append(Candidate(folder.name, seed, 0 if f.start else int(f.row["timesteps"]), int(f.row["kept"]),
+                               int(f.row["episodes"]), float(f.row["mean_abs_error"]), score.kept, score.episodes,
+                               score.mean_abs_error, f.start))
     return found
+
+
+def start_card(setup: TrainingSetup) -> PolicyCard | None:
+    """The card beside a fine-tune's ``--init`` file (None for a fresh run or a start without one)."""
+    if not setup.init:
+        return None
+    beside = (ROOT / setup.init).with_suffix(".json")
+    return read_card(beside) if beside.is_file() else None
+
+
+def _actions(card: PolicyCard) -> tuple[float, float]:
+    return card.linear_fraction, card.yaw_fraction
 
 
 COLUMNS = ("run", "seed", "step", "selection kept", "selection mean |d - d*| (m)", "confirmation kept",
@@ -143,8 +185,9 @@ COLUMNS = ("run", "seed", "step", "selection kept", "selection mean |d - d*| (m)
 
 
 def table(found: list[Candidate], chosen: Candidate, baseline: Baseline, perception: str = "projected") -> str:
-    rows = [[c.run, str(c.seed), str(c.timesteps), f"{c.selection_kept}/{c.selection_episodes}",
-             f"{c.selection_error:.2f}", f"{c.kept}/{c.episodes}", f"{c.mean_abs_error:.2f}",
+    rows = [[c.run, str(c.seed), "0 (start)" if c.start else str(c.timesteps),
+             f"{c.selection_kept}/{c.selection_episodes}", f"{c.selection_error:.2f}", f"{c.kept}/{c.episodes}",
+             f"{c.mean_abs_error:.2f}",
              "**yes**" if c == chosen else "no"] for c in found]
     note = (f"\nThe bar: the {baseline.controller} keeps {baseline.kept}/{baseline.episodes} of the confirmation "
             f"episodes (seeds {CONFIRMATION_SEED}-{CONFIRMATION_SEED + baseline.episodes - 1}, {perception} "
@@ -212,7 +255,7 @@ def main() -> int:
     sys.stdout.write(text)
     if args.table:
         write_text_atomic(args.table, text)
-    if args.ship and chosen.timesteps == 0 and load_setup(next(f for f in args.runs if f.name == chosen.run)).init:
+    if args.ship and chosen.start:
         sys.stdout.write("the start is confirmed: the shipped policy stays\n")
     elif args.ship:
         path = ship(args.ship, found, chosen, baseline, args.runs, args.top, perception)

@@ -51,9 +51,12 @@ class Candidate:
     kept: int
     episodes: int
     mean_abs_error: float
+    start: bool = False  # the policy a fine-tune began from, on its own card
 
-    def key(self, bar: float) -> tuple[float, float, int, int]:
-        return (*selection_key(self.kept, self.episodes, self.mean_abs_error, bar), -self.timesteps, -self.seed)
+    def key(self, bar: float) -> tuple[float, float, int, bool, int]:
+        """Larger ships: the selection key, then the earliest step, the start, the lowest seed."""
+        return (*selection_key(self.kept, self.episodes, self.mean_abs_error, bar), -self.timesteps, self.start,
+                -self.seed)
 
 
 def confirmed(candidates: Sequence[Candidate], bar: float) -> Candidate:

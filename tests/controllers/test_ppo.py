@@ -292,3 +292,48 @@ def test_a_fine_tune_ships_only_over_its_start_and_its_card_keeps_the_starts_rec
     assert card["setup"]["perception"] == "projected" and card["confirmation"]["perception"] == "yolo_kcf"
     with pytest.raises(ValueError, match="allowed only a fine-tune of the shipped policy"):
         ship(dest, [chosen], chosen, Baseline("pid", 49, 100, 1.06), [fine_tuned], 1)  # dest now holds another
+
+
+@pytest.fixture(scope="module")
+def fast_turning(tmp_path_factory) -> Path:
+    """The ``fine_tuned`` run with the table's turns at the full yaw-rate limit."""
+    out = tmp_path_factory.mktemp("ftyaw") / "ppo_ftyaw_s0"
+    train(parser().parse_args(["--out", str(out), "--steps", "512", "--n-envs", "1", "--eval-every", "0",
+                               "--eval-episodes", "1", "--eval-max-steps", "30", "--init", str(SHIPPED_POLICY),
+                               "--no-tensorboard", "--quiet", "--set", "sb3.n_steps=256", "--set", "sb3.n_epochs=1",
+                               "--set", "training.yaw_fraction=1.0"]))
+    return out
+
+
+def test_a_fine_tune_on_another_table_flies_its_step_0_on_its_table_and_the_start_on_its_own(
+        fast_turning, fine_tuned, tmp_path):
+    """The start is the shipped policy as it was trained (30 deg/s turns): a run that turns at 60 deg/s
+    offers its step 0 as its own candidate and the start apart, once; a run on the start's table offers
+    its step 0 as the start, as before."""
+    from sim.discrete import DiscreteActions
+    from studies.confirm_ppo import flight_plan
+
+    assert load_card(fast_turning / "policy.pt").yaw_fraction == 1.0
+    env = ActiveTrackingEnv()
+    sc = env.config.scenario
+    ctl = PpoPolicy(PpoConfig(policy=str(fast_turning / "policy.pt")))
+    ctl.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits))
+    trained_table = DiscreteActions(env, yaw_fraction=1.0).commands
+    _, info = env.reset(seed=3)
+    for _ in range(20):  # each command is the training env's action of the same index
+        cmd = ctl.act(info["measurement"])
+        np.testing.assert_allclose(env.command_to_action(cmd), trained_table[ctl.last_action], atol=1e-6)
+        _, _, _, _, info = env.step(env.command_to_action(cmd))
+    env.close()
+    assert action_commands(env.limits, 1.0, 1.0)[2].yaw_rate == pytest.approx(env.limits.yaw_rate)  # turn_left
+    starts: set[str] = set()
+    plan = flight_plan(fast_turning, tmp_path, 2, True, starts)
+    own, start = [f for f in plan if not f.start], [f for f in plan if f.start]
+    assert sorted(int(f.row["timesteps"]) for f in own) == [0, 512]
+    assert all(f.card.yaw_fraction == 1.0 for f in own)
+    assert len(start) == 1 and start[0].card.yaw_fraction == 0.5 and start[0].source == SHIPPED_POLICY
+    assert start[0].policy == tmp_path / "ppo_ftyaw_s0_start" / "policy.pt"
+    assert start[0].row["kept"] == load_card(SHIPPED_POLICY).training["selection"]["selected"]["kept"]
+    assert [f.start for f in flight_plan(fast_turning, tmp_path, 2, True, starts)] == [False, False]  # once
+    same = flight_plan(fine_tuned, tmp_path, 2, True, set())
+    assert [(int(f.row["timesteps"]), f.start, f.card.yaw_fraction) for f in same if f.start] == [(0, True, 0.5)]
