@@ -48,6 +48,7 @@ from studies.training.ppo_confirmation import (
     CONFIRMATION_SEED,
     CONFIRMATION_TOP,
     Candidate,
+    candidate_name,
     confirmation_seeds,
     confirmed,
     top_checkpoints,
@@ -129,20 +130,35 @@ class Flight:
 def flight_plan(folder: Path, out: Path, top: int, with_start: bool, starts: set[str]) -> list[Flight]:
     """``folder``'s candidates (``candidate_rows``). A run that flies another action table than its
     start (``training.yaw_fraction``) offers its step 0 as its own candidate, on its own table, and
-    the start is flown apart, on the start's own card, once per start file (``OUT/<run>_start``)."""
+    the start is flown apart, on the start's own card, once per start file (``OUT/<run>_start``,
+    ``Flight.start``); on the start's table, step 0 is the start, as before (``OUT/<run>_0``)."""
     setup = load_setup(folder)
-    start = start_card(setup) if with_start else None
-    own_table = start is None or _actions(start) == _actions(setup.card({}, None))
+    own_table = on_starts_table(setup)
     plan = [Flight(row, checkpoint_path(folder, int(row["timesteps"])),
-                   out / f"{folder.name}_{int(row['timesteps'])}" / "policy.pt",
-                   _candidate_card(folder, int(row["timesteps"])),
-                   bool(with_start and own_table and setup.init and int(row["timesteps"]) == 0))
+                   out / candidate_name({"run": folder.name, "timesteps": int(row["timesteps"])}) / "policy.pt",
+                   _candidate_card(folder, int(row["timesteps"])), False)
             for row in candidate_rows(folder, top, with_start and own_table, starts)]
-    if start is not None and not own_table and setup.init_sha256 not in starts:
+    start = start_card(setup)
+    if with_start and start is not None and not own_table and setup.init_sha256 not in starts:
         starts.add(setup.init_sha256)
         plan.append(Flight(start.training["selection"]["selected"], ROOT / setup.init,
-                           out / f"{folder.name}_start" / "policy.pt", start, True))
+                           out / candidate_name({"run": folder.name, "start": True}) / "policy.pt", start, True))
     return plan
+
+
+def on_starts_table(setup: TrainingSetup) -> bool:
+    """Whether a run flies its start's action table (a fresh run, or a start without a card, does)."""
+    start = start_card(setup)
+    return start is None or _actions(start) == _actions(setup.card({}, None))
+
+
+def is_start(chosen: Candidate, runs: list[Path]) -> bool:
+    """Whether the confirmed candidate is the policy the fine-tune began from: flown apart, or the
+    step 0 of a run on the start's own table (the same tensors and the same actions)."""
+    if chosen.start:
+        return True
+    setup = load_setup(next(f for f in runs if f.name == chosen.run))
+    return chosen.timesteps == 0 and bool(setup.init) and on_starts_table(setup)
 
 
 def candidates(folder: Path, out: Path, top: int, workers: int, with_start: bool = False,
@@ -255,7 +271,7 @@ def main() -> int:
     sys.stdout.write(text)
     if args.table:
         write_text_atomic(args.table, text)
-    if args.ship and chosen.start:
+    if args.ship and is_start(chosen, args.runs):
         sys.stdout.write("the start is confirmed: the shipped policy stays\n")
     elif args.ship:
         path = ship(args.ship, found, chosen, baseline, args.runs, args.top, perception)

@@ -12,6 +12,7 @@ candidate that scores best by the selection's key ships, with the bar set by the
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -53,10 +54,21 @@ class Candidate:
     mean_abs_error: float
     start: bool = False  # the policy a fine-tune began from, on its own card
 
+    @property
+    def name(self) -> str:
+        """Its folder under the confirmation's ``--out``: ``<run>_<step>``, or ``<run>_start``."""
+        return candidate_name(dataclasses.asdict(self))
+
     def key(self, bar: float) -> tuple[float, float, int, bool, int]:
         """Larger ships: the selection key, then the earliest step, the start, the lowest seed."""
         return (*selection_key(self.kept, self.episodes, self.mean_abs_error, bar), -self.timesteps, self.start,
                 -self.seed)
+
+
+def candidate_name(record: dict[str, Any]) -> str:
+    """A candidate's folder name from its card record (``run``, ``timesteps`` and, for a start flown
+    apart from its runs' step 0, ``start``)."""
+    return f"{record['run']}_start" if record.get("start") else f"{record['run']}_{record['timesteps']}"
 
 
 def confirmed(candidates: Sequence[Candidate], bar: float) -> Candidate:

@@ -311,7 +311,8 @@ def test_a_fine_tune_on_another_table_flies_its_step_0_on_its_table_and_the_star
     offers its step 0 as its own candidate and the start apart, once; a run on the start's table offers
     its step 0 as the start, as before."""
     from sim.discrete import DiscreteActions
-    from studies.confirm_ppo import flight_plan
+    from studies.confirm_ppo import flight_plan, is_start
+    from studies.training.ppo_confirmation import Candidate
 
     assert load_card(fast_turning / "policy.pt").yaw_fraction == 1.0
     env = ActiveTrackingEnv()
@@ -336,4 +337,13 @@ def test_a_fine_tune_on_another_table_flies_its_step_0_on_its_table_and_the_star
     assert start[0].row["kept"] == load_card(SHIPPED_POLICY).training["selection"]["selected"]["kept"]
     assert [f.start for f in flight_plan(fast_turning, tmp_path, 2, True, starts)] == [False, False]  # once
     same = flight_plan(fine_tuned, tmp_path, 2, True, set())
-    assert [(int(f.row["timesteps"]), f.start, f.card.yaw_fraction) for f in same if f.start] == [(0, True, 0.5)]
+    assert sorted(int(f.row["timesteps"]) for f in same) == [0, 512] and not any(f.start for f in same)
+    assert all(f.card.yaw_fraction == 0.5 for f in same)
+
+    def step_0(run: Path, start: bool = False) -> Candidate:
+        return Candidate(run.name, 0, 0, 1, 1, 2.0, 60, 100, 2.5, start)
+
+    runs = [fast_turning, fine_tuned]
+    assert is_start(step_0(fine_tuned), runs)  # the same tensors on the same table: the start
+    assert not is_start(step_0(fast_turning), runs)  # the same tensors turning faster: a candidate of its own
+    assert is_start(step_0(fast_turning, start=True), runs)
