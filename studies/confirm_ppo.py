@@ -141,7 +141,9 @@ def flight_plan(folder: Path, out: Path, top: int, with_start: bool, starts: set
     start = start_card(setup)
     if with_start and start is not None and not own_table and setup.init_sha256 not in starts:
         starts.add(setup.init_sha256)
-        plan.append(Flight(start.training["selection"]["selected"], ROOT / setup.init,
+        unscored = {"timesteps": 0, "kept": 0, "episodes": 0, "mean_abs_error": 0.0}  # not by these runs' table
+        selected = start.training.get("selection", {}).get("selected", unscored)
+        plan.append(Flight(selected, ROOT / setup.init,
                            out / candidate_name({"run": folder.name, "start": True}) / "policy.pt", start, True))
     return plan
 
@@ -202,7 +204,8 @@ COLUMNS = ("run", "seed", "step", "selection kept", "selection mean |d - d*| (m)
 
 def table(found: list[Candidate], chosen: Candidate, baseline: Baseline, perception: str = "projected") -> str:
     rows = [[c.run, str(c.seed), "0 (start)" if c.start else str(c.timesteps),
-             f"{c.selection_kept}/{c.selection_episodes}", f"{c.selection_error:.2f}", f"{c.kept}/{c.episodes}",
+             f"{c.selection_kept}/{c.selection_episodes}" if c.selection_episodes else "-",
+             f"{c.selection_error:.2f}" if c.selection_episodes else "-", f"{c.kept}/{c.episodes}",
              f"{c.mean_abs_error:.2f}",
              "**yes**" if c == chosen else "no"] for c in found]
     note = (f"\nThe bar: the {baseline.controller} keeps {baseline.kept}/{baseline.episodes} of the confirmation "

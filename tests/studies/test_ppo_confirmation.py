@@ -133,40 +133,60 @@ def test_the_shipped_policy_is_the_end_of_a_chain_of_committed_confirmations():
     assert _same_tensors(CARD.with_suffix(".pt"), chosen_policy)
 
 
-UNSHIPPED = {  # fine-tune: each seed's selected step, and the confirmation's kept of 100 in seed order
+UNSHIPPED = {  # fine-tune: each seed's selected step and its confirmation's kept of 100, in seed order
     "ftxy": ([150_000, 30_000, 0], [73, 53, 67]),  # seed 2's own choice is the start
     "ftc": ([0, 60_000, 150_000], [67, 68, 72]),  # seed 0's own choice is the start
+    "ftyaw": ([30_000, 0, 60_000], [54, 42, 57]),  # turns at 60 deg/s: seed 1's step 0 is not the start
 }
+START_KEPT = 67  # the shipped policy on the 100 confirmation episodes, full pipeline
 
 
 @pytest.mark.parametrize("name", UNSHIPPED)
 def test_the_unshipped_fine_tune_confirmations_keep_the_start(name):
     """The confirmations that shipped nothing, judged again from the committed studies: the
     candidates are each seed's selected checkpoint (its own evaluations) and the start, flown once
-    with the same tensors as the shipped policy and reproducing its own confirmation episodes; the
-    rule's key keeps the start, though fine-tuned seeds kept more of the 100 episodes."""
+    with the same tensors as the shipped policy and reproducing its own confirmation episodes (a
+    run on another action table offers its step 0 as its own, and the start flies apart); the
+    rule's key keeps the start, whether a fine-tuned seed kept more of the 100 episodes or fewer."""
+    from studies.confirm_ppo import on_starts_table
+    from studies.training.ppo_confirmation import candidate_name
+    from studies.training.ppo_setup import load_setup
+
     steps, kept = UNSHIPPED[name]
     bar = read_baseline(PID_FULL, "pid", confirmation_seeds(), perception="yolo_kcf")
-    found = []
+    found, own_table = [], set()
     for k in range(3):
         with (RESULTS / name / f"s{k}" / "evaluations.csv").open() as f:
             rows = [{key: float(v) for key, v in r.items()} for r in csv.DictReader(f)]
         best = top_checkpoints(rows, SELECTION_BAR, top=1)[0]
         step = int(best["timesteps"])
-        folder = RESULTS / f"confirm_{name}" / f"ppo_{name}_s{0 if step == 0 else k}_{step}"
-        policy = str(folder.relative_to(ROOT) / "policy.pt")
-        score = read_baseline(folder / "nominal", "ppo", confirmation_seeds(), {"ppo": {"policy": policy}}, "yolo_kcf")
+        own = on_starts_table(load_setup(RESULTS / name / f"s{k}"))
+        own_table.add(own)
+        run = f"ppo_{name}_s{0 if step == 0 and own else k}"  # step 0 on the start's table: flown once
+        folder = RESULTS / f"confirm_{name}" / candidate_name({"run": run, "timesteps": step})
+        score = _confirmation_score(folder)
         found.append(Candidate(f"ppo_{name}_s{k}", k, step, int(best["kept"]), 20, best["mean_abs_error"],
                                score.kept, score.episodes, score.mean_abs_error))
         assert _same_tensors(RESULTS / name / f"s{k}" / "policy.pt", folder / "policy.pt")
-    start = RESULTS / f"confirm_{name}" / f"ppo_{name}_s0_0"
-    assert [c.timesteps for c in found] == steps
+    assert len(own_table) == 1  # the three seeds fly one table
+    apart = not own_table.pop()
+    start = RESULTS / f"confirm_{name}" / candidate_name({"run": f"ppo_{name}_s0", "timesteps": 0, "start": apart})
+    if apart:
+        score = _confirmation_score(start)
+        found.append(Candidate(f"ppo_{name}_s0", 0, 0, 0, 0, 0.0, score.kept, score.episodes, score.mean_abs_error,
+                               True))
+    assert [c.timesteps for c in found[:3]] == steps and [c.kept for c in found[:3]] == kept
     assert _same_tensors(start / "policy.pt", CARD.with_suffix(".pt"))
-    assert [c.kept for c in found] == kept and bar.kept == 49
-    assert max(kept) > kept[steps.index(0)]  # a fine-tuned seed kept more, and still does not ship:
-    assert confirmed(found, bar.kept / bar.episodes).timesteps == 0  # above the bar, closeness decides
+    assert _confirmation_score(start).kept == START_KEPT and bar.kept == 49
+    chosen = confirmed(found, bar.kept / bar.episodes)  # kept decides below the bar, closeness above it
+    assert chosen.start if apart else chosen.timesteps == 0
     shipped = CANDIDATES_FTYZ / "ppo_ftyz_s1_90000" / "nominal" / "episodes.csv"
     assert _outcomes(start / "nominal" / "episodes.csv") == _outcomes(shipped)
+
+
+def _confirmation_score(folder: Path):
+    policy = str(folder.relative_to(ROOT) / "policy.pt")
+    return read_baseline(folder / "nominal", "ppo", confirmation_seeds(), {"ppo": {"policy": policy}}, "yolo_kcf")
 
 
 def _outcomes(episodes: Path) -> list[tuple[str, ...]]:
