@@ -14,7 +14,7 @@ from studies.harness.results import read_episodes
 from studies.harness.rollout import EpisodeResult
 from studies.reporting.formats import num, table
 from studies.reporting.sources import SourceError, read_json, study_summary
-from studies.training.ppo_confirmation import start_chain
+from studies.training.ppo_confirmation import candidate_name, start_chain
 
 RUN_COLUMNS = ("run", "recipe", "changes", "seed", "steps", "wall_min", "evaluations", "selected_step", "kept",
                "mean_abs_error")
@@ -251,14 +251,14 @@ def confirmation_table(card: Path, studies: Path, level: int = 0) -> str:
     c = chain[level]
 
     def errors(x: dict[str, Any]) -> dict[int, float]:
-        folder = studies / f"{x['run']}_{x['timesteps']}" / "nominal"
+        folder = studies / candidate_name(x) / "nominal"
         return {r.seed: r.metrics["mean_range_error"] for r in read_episodes(folder / "episodes.csv")
                 if r.controller == "ppo"}
 
     chosen = errors(c["chosen"])
     rows = []
     for x in c["candidates"]:
-        shipped = {"run": x["run"], "timesteps": x["timesteps"]} == c["chosen"]
+        shipped = {"run": x["run"], "timesteps": x["timesteps"]} == c["chosen"] and not x.get("start")
         if shipped:
             paired = "-"
         else:

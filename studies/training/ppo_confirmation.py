@@ -12,7 +12,6 @@ candidate that scores best by the selection's key ships, with the bar set by the
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -52,12 +51,7 @@ class Candidate:
     kept: int
     episodes: int
     mean_abs_error: float
-    start: bool = False  # the policy a fine-tune began from, on its own card
-
-    @property
-    def name(self) -> str:
-        """Its folder under the confirmation's ``--out``: ``<run>_<step>``, or ``<run>_start``."""
-        return candidate_name(dataclasses.asdict(self))
+    start: bool = False  # the fine-tune's start, flown apart from its runs' step 0 on its own card
 
     def key(self, bar: float) -> tuple[float, float, int, bool, int]:
         """Larger ships: the selection key, then the earliest step, the start, the lowest seed."""
