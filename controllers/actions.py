@@ -14,6 +14,8 @@ import numpy as np
 
 from controllers.base import Limits, VelocityCommand
 
+PAPER_YAW_FRACTION = 0.5  # the paper's 30 deg/s turns, in units of the 60 deg/s yaw-rate limit
+
 # (vx, vy, vz, yaw) in units of the axis limits; yaw in units of yaw_fraction * limit
 ACTION_TABLE: tuple[tuple[str, tuple[int, int, int, int]], ...] = (
     ("forward", (1, 0, 0, 0)),
@@ -37,14 +39,15 @@ def check_fractions(linear_fraction: float, yaw_fraction: float) -> None:
         raise ValueError(f"action fractions ({linear_fraction}, {yaw_fraction}) are invalid: allowed (0, 1]")
 
 
-def action_units(linear_fraction: float = 1.0, yaw_fraction: float = 0.5) -> np.ndarray:
+def action_units(linear_fraction: float = 1.0, yaw_fraction: float = PAPER_YAW_FRACTION) -> np.ndarray:
     """(13, 4) commands of the table in units of the limits (the env's action scale)."""
     check_fractions(linear_fraction, yaw_fraction)
     units = np.array([a for _, a in ACTION_TABLE], dtype=np.float64)
     return units * np.array([linear_fraction] * 3 + [yaw_fraction])
 
 
-def action_commands(limits: Limits, linear_fraction: float = 1.0, yaw_fraction: float = 0.5) -> list[VelocityCommand]:
+def action_commands(limits: Limits, linear_fraction: float = 1.0,
+                    yaw_fraction: float = PAPER_YAW_FRACTION) -> list[VelocityCommand]:
     """The table as velocity commands under ``limits``: what action ``i`` asks the chaser to do."""
     return [VelocityCommand.from_array(row * limits.as_array())
             for row in action_units(linear_fraction, yaw_fraction)]

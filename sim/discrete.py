@@ -5,11 +5,12 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from controllers.actions import ACTION_TABLE, action_units
+from controllers.actions import ACTION_TABLE, PAPER_YAW_FRACTION, action_units
 
 
 class DiscreteActions(gym.ActionWrapper):
-    def __init__(self, env: gym.Env, linear_fraction: float = 1.0, yaw_fraction: float = 0.5) -> None:
+    def __init__(self, env: gym.Env, linear_fraction: float = 1.0,
+                 yaw_fraction: float = PAPER_YAW_FRACTION) -> None:
         super().__init__(env)
         self.linear_fraction, self.yaw_fraction = linear_fraction, yaw_fraction
         self.commands = action_units(linear_fraction, yaw_fraction).astype(np.float32)

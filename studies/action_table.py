@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controllers.actions import action_units
+from controllers.actions import PAPER_YAW_FRACTION, action_units
 from controllers.base import ControllerContext
 from controllers.registry import make, resolve
 from sim import ActiveTrackingEnv, EnvConfig
@@ -79,7 +79,7 @@ def main() -> int:
     p.add_argument("--controllers", default="pid,mpc", help="comma-separated controllers (default: pid,mpc)")
     p.add_argument("--episodes", type=int, default=20, help="held-out episodes (default: 20, the selection's)")
     p.add_argument("--max-steps", type=int, default=SELECTION_MAX_STEPS, help="step limit (default: 1000)")
-    p.add_argument("--yaw-fractions", default="0.5",
+    p.add_argument("--yaw-fractions", default=str(PAPER_YAW_FRACTION),
                    help="comma-separated turn rates of the confining tables, in units of the yaw-rate limit "
                         "(default: 0.5, the paper's 30 deg/s)")
     args = p.parse_args()
@@ -100,7 +100,7 @@ def main() -> int:
         for fraction in (None, *fractions):
             flown = fly(name, fraction, seeds, args.max_steps)
             label = "its own" if fraction is None else "nearest of the 13 actions"
-            if fraction is not None and fractions != (0.5,):
+            if fraction is not None and fractions != (PAPER_YAW_FRACTION,):
                 label += f", turns {fraction * limit:.0f} deg/s"
             planes = ", ".join(f"{p} {k}/{n}" for p, (k, n) in flown.kept_by_plane.items())
             print(f"| {name} | {label} | {flown.kept}/{len(seeds)} | {planes} | {flown.mean_abs_error:.2f} "

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controllers.actions import PAPER_YAW_FRACTION
 from controllers.typed_config import ConfigError
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
@@ -80,7 +81,7 @@ def evaluation_config(config: EnvConfig, max_steps: int = SELECTION_MAX_STEPS) -
 
 
 def evaluate(choose: Callable[[np.ndarray], int], config: EnvConfig, seeds: Sequence[int],
-             timesteps: int = 0, yaw_fraction: float = 0.5) -> SelectionScore:
+             timesteps: int = 0, yaw_fraction: float = PAPER_YAW_FRACTION) -> SelectionScore:
     """Fly ``choose`` (raw observation -> action index) on one episode per seed, with the action
     table's turns at ``yaw_fraction`` of the yaw-rate limit (the policy's own)."""
     env = DiscreteActions(ActiveTrackingEnv(config), yaw_fraction=yaw_fraction)

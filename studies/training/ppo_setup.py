@@ -39,6 +39,7 @@ from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
 
+from controllers.actions import PAPER_YAW_FRACTION
 from controllers.policy_file import read_state_dict
 from controllers.ppo import ObservationNormalization, PolicyCard
 from controllers.typed_config import ConfigError, from_dict, load_yaml, merge
@@ -130,7 +131,7 @@ class TrainingOptions:
     mix: str = ""
     yz_fraction: float = 0.5
     jitter_scale: float = 1.0
-    yaw_fraction: float = 0.5
+    yaw_fraction: float = PAPER_YAW_FRACTION
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.yaw_fraction) and 0 < self.yaw_fraction <= 1):
@@ -278,7 +279,7 @@ def initial_weights(model: Any, path: Path) -> None:
 def env_factory(config: EnvConfig, shaping: float = 0.0, gamma: float = 0.99,
                 distance_weight: float = 1.0, mix: tuple[str, ...] = (),
                 yz_fraction: float | None = None, centring: float = 0.0,
-                yaw_fraction: float = 0.5) -> Callable[[], gym.Env]:
+                yaw_fraction: float = PAPER_YAW_FRACTION) -> Callable[[], gym.Env]:
     """A picklable maker of one discrete-action training env (for SubprocVecEnv workers)."""
     return _EnvMaker(config, shaping, gamma, distance_weight, mix, yz_fraction, centring, yaw_fraction)
 
@@ -381,7 +382,7 @@ class _EnvMaker:
     mix: tuple[str, ...] = ()
     yz_fraction: float | None = None
     centring: float = 0.0
-    yaw_fraction: float = 0.5
+    yaw_fraction: float = PAPER_YAW_FRACTION
 
     def __call__(self) -> gym.Env:
         env: gym.Env = DiscreteActions(ActiveTrackingEnv(self.config), yaw_fraction=self.yaw_fraction)
