@@ -133,12 +133,12 @@ def flight_plan(folder: Path, out: Path, top: int, with_start: bool, starts: set
     the start is flown apart, on the start's own card, once per start file (``OUT/<run>_start``,
     ``Flight.start``); on the start's table, step 0 is the start, as before (``OUT/<run>_0``)."""
     setup = load_setup(folder)
-    own_table = on_starts_table(setup)
+    start = start_card(setup)
+    own_table = _same_table(start, setup)
     plan = [Flight(row, checkpoint_path(folder, int(row["timesteps"])),
                    out / candidate_name({"run": folder.name, "timesteps": int(row["timesteps"])}) / "policy.pt",
                    _candidate_card(folder, int(row["timesteps"])), False)
             for row in candidate_rows(folder, top, with_start and own_table, starts)]
-    start = start_card(setup)
     if with_start and start is not None and not own_table and setup.init_sha256 not in starts:
         starts.add(setup.init_sha256)
         unscored = {"timesteps": 0, "kept": 0, "episodes": 0, "mean_abs_error": 0.0}  # not by these runs' table
@@ -150,8 +150,7 @@ def flight_plan(folder: Path, out: Path, top: int, with_start: bool, starts: set
 
 def on_starts_table(setup: TrainingSetup) -> bool:
     """Whether a run flies its start's action table (a fresh run, or a start without a card, does)."""
-    start = start_card(setup)
-    return start is None or _actions(start) == _actions(setup.card({}, None))
+    return _same_table(start_card(setup), setup)
 
 
 def is_start(chosen: Candidate, runs: list[Path]) -> bool:
@@ -194,8 +193,9 @@ def start_card(setup: TrainingSetup) -> PolicyCard | None:
     return read_card(beside) if beside.is_file() else None
 
 
-def _actions(card: PolicyCard) -> tuple[float, float]:
-    return card.linear_fraction, card.yaw_fraction
+def _same_table(start: PolicyCard | None, setup: TrainingSetup) -> bool:
+    run = setup.card({}, None)
+    return start is None or (start.linear_fraction, start.yaw_fraction) == (run.linear_fraction, run.yaw_fraction)
 
 
 COLUMNS = ("run", "seed", "step", "selection kept", "selection mean |d - d*| (m)", "confirmation kept",
