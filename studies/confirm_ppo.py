@@ -22,6 +22,10 @@ start file, so a fine-tune ships only if it beats what it started from (``docs/p
     python studies/confirm_ppo.py runs/ppo_ft_s0 runs/ppo_ft_s1 runs/ppo_ft_s2 --top 1 --with-start \
         --baseline docs/results/ppo/confirm_pid_full --out docs/results/ppo/confirm_ft \
         --table docs/ppo_finetune_confirmation.md
+
+``--incumbent`` does the same for fresh runs: it flies the shipped policy on its own card, once, into
+``OUT/shipped_start``, so a recipe trained from scratch ships only if it beats the policy it would
+replace on the same episodes (``docs/ppo_scratch_turns.md``).
 """
 
 from __future__ import annotations
@@ -41,6 +45,7 @@ from controllers.typed_config import ConfigError
 from sim.frontends import FRONT_ENDS
 from studies.figures.learning_curves import read_rows, run_bar
 from studies.harness.cli import OneLineParser, run_cli
+from studies.harness.content_hash import sha256_file
 from studies.reporting.formats import table as markdown_table
 from studies.training.policy_export import copy_training_logs, export_policy
 from studies.training.ppo_confirmation import (
@@ -70,6 +75,9 @@ def parser() -> OneLineParser:
                    help=f"checkpoints per run, best by its selection (default: {CONFIRMATION_TOP})")
     p.add_argument("--with-start", action="store_true",
                    help="also fly step 0 of runs begun from --init (their start, once per start file)")
+    p.add_argument("--incumbent", type=Path,
+                   help="also fly this policy (the shipped ppo_policy.pt) on its own card, once: fresh runs "
+                        "ship only if they beat it (not with runs begun from --init: use --with-start)")
     p.add_argument("--perception", choices=list(FRONT_ENDS),
                    help="fly the confirmation with this perception (default: the one the runs trained on)")
     p.add_argument("--workers", type=int, default=0, help="case-study workers (default: 0 = one per core)")
@@ -141,11 +149,26 @@ def flight_plan(folder: Path, out: Path, top: int, with_start: bool, starts: set
             for row in candidate_rows(folder, top, with_start and own_table, starts)]
     if with_start and start is not None and not own_table and setup.init_sha256 not in starts:
         starts.add(setup.init_sha256)
-        unscored = {"timesteps": 0, "kept": 0, "episodes": 0, "mean_abs_error": 0.0}  # not by these runs' table
-        selected = start.training.get("selection", {}).get("selected", unscored)
+        selected = start.training.get("selection", {}).get("selected", UNSCORED)  # not by these runs' table
         plan.append(Flight(selected, ROOT / setup.init,
                            out / candidate_name({"run": folder.name, "start": True}) / "policy.pt", start, True))
     return plan
+
+
+INCUMBENT = "shipped"  # the run name of the policy that ``--incumbent`` flies
+UNSCORED = {"timesteps": 0, "kept": 0, "episodes": 0, "mean_abs_error": 0.0}  # a row the runs' selection never scored
+
+
+def incumbent_flight(policy: Path, out: Path, runs: list[Path]) -> Flight:
+    """The policy that fresh ``runs`` would replace, as a candidate on its own card, flown apart from them
+    (``OUT/shipped_start``) and winning ties; refused beside a fine-tune, whose start is ``--with-start``'s."""
+    begun = [f.name for f in runs if load_setup(f).init]
+    if begun:
+        raise ConfigError(f"--incumbent {policy}: {begun} began from --init: allowed only with fresh runs "
+                          "(a fine-tune's start is --with-start)")
+    card = read_card(policy.with_suffix(".json"))
+    return Flight(card.training.get("selection", {}).get("selected", UNSCORED), policy,
+                  out / candidate_name({"run": INCUMBENT, "start": True}) / "policy.pt", card, True)
 
 
 def on_starts_table(setup: TrainingSetup) -> bool:
@@ -167,22 +190,24 @@ def candidates(folder: Path, out: Path, top: int, workers: int, with_start: bool
     """``folder``'s candidates (``flight_plan``), each exported and flown on the confirmation episodes
     with ``perception`` (default: the run's own)."""
     setup = load_setup(folder)
-    seed, perception = setup.seed, perception or setup.perception
-    found = []
-    for f in flight_plan(folder, out, top, with_start, starts if starts is not None else set()):
-        if not f.policy.exists():
-            export_policy(f.source, f.policy, f.card)
-        study = f.policy.parent / "nominal"
-        config = {"ppo": {"policy": str(f.policy)}}
-        try:
-            score = read_baseline(study, "ppo", confirmation_seeds(), config, perception)
-        except (FileNotFoundError, ValueError):
-            _fly(f.policy, study, workers, perception)
-            score = read_baseline(study, "ppo", confirmation_seeds(), config, perception)
-        found.append(Candidate(folder.name, seed, 0 if f.start else int(f.row["timesteps"]), int(f.row["kept"]),
-                               int(f.row["episodes"]), float(f.row["mean_abs_error"]), score.kept, score.episodes,
-                               score.mean_abs_error, f.start))
-    return found
+    return [flown(f, folder.name, setup.seed, workers, perception or setup.perception)
+            for f in flight_plan(folder, out, top, with_start, starts if starts is not None else set())]
+
+
+def flown(f: Flight, run: str, seed: int, workers: int, perception: str) -> Candidate:
+    """``f`` exported and flown on the confirmation episodes (a finished study is read, not flown again)."""
+    if not f.policy.exists():
+        export_policy(f.source, f.policy, f.card)
+    study = f.policy.parent / "nominal"
+    config = {"ppo": {"policy": str(f.policy)}}
+    try:
+        score = read_baseline(study, "ppo", confirmation_seeds(), config, perception)
+    except (FileNotFoundError, ValueError):
+        _fly(f.policy, study, workers, perception)
+        score = read_baseline(study, "ppo", confirmation_seeds(), config, perception)
+    return Candidate(run, seed, 0 if f.start else int(f.row["timesteps"]), int(f.row["kept"]),
+                     int(f.row["episodes"]), float(f.row["mean_abs_error"]), score.kept, score.episodes,
+                     score.mean_abs_error, f.start)
 
 
 def start_card(setup: TrainingSetup) -> PolicyCard | None:
@@ -216,15 +241,18 @@ def table(found: list[Candidate], chosen: Candidate, baseline: Baseline, percept
 
 
 def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseline, runs: list[Path],
-         top: int, perception: str | None = None) -> Path:
+         top: int, perception: str | None = None, incumbent: Path | None = None) -> Path:
     """The confirmed checkpoint as ``dest/ppo_policy.pt``; its card is its run's, with the stage-1 row of
-    that checkpoint as the selection, the confirmation added and the shipped card's recipe choice kept."""
+    that checkpoint as the selection, the confirmation added and the shipped card's recipe choice kept.
+    A fresh run confirmed against the ``incumbent`` keeps the card it replaces under ``replaces``."""
     folder = next(f for f in runs if f.name == chosen.run)
     setup = load_setup(folder)
     shipped = json.loads((dest / "ppo_policy.json").read_text())
     choice = shipped["training"].get("recipe_choice")
     if setup.init:
-        _check_start(Path(setup.init), dest / "ppo_policy.pt")
+        _check_start(Path(setup.init), dest / "ppo_policy.pt", "the fine-tune started from")
+    elif incumbent is not None:
+        _check_start(incumbent, dest / "ppo_policy.pt", "the runs were confirmed against")
     elif not choice or chosen.run not in {r["run"] for r in choice["runs"]}:
         raise ValueError(f"--ship: {dest / 'ppo_policy.json'} records no recipe choice that judged {chosen.run} "
                          f"(ship the recipe with studies/ppo_runs.py --ship first)")
@@ -240,25 +268,29 @@ def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseli
         "baseline": dataclasses.asdict(baseline),
         "candidates": [dataclasses.asdict(c) for c in found],
         "chosen": {"run": chosen.run, "timesteps": chosen.timesteps}, "perception": perception or setup.perception,
-        "with_start": bool(setup.init)}
+        "with_start": bool(setup.init), "incumbent": str(incumbent) if incumbent is not None else None}
     training["recipe_choice"] = choice
     if setup.init:  # what the fine-tune started from: the card it replaces (its own start too), less the choice
         training["start"] = {"policy": setup.init, "sha256": setup.init_sha256,
                              **{k: v for k, v in shipped["training"].items() if k != "recipe_choice"}}
+    elif incumbent is not None:  # what the fresh run replaces, beaten on the same episodes
+        training["replaces"] = {"policy": str(incumbent), "sha256": sha256_file(incumbent),
+                                **{k: v for k, v in shipped["training"].items() if k != "recipe_choice"}}
     export_policy(checkpoint_path(folder, chosen.timesteps), dest / "ppo_policy.pt",
                   PolicyCard.from_json(card, str(folder / "policy.json")))
     copy_training_logs(folder, dest / "ppo_training")
     return dest / "ppo_policy.pt"
 
 
-def _check_start(start: Path, shipped: Path) -> None:
-    """A fine-tune ships only over the policy it started from (the same tensors)."""
+def _check_start(start: Path, shipped: Path, what: str) -> None:
+    """A fine-tune ships only over the policy it started from, a fresh run only over the policy it was
+    confirmed against (the same tensors)."""
     import torch
 
     a, b = read_state_dict(start), read_state_dict(shipped)
     if a.keys() != b.keys() or not all(torch.equal(a[k], b[k]) for k in a):
-        raise ValueError(f"--ship: the fine-tune started from {start}, which is not the shipped {shipped}: "
-                         f"allowed only a fine-tune of the shipped policy")
+        raise ValueError(f"--ship: {what} {start}, which is not the shipped {shipped}: "
+                         f"allowed only over the policy the candidates were judged against")
 
 
 def main() -> int:
@@ -266,18 +298,24 @@ def main() -> int:
     trained = run_perception(args.runs)  # the runs must share one, whichever the confirmation flies
     perception = args.perception or trained
     baseline = read_baseline(args.baseline, "pid", confirmation_seeds(), perception=perception)
+    incumbent = incumbent_flight(args.incumbent, args.out, args.runs) if args.incumbent is not None else None
+    if incumbent is not None and args.ship:  # refused before any flight, not after an hour of them
+        _check_start(incumbent.source, args.ship / "ppo_policy.pt", "the runs are confirmed against")
     starts: set[str] = set()
     found = [c for folder in args.runs
              for c in candidates(folder, args.out, args.top, args.workers, args.with_start, starts, perception)]
+    if incumbent is not None:
+        found.append(flown(incumbent, INCUMBENT, 0, args.workers, perception))
     chosen = confirmed(found, baseline.kept / baseline.episodes)
     text = table(found, chosen, baseline, perception)
     sys.stdout.write(text)
     if args.table:
         write_text_atomic(args.table, text)
     if args.ship and is_start(chosen, args.runs):
-        sys.stdout.write("the start is confirmed: the shipped policy stays\n")
+        who = "the incumbent" if incumbent is not None else "the start"
+        sys.stdout.write(f"{who} is confirmed: the shipped policy stays\n")
     elif args.ship:
-        path = ship(args.ship, found, chosen, baseline, args.runs, args.top, perception)
+        path = ship(args.ship, found, chosen, baseline, args.runs, args.top, perception, args.incumbent)
         sys.stdout.write(f"shipped {chosen.run} at {chosen.timesteps} steps: {path}\n")
     return 0
 

@@ -1,5 +1,6 @@
 """PPO: training runs, selects and resumes, the controller sees what the env sees, bad policy files fail clearly."""
 
+import dataclasses
 import json
 import shutil
 import subprocess
@@ -290,7 +291,7 @@ def test_a_fine_tune_ships_only_over_its_start_and_its_card_keeps_the_starts_rec
     assert card["confirmation"]["chosen"] == {"run": fine_tuned.name, "timesteps": 512}
     # trained on projected perception, confirmed (--perception) on the full pipeline: the card says which
     assert card["setup"]["perception"] == "projected" and card["confirmation"]["perception"] == "yolo_kcf"
-    with pytest.raises(ValueError, match="allowed only a fine-tune of the shipped policy"):
+    with pytest.raises(ValueError, match="allowed only over the policy the candidates were judged against"):
         ship(dest, [chosen], chosen, Baseline("pid", 49, 100, 1.06), [fine_tuned], 1)  # dest now holds another
 
 
@@ -347,3 +348,52 @@ def test_a_fine_tune_on_another_table_flies_its_step_0_on_its_table_and_the_star
     assert is_start(step_0(fine_tuned), runs)  # the same tensors on the same table: the start
     assert not is_start(step_0(fast_turning), runs)  # the same tensors turning faster: a candidate of its own
     assert is_start(step_0(fast_turning, start=True), runs)
+
+
+def test_fresh_runs_confirmed_against_the_incumbent_ship_only_over_it_and_keep_what_they_replace(
+        trained, fine_tuned, tmp_path):
+    """``--incumbent``: the shipped policy flies on its own card beside fresh runs, wins ties, is refused
+    beside a fine-tune (its start is ``--with-start``'s), and a fresh run that beats it ships with the
+    replaced card under ``replaces`` (not ``start``: it did not grow from those weights)."""
+    from studies.confirm_ppo import INCUMBENT, incumbent_flight, is_start, ship
+    from studies.training.ppo_confirmation import Candidate, confirmed
+    from studies.training.recipe_choice import Baseline
+
+    f = incumbent_flight(SHIPPED_POLICY, tmp_path, [trained])
+    assert f.start and f.source == SHIPPED_POLICY and f.policy == tmp_path / "shipped_start" / "policy.pt"
+    assert f.card.yaw_fraction == load_card(SHIPPED_POLICY).yaw_fraction
+    assert f.row["kept"] == load_card(SHIPPED_POLICY).training["selection"]["selected"]["kept"]
+    with pytest.raises(ConfigError, match=r"\['ppo_ft_s0'\] began from --init: allowed only with fresh runs"):
+        incumbent_flight(SHIPPED_POLICY, tmp_path, [trained, fine_tuned])
+    incumbent = Candidate(INCUMBENT, 0, 0, 12, 20, 2.47, 67, 100, 2.62, True)
+    fresh = Candidate(trained.name, 0, 3072, 1, 2, 2.0, 67, 100, 2.62)
+    assert confirmed([fresh, incumbent], 0.49) == incumbent and is_start(incumbent, [trained])  # a tie keeps it
+    closer = dataclasses.replace(fresh, mean_abs_error=2.5)
+    assert confirmed([closer, incumbent], 0.49) == closer and not is_start(closer, [trained])
+
+    dest = tmp_path / "data"
+    dest.mkdir()
+    for name in ("ppo_policy.pt", "ppo_policy.json"):
+        shutil.copyfile(SHIPPED_POLICY.parent / name, dest / name)
+    before = json.loads((dest / "ppo_policy.json").read_text())["training"]
+    pid = Baseline("pid", 49, 100, 1.06)
+    with pytest.raises(ValueError, match="records no recipe choice that judged run"):
+        ship(dest, [closer, incumbent], closer, pid, [trained], 1, "yolo_kcf")  # not judged without the incumbent
+    ship(dest, [closer, incumbent], closer, pid, [trained], 1, "yolo_kcf", SHIPPED_POLICY)
+    new, flown = read_state_dict(dest / "ppo_policy.pt"), read_state_dict(checkpoint_path(trained, 3072))
+    assert all(torch.equal(new[k], flown[k]) for k in flown)
+    card = json.loads((dest / "ppo_policy.json").read_text())["training"]
+    assert "start" not in card and card["replaces"]["confirmation"] == before["confirmation"]
+    assert card["replaces"]["start"] == before["start"] and card["recipe_choice"] == before["recipe_choice"]
+    assert card["confirmation"]["incumbent"] == str(SHIPPED_POLICY)
+    with pytest.raises(ValueError, match="allowed only over the policy the candidates were judged against"):
+        ship(dest, [closer, incumbent], closer, pid, [trained], 1, "yolo_kcf", SHIPPED_POLICY)  # dest moved on
+
+
+def test_confirm_ppo_refuses_an_incumbent_beside_a_fine_tune_before_flying(fine_tuned, tmp_path):
+    out = tmp_path / "confirm"
+    done = subprocess.run(command("confirm_ppo.py", str(fine_tuned), "--incumbent", str(SHIPPED_POLICY),
+                                  "--baseline", str(ROOT / "docs/results/ppo/confirm_pid"), "--out", str(out)),
+                          capture_output=True, text=True)
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1
+    assert "began from --init: allowed only with fresh runs" in done.stderr and not out.exists()
