@@ -23,9 +23,9 @@ start file, so a fine-tune ships only if it beats what it started from (``docs/p
         --baseline docs/results/ppo/confirm_pid_full --out docs/results/ppo/confirm_ft \
         --table docs/ppo_finetune_confirmation.md
 
-``--incumbent`` does the same for fresh runs: it flies the shipped policy on its own card, once, into
-``OUT/shipped_start``, so a recipe trained from scratch ships only if it beats the policy it would
-replace on the same episodes (``docs/ppo_scratch_turns.md``).
+``--incumbent`` does the same for runs that did not begin from the shipped policy: it flies that policy
+on its own card, once, into ``OUT/shipped_start``, so a recipe trained from scratch ships only if it
+beats the policy it would replace on the same episodes (``docs/ppo_scratch_turns.md``).
 """
 
 from __future__ import annotations
@@ -76,8 +76,8 @@ def parser() -> OneLineParser:
     p.add_argument("--with-start", action="store_true",
                    help="also fly step 0 of runs begun from --init (their start, once per start file)")
     p.add_argument("--incumbent", type=Path,
-                   help="also fly this policy (the shipped ppo_policy.pt) on its own card, once: fresh runs "
-                        "ship only if they beat it (not with runs begun from --init: use --with-start)")
+                   help="also fly this policy (the shipped ppo_policy.pt) on its own card, once: the runs "
+                        "ship only if they beat it (not for fine-tunes of it: use --with-start)")
     p.add_argument("--perception", choices=list(FRONT_ENDS),
                    help="fly the confirmation with this perception (default: the one the runs trained on)")
     p.add_argument("--workers", type=int, default=0, help="case-study workers (default: 0 = one per core)")
@@ -86,7 +86,8 @@ def parser() -> OneLineParser:
     return p
 
 
-def _candidate_card(folder: Path, timesteps: int) -> PolicyCard:
+def candidate_card(folder: Path, timesteps: int) -> PolicyCard:
+    """The card of ``folder``'s checkpoint at ``timesteps``: the run's setup and that checkpoint's statistics."""
     setup = load_setup(folder)
     training = {"candidate_of": folder.name, "timesteps": timesteps, "seed": setup.seed}
     return setup.card(training, checkpoint_normalization(checkpoint_path(folder, timesteps)))
@@ -145,7 +146,7 @@ def flight_plan(folder: Path, out: Path, top: int, with_start: bool, starts: set
     own_table = _same_table(start, setup)
     plan = [Flight(row, checkpoint_path(folder, int(row["timesteps"])),
                    out / candidate_name({"run": folder.name, "timesteps": int(row["timesteps"])}) / "policy.pt",
-                   _candidate_card(folder, int(row["timesteps"])), False)
+                   candidate_card(folder, int(row["timesteps"])), False)
             for row in candidate_rows(folder, top, with_start and own_table, starts)]
     if with_start and start is not None and not own_table and setup.init_sha256 not in starts:
         starts.add(setup.init_sha256)
@@ -160,12 +161,13 @@ UNSCORED = {"timesteps": 0, "kept": 0, "episodes": 0, "mean_abs_error": 0.0}  # 
 
 
 def incumbent_flight(policy: Path, out: Path, runs: list[Path]) -> Flight:
-    """The policy that fresh ``runs`` would replace, as a candidate on its own card, flown apart from them
-    (``OUT/shipped_start``) and winning ties; refused beside a fine-tune, whose start is ``--with-start``'s."""
-    begun = [f.name for f in runs if load_setup(f).init]
+    """The policy that ``runs`` would replace, as a candidate on its own card, flown apart from them
+    (``OUT/shipped_start``) and winning ties; refused beside a fine-tune of that policy, whose start is
+    ``--with-start``'s (a run begun from another policy, or from scratch, is judged against it)."""
+    begun = [f.name for f in runs if (init := load_setup(f).init) and _same_tensors(ROOT / init, policy)]
     if begun:
-        raise ConfigError(f"--incumbent {policy}: {begun} began from --init: allowed only with fresh runs "
-                          "(a fine-tune's start is --with-start)")
+        raise ConfigError(f"--incumbent {policy}: {begun} began from its weights: allowed only runs begun "
+                          "elsewhere (a fine-tune's start is --with-start)")
     card = read_card(policy.with_suffix(".json"))
     return Flight(card.training.get("selection", {}).get("selected", UNSCORED), policy,
                   out / candidate_name({"run": INCUMBENT, "start": True}) / "policy.pt", card, True)
@@ -249,10 +251,10 @@ def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseli
     setup = load_setup(folder)
     shipped = json.loads((dest / "ppo_policy.json").read_text())
     choice = shipped["training"].get("recipe_choice")
-    if setup.init:
-        _check_start(Path(setup.init), dest / "ppo_policy.pt", "the fine-tune started from")
-    elif incumbent is not None:
+    if incumbent is not None:
         _check_start(incumbent, dest / "ppo_policy.pt", "the runs were confirmed against")
+    elif setup.init:
+        _check_start(Path(setup.init), dest / "ppo_policy.pt", "the fine-tune started from")
     elif not choice or chosen.run not in {r["run"] for r in choice["runs"]}:
         raise ValueError(f"--ship: {dest / 'ppo_policy.json'} records no recipe choice that judged {chosen.run} "
                          f"(ship the recipe with studies/ppo_runs.py --ship first)")
@@ -270,25 +272,31 @@ def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseli
         "chosen": {"run": chosen.run, "timesteps": chosen.timesteps}, "perception": perception or setup.perception,
         "with_start": bool(setup.init), "incumbent": str(incumbent) if incumbent is not None else None}
     training["recipe_choice"] = choice
-    if setup.init:  # what the fine-tune started from: the card it replaces (its own start too), less the choice
-        training["start"] = {"policy": setup.init, "sha256": setup.init_sha256,
-                             **{k: v for k, v in shipped["training"].items() if k != "recipe_choice"}}
-    elif incumbent is not None:  # what the fresh run replaces, beaten on the same episodes
-        training["replaces"] = {"policy": str(incumbent), "sha256": sha256_file(incumbent),
-                                **{k: v for k, v in shipped["training"].items() if k != "recipe_choice"}}
+    replaced = {k: v for k, v in shipped["training"].items() if k != "recipe_choice"}
+    if incumbent is not None:  # what the run replaces, beaten on the same episodes, and what it grew from
+        training["replaces"] = {"policy": str(incumbent), "sha256": sha256_file(incumbent), **replaced}
+        begun = start_card(setup) if setup.init else None
+        if begun is not None:
+            training["start"] = {"policy": setup.init, "sha256": setup.init_sha256, **begun.training}
+    elif setup.init:  # what the fine-tune started from: the card it replaces (its own start too), less the choice
+        training["start"] = {"policy": setup.init, "sha256": setup.init_sha256, **replaced}
     export_policy(checkpoint_path(folder, chosen.timesteps), dest / "ppo_policy.pt",
                   PolicyCard.from_json(card, str(folder / "policy.json")))
     copy_training_logs(folder, dest / "ppo_training")
     return dest / "ppo_policy.pt"
 
 
-def _check_start(start: Path, shipped: Path, what: str) -> None:
-    """A fine-tune ships only over the policy it started from, a fresh run only over the policy it was
-    confirmed against (the same tensors)."""
+def _same_tensors(a: Path, b: Path) -> bool:
     import torch
 
-    a, b = read_state_dict(start), read_state_dict(shipped)
-    if a.keys() != b.keys() or not all(torch.equal(a[k], b[k]) for k in a):
+    x, y = read_state_dict(a), read_state_dict(b)
+    return x.keys() == y.keys() and all(torch.equal(x[k], y[k]) for k in x)
+
+
+def _check_start(start: Path, shipped: Path, what: str) -> None:
+    """A fine-tune ships only over the policy it started from, other runs only over the policy they were
+    confirmed against (the same tensors)."""
+    if not _same_tensors(start, shipped):
         raise ValueError(f"--ship: {what} {start}, which is not the shipped {shipped}: "
                          f"allowed only over the policy the candidates were judged against")
 

@@ -353,8 +353,8 @@ def test_a_fine_tune_on_another_table_flies_its_step_0_on_its_table_and_the_star
 def test_fresh_runs_confirmed_against_the_incumbent_ship_only_over_it_and_keep_what_they_replace(
         trained, fine_tuned, tmp_path):
     """``--incumbent``: the shipped policy flies on its own card beside fresh runs, wins ties, is refused
-    beside a fine-tune (its start is ``--with-start``'s), and a fresh run that beats it ships with the
-    replaced card under ``replaces`` (not ``start``: it did not grow from those weights)."""
+    beside a fine-tune of it (its start is ``--with-start``'s), and a fresh run that beats it ships with
+    the replaced card under ``replaces`` (not ``start``: it did not grow from those weights)."""
     from studies.confirm_ppo import INCUMBENT, incumbent_flight, is_start, ship
     from studies.training.ppo_confirmation import Candidate, confirmed
     from studies.training.recipe_choice import Baseline
@@ -363,7 +363,7 @@ def test_fresh_runs_confirmed_against_the_incumbent_ship_only_over_it_and_keep_w
     assert f.start and f.source == SHIPPED_POLICY and f.policy == tmp_path / "shipped_start" / "policy.pt"
     assert f.card.yaw_fraction == load_card(SHIPPED_POLICY).yaw_fraction
     assert f.row["kept"] == load_card(SHIPPED_POLICY).training["selection"]["selected"]["kept"]
-    with pytest.raises(ConfigError, match=r"\['ppo_ft_s0'\] began from --init: allowed only with fresh runs"):
+    with pytest.raises(ConfigError, match=r"\['ppo_ft_s0'\] began from its weights: allowed only runs begun else"):
         incumbent_flight(SHIPPED_POLICY, tmp_path, [trained, fine_tuned])
     incumbent = Candidate(INCUMBENT, 0, 0, 12, 20, 2.47, 67, 100, 2.62, True)
     fresh = Candidate(trained.name, 0, 3072, 1, 2, 2.0, 67, 100, 2.62)
@@ -396,4 +396,36 @@ def test_confirm_ppo_refuses_an_incumbent_beside_a_fine_tune_before_flying(fine_
                                   "--baseline", str(ROOT / "docs/results/ppo/confirm_pid"), "--out", str(out)),
                           capture_output=True, text=True)
     assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1
-    assert "began from --init: allowed only with fresh runs" in done.stderr and not out.exists()
+    assert "began from its weights: allowed only runs begun elsewhere" in done.stderr and not out.exists()
+
+
+def test_a_run_begun_from_another_policy_is_judged_against_the_incumbent_and_keeps_both_records(
+        fine_tuned, tmp_path):
+    """A fine-tune of a policy that is not the shipped one (here of the ``fine_tuned`` run) may fly
+    beside the incumbent; if it ships, its card keeps what it replaced and what it grew from."""
+    from studies.confirm_ppo import INCUMBENT, candidate_card, incumbent_flight, ship
+    from studies.training.policy_export import export_policy
+    from studies.training.ppo_confirmation import Candidate
+    from studies.training.ppo_setup import load_setup
+    from studies.training.recipe_choice import Baseline
+
+    other = tmp_path / "other" / "policy.pt"  # the fine-tune's last step: trained, so not the shipped tensors
+    export_policy(checkpoint_path(fine_tuned, 512), other, candidate_card(fine_tuned, 512))
+    run = tmp_path / "ppo_other_s0"
+    train(parser().parse_args(["--out", str(run), "--steps", "256", "--n-envs", "1", "--eval-every", "0",
+                               "--eval-episodes", "1", "--eval-max-steps", "30", "--init",
+                               str(other), "--no-tensorboard", "--quiet",
+                               "--set", "sb3.n_steps=256", "--set", "sb3.n_epochs=1"]))
+    assert incumbent_flight(SHIPPED_POLICY, tmp_path, [run]).start
+    dest = tmp_path / "data"
+    dest.mkdir()
+    for name in ("ppo_policy.pt", "ppo_policy.json"):
+        shutil.copyfile(SHIPPED_POLICY.parent / name, dest / name)
+    before = json.loads((dest / "ppo_policy.json").read_text())["training"]
+    chosen = Candidate(run.name, 0, 256, 1, 1, 2.0, 67, 100, 2.5)
+    incumbent = Candidate(INCUMBENT, 0, 0, 12, 20, 2.47, 67, 100, 2.62, True)
+    ship(dest, [chosen, incumbent], chosen, Baseline("pid", 49, 100, 1.06), [run], 1, "yolo_kcf", SHIPPED_POLICY)
+    card = json.loads((dest / "ppo_policy.json").read_text())["training"]
+    assert card["replaces"]["confirmation"] == before["confirmation"]
+    assert card["start"]["sha256"] == load_setup(run).init_sha256
+    assert card["start"]["candidate_of"] == fine_tuned.name and card["start"]["timesteps"] == 512
