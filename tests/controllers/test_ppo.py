@@ -270,16 +270,21 @@ def test_init_refuses_another_network_and_a_normalised_start(trained, tmp_path):
         TrainingSetup(recipe="shaped", training=recipe("shaped", {})[1], init="p.pt", init_sha256="0" * 64)
 
 
+def _shipped_copy(tmp_path: Path) -> tuple[Path, dict]:
+    """A copy of the shipped policy and card to ship over, and the card's training record before."""
+    dest = tmp_path / "data"
+    dest.mkdir()
+    for name in ("ppo_policy.pt", "ppo_policy.json"):
+        shutil.copyfile(SHIPPED_POLICY.parent / name, dest / name)
+    return dest, json.loads((dest / "ppo_policy.json").read_text())["training"]
+
+
 def test_a_fine_tune_ships_only_over_its_start_and_its_card_keeps_the_starts_record(fine_tuned, tmp_path):
     from studies.confirm_ppo import ship
     from studies.training.ppo_confirmation import Candidate
     from studies.training.recipe_choice import Baseline
 
-    dest = tmp_path / "data"
-    dest.mkdir()
-    for name in ("ppo_policy.pt", "ppo_policy.json"):
-        shutil.copyfile(SHIPPED_POLICY.parent / name, dest / name)
-    before = json.loads((dest / "ppo_policy.json").read_text())["training"]
+    dest, before = _shipped_copy(tmp_path)
     chosen = Candidate(fine_tuned.name, 0, 512, 1, 1, 2.0, 60, 100, 2.5)
     ship(dest, [chosen], chosen, Baseline("pid", 49, 100, 1.06), [fine_tuned], 1, "yolo_kcf")
     new, flown = read_state_dict(dest / "ppo_policy.pt"), read_state_dict(checkpoint_path(fine_tuned, 512))
@@ -371,11 +376,7 @@ def test_fresh_runs_confirmed_against_the_incumbent_ship_only_over_it_and_keep_w
     closer = dataclasses.replace(fresh, mean_abs_error=2.5)
     assert confirmed([closer, incumbent], 0.49) == closer and not is_start(closer, [trained])
 
-    dest = tmp_path / "data"
-    dest.mkdir()
-    for name in ("ppo_policy.pt", "ppo_policy.json"):
-        shutil.copyfile(SHIPPED_POLICY.parent / name, dest / name)
-    before = json.loads((dest / "ppo_policy.json").read_text())["training"]
+    dest, before = _shipped_copy(tmp_path)
     pid = Baseline("pid", 49, 100, 1.06)
     with pytest.raises(ValueError, match="records no recipe choice that judged run"):
         ship(dest, [closer, incumbent], closer, pid, [trained], 1, "yolo_kcf")  # not judged without the incumbent
@@ -417,11 +418,7 @@ def test_a_run_begun_from_another_policy_is_judged_against_the_incumbent_and_kee
                                str(other), "--no-tensorboard", "--quiet",
                                "--set", "sb3.n_steps=256", "--set", "sb3.n_epochs=1"]))
     assert incumbent_flight(SHIPPED_POLICY, tmp_path, [run]).start
-    dest = tmp_path / "data"
-    dest.mkdir()
-    for name in ("ppo_policy.pt", "ppo_policy.json"):
-        shutil.copyfile(SHIPPED_POLICY.parent / name, dest / name)
-    before = json.loads((dest / "ppo_policy.json").read_text())["training"]
+    dest, before = _shipped_copy(tmp_path)
     chosen = Candidate(run.name, 0, 256, 1, 1, 2.0, 67, 100, 2.5)
     incumbent = Candidate(INCUMBENT, 0, 0, 12, 20, 2.47, 67, 100, 2.62, True)
     ship(dest, [chosen, incumbent], chosen, Baseline("pid", 49, 100, 1.06), [run], 1, "yolo_kcf", SHIPPED_POLICY)
