@@ -275,7 +275,7 @@ def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseli
     replaced = {k: v for k, v in shipped["training"].items() if k != "recipe_choice"}
     if incumbent is not None:  # what the run replaces, beaten on the same episodes, and what it grew from
         training["replaces"] = {"policy": str(incumbent), "sha256": sha256_file(incumbent), **replaced}
-        begun = start_card(setup) if setup.init else None
+        begun = start_card(setup)  # None for a fresh run
         if begun is not None:
             training["start"] = {"policy": setup.init, "sha256": setup.init_sha256, **begun.training}
     elif setup.init:  # what the fine-tune started from: the card it replaces (its own start too), less the choice

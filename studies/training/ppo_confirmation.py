@@ -51,7 +51,7 @@ class Candidate:
     kept: int
     episodes: int
     mean_abs_error: float
-    start: bool = False  # the fine-tune's start, flown apart from its runs' step 0 on its own card
+    start: bool = False  # flown apart on its own card: a fine-tune's start, or the incumbent (--incumbent)
 
     def key(self, bar: float) -> tuple[float, float, int, bool, int]:
         """Larger ships: the selection key, then the earliest step, the start, the lowest seed."""
