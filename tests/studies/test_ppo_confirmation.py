@@ -138,6 +138,7 @@ UNSHIPPED = {  # fine-tune: each seed's selected step and its confirmation's kep
     "ftc": ([0, 60_000, 150_000], [67, 68, 72]),  # seed 0's own choice is the start
     "ftyaw": ([30_000, 0, 60_000], [54, 42, 57]),  # turns at 60 deg/s: seed 1's step 0 is not the start
     "dw6yaw": ([650_000, 650_000, 500_000], [75, 60, 52]),  # from scratch: the shipped policy is the incumbent
+    "ftdw12": ([60_000, 30_000, 241_664], [75, 80, 68]),  # begun from dw6yaw s0: judged against the incumbent
 }
 START_KEPT = 67  # the shipped policy on the 100 confirmation episodes, full pipeline
 
@@ -148,8 +149,8 @@ def test_the_unshipped_confirmations_keep_the_start(name):
     candidates are each seed's selected checkpoint (its own evaluations) and the start, flown once
     with the same tensors as the shipped policy and reproducing its own confirmation episodes (a
     run on another action table offers its step 0 as its own, and the start flies apart; runs from
-    scratch fly beside the shipped policy, ``--incumbent``); the rule's key keeps the start, whether
-    a new seed kept more of the 100 episodes or fewer."""
+    scratch or from another policy fly beside the shipped policy, ``--incumbent``); the rule's key
+    keeps the start, whether a new seed kept more of the 100 episodes or fewer."""
     from studies.confirm_ppo import INCUMBENT, on_starts_table
     from studies.training.ppo_confirmation import candidate_name
     from studies.training.ppo_setup import load_setup
@@ -171,9 +172,10 @@ def test_the_unshipped_confirmations_keep_the_start(name):
                                score.kept, score.episodes, score.mean_abs_error))
         assert _same_tensors(RESULTS / name / f"s{k}" / "policy.pt", folder / "policy.pt")
     assert len(own_table) == 1  # the three seeds fly one table
-    fresh = not load_setup(RESULTS / name / "s0").init
-    apart = fresh or not own_table.pop()
-    start = RESULTS / f"confirm_{name}" / candidate_name({"run": INCUMBENT if fresh else f"ppo_{name}_s0",
+    init = load_setup(RESULTS / name / "s0").init
+    incumbent = not init or not _same_tensors(ROOT / init, CARD.with_suffix(".pt"))  # not begun from it
+    apart = incumbent or not own_table.pop()
+    start = RESULTS / f"confirm_{name}" / candidate_name({"run": INCUMBENT if incumbent else f"ppo_{name}_s0",
                                                          "timesteps": 0, "start": apart})
     if apart:
         score = _confirmation_score(start)
