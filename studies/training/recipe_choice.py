@@ -41,7 +41,16 @@ def read_baseline(folder: Path, controller: str = "pid", seeds: Sequence[int] | 
     """The ``controller`` rows of ``case_study.py --seed 10000 --episodes 20 --perception projected``
     (or of the study of ``seeds``, e.g. the confirmation's, or of another ``perception``, the one a
     fine-tune trained on), flown with no ``--set`` but ``controller_config`` (a candidate policy's
-    ``ppo.policy``).
+    ``ppo.policy``), summed up (``study_rows`` checks the study).
+    """
+    rows = study_rows(folder, controller, seeds, controller_config, perception)
+    return Baseline(controller, sum(r["termination"] == "max_steps" for r in rows), len(rows),
+                    statistics.fmean(float(r["mean_range_error"]) for r in rows))
+
+
+def study_rows(folder: Path, controller: str = "pid", seeds: Sequence[int] | None = None,
+               controller_config: dict[str, Any] | None = None, perception: str = "projected") -> list[dict[str, str]]:
+    """``folder``'s ``controller`` episode rows in seed order (``read_baseline``'s arguments).
 
     Refused unless the study flew exactly those episodes, so the bar and the runs it judges are
     measured on the same targets.
@@ -60,8 +69,7 @@ def read_baseline(folder: Path, controller: str = "pid", seeds: Sequence[int] | 
     if sorted(int(r["seed"]) for r in rows) != seeds:
         raise ConfigError(f"{folder}/episodes.csv has no complete {controller!r} rows for seeds "
                           f"{seeds[0]}-{seeds[-1]}")
-    return Baseline(controller, sum(r["termination"] == "max_steps" for r in rows), len(rows),
-                    statistics.fmean(float(r["mean_range_error"]) for r in rows))
+    return sorted(rows, key=lambda r: int(r["seed"]))
 
 
 def recipe_rows(runs: Sequence[dict[str, Any]], baseline: Baseline) -> list[dict[str, Any]]:
