@@ -1,10 +1,9 @@
 """The second look at one PPO candidate on fresh episodes: the rule's three tests, and its CLI."""
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from forked_cli import run_many
 
 from controllers.atomic_files import dump_yaml
 from studies.training.ppo_confirmation import confirmation_seeds
@@ -66,23 +65,19 @@ def _study(folder: Path, controller: str, kept: int, config: dict | None = None,
     return folder
 
 
-def _cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, str(ROOT / "studies" / "reconfirm_ppo.py"), *args],
-                          capture_output=True, text=True, cwd=ROOT)
-
-
 def test_the_cli_prints_the_verdict_and_refuses_a_candidate_study_of_another_policy(tmp_path):
     policy = "some/policy.pt"
     pid = _study(tmp_path / "pid", "pid", 2)
     shipped = _study(tmp_path / "shipped", "ppo", 2)
     candidate = _study(tmp_path / "cand", "ppo", 10, {"ppo": {"policy": policy}})
     args = ["--pid", str(pid), "--incumbent", str(shipped), "--candidate", str(candidate), "--episodes", "10"]
-    out = _cli(*args, "--policy", policy, "--table", str(tmp_path / "verdict.md"))
+    script = ROOT / "studies" / "reconfirm_ppo.py"
+    out, wrong, bad = run_many([(script, [*args, "--policy", policy, "--table", str(tmp_path / "verdict.md")], ROOT),
+                                (script, [*args, "--policy", "another/policy.pt"], ROOT),
+                                (script, [*args[:-1], "0", "--policy", policy], ROOT)])
     assert out.returncode == 0, out.stderr
     assert "8 / 0 (exact McNemar p = 0.0078)" in out.stdout and "replaces the shipped policy." in out.stdout
     assert (tmp_path / "verdict.md").read_text() == out.stdout
-    wrong = _cli(*args, "--policy", "another/policy.pt")
     assert wrong.returncode == 2 and wrong.stderr.count("\n") == 1 and "another/policy.pt" in wrong.stderr
-    bad = _cli(*args[:-1], "0", "--policy", policy)
     assert bad.returncode == 2
     assert bad.stderr.strip() == "reconfirm_ppo.py: error: --episodes 0 is invalid: allowed >= 1"
