@@ -81,3 +81,21 @@ def test_the_cli_prints_the_verdict_and_refuses_a_candidate_study_of_another_pol
     assert wrong.returncode == 2 and wrong.stderr.count("\n") == 1 and "another/policy.pt" in wrong.stderr
     assert bad.returncode == 2
     assert bad.stderr.strip() == "reconfirm_ppo.py: error: --episodes 0 is invalid: allowed >= 1"
+
+
+def test_the_committed_second_look_at_ftdw12_seed_1_reproduces_its_verdict():
+    """The three committed studies of the fresh episodes, judged again: the table in docs is what the
+    rule gives, and the candidate flown is the confirmation's seed-1 checkpoint (the same tensors)."""
+    from studies.confirm_ppo import _same_tensors
+    from studies.training.recipe_choice import study_rows
+    from studies.training.reconfirmation import verdict_table
+
+    folder, policy = ROOT / "docs/results/ppo/reconfirm_ftdw12", "docs/results/ppo/ftdw12/s1/policy.pt"
+    seeds = reconfirmation_seeds()
+    pid = Flown.from_rows("pid", study_rows(folder / "pid", "pid", seeds, None, "yolo_kcf"))
+    shipped = Flown.from_rows("shipped", study_rows(folder / "shipped", "ppo", seeds, None, "yolo_kcf"))
+    candidate = Flown.from_rows(policy, study_rows(folder / "ftdw12_s1", "ppo", seeds, {"ppo": {"policy": policy}},
+                                                   "yolo_kcf"))
+    text = verdict_table(pid, shipped, candidate, reconfirmed(pid, shipped, candidate))
+    assert (ROOT / "docs/ppo_reconfirm_kept_verdict.md").read_text() == text
+    assert _same_tensors(ROOT / policy, ROOT / "docs/results/ppo/confirm_ftdw12/ppo_ftdw12_s1_30000/policy.pt")
