@@ -71,6 +71,14 @@ def read_state_dict(path: Path) -> dict[str, Any]:
     return state
 
 
+def same_tensors(a: Path, b: Path) -> bool:
+    """Whether two policy files hold the same tensors under the same names (files may differ in bytes)."""
+    import torch
+
+    x, y = read_state_dict(a), read_state_dict(b)
+    return x.keys() == y.keys() and all(torch.equal(x[k], y[k]) for k in x)
+
+
 def infer_network(state: dict[str, Any], activation: str) -> NetworkSpec:
     """The hidden layer widths, read off the weight matrices of the state dict."""
     layers: dict[str, list[tuple[int, int]]] = {"policy": [], "value": []}

@@ -39,7 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from controllers.atomic_files import write_text_atomic
-from controllers.policy_file import read_state_dict
+from controllers.policy_file import same_tensors
 from controllers.ppo import PolicyCard, read_card
 from controllers.typed_config import ConfigError
 from sim.frontends import FRONT_ENDS
@@ -164,7 +164,7 @@ def incumbent_flight(policy: Path, out: Path, runs: list[Path]) -> Flight:
     """The policy that ``runs`` would replace, as a candidate on its own card, flown apart from them
     (``OUT/shipped_start``) and winning ties; refused beside a fine-tune of that policy, whose start is
     ``--with-start``'s (a run begun from another policy, or from scratch, is judged against it)."""
-    begun = [f.name for f in runs if (init := load_setup(f).init) and _same_tensors(ROOT / init, policy)]
+    begun = [f.name for f in runs if (init := load_setup(f).init) and same_tensors(ROOT / init, policy)]
     if begun:
         raise ConfigError(f"--incumbent {policy}: {begun} began from its weights: allowed only runs begun "
                           "elsewhere (a fine-tune's start is --with-start)")
@@ -286,17 +286,10 @@ def ship(dest: Path, found: list[Candidate], chosen: Candidate, baseline: Baseli
     return dest / "ppo_policy.pt"
 
 
-def _same_tensors(a: Path, b: Path) -> bool:
-    import torch
-
-    x, y = read_state_dict(a), read_state_dict(b)
-    return x.keys() == y.keys() and all(torch.equal(x[k], y[k]) for k in x)
-
-
 def _check_start(start: Path, shipped: Path, what: str) -> None:
     """A fine-tune ships only over the policy it started from, other runs only over the policy they were
     confirmed against (the same tensors)."""
-    if not _same_tensors(start, shipped):
+    if not same_tensors(start, shipped):
         raise ValueError(f"--ship: {what} {start}, which is not the shipped {shipped}: "
                          f"allowed only over the policy the candidates were judged against")
 

@@ -6,9 +6,8 @@ import shutil
 from pathlib import Path
 
 import pytest
-import torch
 
-from controllers.policy_file import read_state_dict
+from controllers.policy_file import same_tensors
 from controllers.typed_config import ConfigError
 from studies.training.ppo_confirmation import (
     CONFIRMATION_TOP,
@@ -105,11 +104,6 @@ def _judged_again(confirmation: dict, studies: Path, pid: Path, perception: str)
     return best
 
 
-def _same_tensors(a: Path, b: Path) -> bool:
-    x, y = read_state_dict(a), read_state_dict(b)
-    return x.keys() == y.keys() and all(torch.equal(x[k], y[k]) for k in x)
-
-
 def test_the_shipped_policy_is_the_end_of_a_chain_of_committed_confirmations():
     """Every confirmation behind the shipped weights, judged again from the committed studies: the
     recipe's (projected, 3 best checkpoints per seed) chose the first fine-tune's start; each fine-tune's
@@ -123,14 +117,14 @@ def test_the_shipped_policy_is_the_end_of_a_chain_of_committed_confirmations():
     assert [c["confirmation"]["chosen"]["run"].rsplit("_s", 1)[0] for c in chain[1:]] == ["ppo_ft", "ppo_ftyz"]
     for level, (studies, fine_tune) in enumerate(zip((CANDIDATES_FT, CANDIDATES_FTYZ), chain[1:], strict=True)):
         started = ROOT / fine_tune["setup"]["init"]
-        assert _same_tensors(started, chosen_policy), f"fine-tune {level + 1} did not start from the last choice"
+        assert same_tensors(started, chosen_policy), f"fine-tune {level + 1} did not start from the last choice"
         fine = fine_tune["confirmation"]
         assert fine["perception"] == "yolo_kcf" and fine["with_start"]
         chosen = _judged_again(fine, studies, PID_FULL, "yolo_kcf")
         starts = [c for c in fine["candidates"] if c["timesteps"] == 0]
         assert len(starts) == 1 and len(fine["candidates"]) in (3, 4)  # each seed's best, the start once
         chosen_policy = studies / f"{chosen.run}_{chosen.timesteps}" / "policy.pt"
-    assert _same_tensors(CARD.with_suffix(".pt"), chosen_policy)
+    assert same_tensors(CARD.with_suffix(".pt"), chosen_policy)
 
 
 UNSHIPPED = {  # fine-tune: each seed's selected step and its confirmation's kept of 100, in seed order
@@ -170,10 +164,10 @@ def test_the_unshipped_confirmations_keep_the_start(name):
         score = _confirmation_score(folder)
         found.append(Candidate(f"ppo_{name}_s{k}", k, step, int(best["kept"]), 20, best["mean_abs_error"],
                                score.kept, score.episodes, score.mean_abs_error))
-        assert _same_tensors(RESULTS / name / f"s{k}" / "policy.pt", folder / "policy.pt")
+        assert same_tensors(RESULTS / name / f"s{k}" / "policy.pt", folder / "policy.pt")
     assert len(own_table) == 1  # the three seeds fly one table
     init = load_setup(RESULTS / name / "s0").init
-    incumbent = not init or not _same_tensors(ROOT / init, CARD.with_suffix(".pt"))  # not begun from it
+    incumbent = not init or not same_tensors(ROOT / init, CARD.with_suffix(".pt"))  # not begun from it
     apart = incumbent or not own_table.pop()
     start = RESULTS / f"confirm_{name}" / candidate_name({"run": INCUMBENT if incumbent else f"ppo_{name}_s0",
                                                          "timesteps": 0, "start": apart})
@@ -182,7 +176,7 @@ def test_the_unshipped_confirmations_keep_the_start(name):
         found.append(Candidate(f"ppo_{name}_s0", 0, 0, 0, 0, 0.0, score.kept, score.episodes, score.mean_abs_error,
                                True))
     assert [c.timesteps for c in found[:3]] == steps and [c.kept for c in found[:3]] == kept
-    assert _same_tensors(start / "policy.pt", CARD.with_suffix(".pt"))
+    assert same_tensors(start / "policy.pt", CARD.with_suffix(".pt"))
     assert _confirmation_score(start).kept == START_KEPT and bar.kept == 49
     chosen = confirmed(found, bar.kept / bar.episodes)  # kept decides below the bar, closeness above it
     assert chosen.start if apart else chosen.timesteps == 0

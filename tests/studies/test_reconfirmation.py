@@ -6,6 +6,7 @@ import pytest
 from forked_cli import run_many
 
 from controllers.atomic_files import dump_yaml
+from controllers.policy_file import same_tensors
 from studies.training.ppo_confirmation import confirmation_seeds
 from studies.training.ppo_selection import selection_seeds
 from studies.training.reconfirmation import Flown, reconfirmation_seeds, reconfirmed
@@ -86,7 +87,6 @@ def test_the_cli_prints_the_verdict_and_refuses_a_candidate_study_of_another_pol
 def test_the_committed_second_look_at_ftdw12_seed_1_reproduces_its_verdict():
     """The three committed studies of the fresh episodes, judged again: the table in docs is what the
     rule gives, and the candidate flown is the confirmation's seed-1 checkpoint (the same tensors)."""
-    from studies.confirm_ppo import _same_tensors
     from studies.training.recipe_choice import study_rows
     from studies.training.reconfirmation import verdict_table
 
@@ -98,4 +98,4 @@ def test_the_committed_second_look_at_ftdw12_seed_1_reproduces_its_verdict():
                                                    "yolo_kcf"))
     text = verdict_table(pid, shipped, candidate, reconfirmed(pid, shipped, candidate))
     assert (ROOT / "docs/ppo_reconfirm_kept_verdict.md").read_text() == text
-    assert _same_tensors(ROOT / policy, ROOT / "docs/results/ppo/confirm_ftdw12/ppo_ftdw12_s1_30000/policy.pt")
+    assert same_tensors(ROOT / policy, ROOT / "docs/results/ppo/confirm_ftdw12/ppo_ftdw12_s1_30000/policy.pt")
