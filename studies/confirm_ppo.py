@@ -58,7 +58,13 @@ from studies.training.ppo_confirmation import (
     confirmed,
     top_checkpoints,
 )
-from studies.training.ppo_setup import TrainingSetup, checkpoint_normalization, checkpoint_path, load_setup
+from studies.training.ppo_setup import (
+    TrainingSetup,
+    checkpoint_normalization,
+    checkpoint_path,
+    load_setup,
+    start_card,
+)
 from studies.training.recipe_choice import Baseline, read_baseline
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -210,14 +216,6 @@ def flown(f: Flight, run: str, seed: int, workers: int, perception: str) -> Cand
     return Candidate(run, seed, 0 if f.start else int(f.row["timesteps"]), int(f.row["kept"]),
                      int(f.row["episodes"]), float(f.row["mean_abs_error"]), score.kept, score.episodes,
                      score.mean_abs_error, f.start)
-
-
-def start_card(setup: TrainingSetup) -> PolicyCard | None:
-    """The card beside a fine-tune's ``--init`` file (None for a fresh run or a start without one)."""
-    if not setup.init:
-        return None
-    beside = (ROOT / setup.init).with_suffix(".json")
-    return read_card(beside) if beside.is_file() else None
 
 
 def _same_table(start: PolicyCard | None, setup: TrainingSetup) -> bool:

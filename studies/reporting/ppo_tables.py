@@ -14,7 +14,7 @@ from studies.harness.results import read_episodes
 from studies.harness.rollout import EpisodeResult
 from studies.reporting.formats import num, table
 from studies.reporting.sources import SourceError, read_json, study_summary
-from studies.training.ppo_confirmation import candidate_name, start_chain
+from studies.training.ppo_confirmation import candidate_name, shipped_history, start_chain
 
 RUN_COLUMNS = ("run", "recipe", "changes", "seed", "steps", "wall_min", "evaluations", "selected_step", "kept",
                "mean_abs_error")
@@ -70,8 +70,11 @@ def seed_rows_table(runs: dict[str, Path], baseline: dict[str, Path], card: Path
 
 def shipped_run(card: Path) -> str:
     """The name of the run whose weights the card describes: the chosen recipe's run at the card's seed,
-    or for a fine-tune (a card with a ``start``) the run its confirmation chose."""
+    for a fine-tune (a card with a ``start``) the run its confirmation chose, and for a policy shipped by
+    the second look (``reconfirm_ppo.py --ship``) the run it names."""
     training = read_json(card)["training"]
+    if "reconfirmation" in training:
+        return str(training["reconfirmation"]["run"])
     if "start" in training:
         return str(training["confirmation"]["chosen"]["run"])
     choice = _choice(card)
@@ -231,20 +234,24 @@ CONFIRMATION_COLUMNS = ("run", "seed", "step", "selection kept", "selection mean
                         "confirmation kept", "confirmation mean |d - d*| (m)", "paired against the chosen one")
 
 
-def confirmation_chain(card: Path) -> list[dict[str, Any]]:
-    """The confirmations behind the shipped policy, the recipe's first (``start_chain``)."""
-    return [t["confirmation"] for t in start_chain(read_json(card).get("training", {})) if "confirmation" in t]
+def confirmation_chain(card: Path, replaced: int = 0) -> list[dict[str, Any]]:
+    """The confirmations behind the shipped policy, the recipe's first (``start_chain``), or behind the
+    policy it replaced ``replaced`` ships ago (``reconfirm_ppo.py --ship`` keeps it under ``replaces``)."""
+    history = shipped_history(read_json(card).get("training", {}))
+    if not 0 <= replaced < len(history):
+        raise SourceError(f"{card} records {len(history) - 1} replaced policies, not one {replaced} ships ago")
+    return [t["confirmation"] for t in start_chain(history[replaced]) if "confirmation" in t]
 
 
-def confirmation_table(card: Path, studies: Path, level: int = 0) -> str:
+def confirmation_table(card: Path, studies: Path, level: int = 0, replaced: int = 0) -> str:
     """A confirmation the shipped card records (``level`` 0: the recipe's, which judged the chosen
-    recipe's seeds; ``level`` k: the k-th fine-tune's, which judged its seeds and its start): every
-    candidate's two scores, the chosen one bold, and each other candidate against it on the same 100
-    episodes (Wilcoxon signed-rank on the per-episode mean |d - d*|; ``studies/<run>_<step>/nominal``
-    holds each candidate's study)."""
+    recipe's seeds; ``level`` k: the k-th fine-tune's, which judged its seeds and its start; of the
+    policy shipped ``replaced`` ships before the current one): every candidate's two scores, the chosen
+    one bold, and each other candidate against it on the same 100 episodes (Wilcoxon signed-rank on the
+    per-episode mean |d - d*|; ``studies/<run>_<step>/nominal`` holds each candidate's study)."""
     from scipy.stats import wilcoxon
 
-    chain = confirmation_chain(card)
+    chain = confirmation_chain(card, replaced)
     if not 0 <= level < len(chain):
         raise SourceError(f"{card} records {len(chain)} confirmation(s), not one at level {level} "
                           f"(studies/confirm_ppo.py --ship writes them)")

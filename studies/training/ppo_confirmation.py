@@ -79,3 +79,13 @@ def start_chain(training: dict[str, Any]) -> list[dict[str, Any]]:
     while "start" in chain[-1]:
         chain.append(chain[-1]["start"])
     return chain[::-1]
+
+
+def shipped_history(training: dict[str, Any]) -> list[dict[str, Any]]:
+    """A card's training record and those of the policies it replaced, newest first: a ship over an
+    incumbent (``confirm_ppo.py --incumbent``, ``reconfirm_ppo.py``) keeps the card it replaced under
+    ``replaces``, which keeps its own in turn."""
+    history = [training]
+    while "replaces" in history[-1]:
+        history.append(history[-1]["replaces"])
+    return history

@@ -41,7 +41,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 
 from controllers.actions import PAPER_YAW_FRACTION
 from controllers.policy_file import read_state_dict
-from controllers.ppo import ObservationNormalization, PolicyCard
+from controllers.ppo import ObservationNormalization, PolicyCard, read_card
 from controllers.typed_config import ConfigError, from_dict, load_yaml, merge
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
@@ -438,6 +438,17 @@ def restore_normalization(venv: VecEnv, state: dict[str, Any] | None) -> None:
         rms.mean = np.asarray(state[name]["mean"], dtype=np.float64).reshape(rms.mean.shape)
         rms.var = np.asarray(state[name]["var"], dtype=np.float64).reshape(rms.var.shape)
         rms.count = float(state[name]["count"])
+
+
+ROOT = Path(__file__).resolve().parents[2]  # the folder a run's --init path is relative to
+
+
+def start_card(setup: TrainingSetup) -> PolicyCard | None:
+    """The card beside a fine-tune's ``--init`` file (None for a fresh run or a start without one)."""
+    if not setup.init:
+        return None
+    beside = (ROOT / setup.init).with_suffix(".json")
+    return read_card(beside) if beside.is_file() else None
 
 
 def checkpoint_path(out: Path, timesteps: int) -> Path:

@@ -14,6 +14,7 @@ from studies.training.ppo_confirmation import (
     Candidate,
     confirmation_seeds,
     confirmed,
+    shipped_history,
     start_chain,
     top_checkpoints,
 )
@@ -28,6 +29,7 @@ CANDIDATES_FT = ROOT / "docs" / "results" / "ppo" / "confirm_ft"
 CANDIDATES_FTYZ = ROOT / "docs" / "results" / "ppo" / "confirm_ftyz"
 RESULTS = ROOT / "docs" / "results" / "ppo"
 CARD = ROOT / "controllers" / "data" / "ppo_policy.json"
+REPLACED = CANDIDATES_FTYZ / "ppo_ftyz_s1_90000" / "policy.pt"  # shipped while the unshipped runs were confirmed
 
 
 def row(step: int, kept: int, error: float) -> dict[str, float]:
@@ -104,12 +106,13 @@ def _judged_again(confirmation: dict, studies: Path, pid: Path, perception: str)
     return best
 
 
-def test_the_shipped_policy_is_the_end_of_a_chain_of_committed_confirmations():
-    """Every confirmation behind the shipped weights, judged again from the committed studies: the
-    recipe's (projected, 3 best checkpoints per seed) chose the first fine-tune's start; each fine-tune's
-    (full pipeline, each seed's best and the start, flown once) chose the next start, and the last one
-    the shipped weights."""
-    chain = start_chain(json.loads(CARD.read_text())["training"])  # the recipe's choice first
+def test_the_replaced_policy_is_the_end_of_a_chain_of_committed_confirmations():
+    """Every confirmation behind the weights the second look replaced, judged again from the committed
+    studies: the recipe's (projected, 3 best checkpoints per seed) chose the first fine-tune's start;
+    each fine-tune's (full pipeline, each seed's best and the start, flown once) chose the next start,
+    and the last one the weights the shipped card replaced, whose copy flew beside every later run."""
+    replaced = shipped_history(json.loads(CARD.read_text())["training"])[1]
+    chain = start_chain(replaced)  # the recipe's choice first
     recipe = chain[0]["confirmation"]
     chosen = _judged_again(recipe, CANDIDATES, PID, "projected")
     assert len(recipe["candidates"]) == CONFIRMATION_TOP * 3
@@ -124,7 +127,8 @@ def test_the_shipped_policy_is_the_end_of_a_chain_of_committed_confirmations():
         starts = [c for c in fine["candidates"] if c["timesteps"] == 0]
         assert len(starts) == 1 and len(fine["candidates"]) in (3, 4)  # each seed's best, the start once
         chosen_policy = studies / f"{chosen.run}_{chosen.timesteps}" / "policy.pt"
-    assert same_tensors(CARD.with_suffix(".pt"), chosen_policy)
+    assert chosen_policy == REPLACED
+    assert same_tensors(RESULTS / "confirm_ftdw12" / "shipped_start" / "policy.pt", REPLACED)
 
 
 UNSHIPPED = {  # fine-tune: each seed's selected step and its confirmation's kept of 100, in seed order
@@ -141,10 +145,11 @@ START_KEPT = 67  # the shipped policy on the 100 confirmation episodes, full pip
 def test_the_unshipped_confirmations_keep_the_start(name):
     """The confirmations that shipped nothing, judged again from the committed studies: the
     candidates are each seed's selected checkpoint (its own evaluations) and the start, flown once
-    with the same tensors as the shipped policy and reproducing its own confirmation episodes (a
+    with the same tensors as the policy shipped then and reproducing its own confirmation episodes (a
     run on another action table offers its step 0 as its own, and the start flies apart; runs from
-    scratch or from another policy fly beside the shipped policy, ``--incumbent``); the rule's key
-    keeps the start, whether a new seed kept more of the 100 episodes or fewer."""
+    scratch or from another policy fly beside that policy, ``--incumbent``); the rule's key keeps
+    the start, whether a new seed kept more of the 100 episodes or fewer (``ftdw12`` seed 1 shipped
+    later, by the second look: ``test_reconfirmation``)."""
     from studies.confirm_ppo import INCUMBENT, on_starts_table
     from studies.training.ppo_confirmation import candidate_name
     from studies.training.ppo_setup import load_setup
@@ -167,7 +172,7 @@ def test_the_unshipped_confirmations_keep_the_start(name):
         assert same_tensors(RESULTS / name / f"s{k}" / "policy.pt", folder / "policy.pt")
     assert len(own_table) == 1  # the three seeds fly one table
     init = load_setup(RESULTS / name / "s0").init
-    incumbent = not init or not same_tensors(ROOT / init, CARD.with_suffix(".pt"))  # not begun from it
+    incumbent = not init or not same_tensors(ROOT / init, REPLACED)  # not begun from it
     apart = incumbent or not own_table.pop()
     start = RESULTS / f"confirm_{name}" / candidate_name({"run": INCUMBENT if incumbent else f"ppo_{name}_s0",
                                                          "timesteps": 0, "start": apart})
@@ -176,12 +181,11 @@ def test_the_unshipped_confirmations_keep_the_start(name):
         found.append(Candidate(f"ppo_{name}_s0", 0, 0, 0, 0, 0.0, score.kept, score.episodes, score.mean_abs_error,
                                True))
     assert [c.timesteps for c in found[:3]] == steps and [c.kept for c in found[:3]] == kept
-    assert same_tensors(start / "policy.pt", CARD.with_suffix(".pt"))
+    assert same_tensors(start / "policy.pt", REPLACED)
     assert _confirmation_score(start).kept == START_KEPT and bar.kept == 49
     chosen = confirmed(found, bar.kept / bar.episodes)  # kept decides below the bar, closeness above it
     assert chosen.start if apart else chosen.timesteps == 0
-    shipped = CANDIDATES_FTYZ / "ppo_ftyz_s1_90000" / "nominal" / "episodes.csv"
-    assert _outcomes(start / "nominal" / "episodes.csv") == _outcomes(shipped)
+    assert _outcomes(start / "nominal" / "episodes.csv") == _outcomes(REPLACED.parent / "nominal" / "episodes.csv")
 
 
 def _confirmation_score(folder: Path):

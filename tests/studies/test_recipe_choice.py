@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from controllers.typed_config import ConfigError
-from studies.training.ppo_confirmation import start_chain
+from studies.training.ppo_confirmation import shipped_history, start_chain
 from studies.training.recipe_choice import Baseline, chosen_run, read_baseline, recipe_rows
 
 COMMITTED = Path(__file__).resolve().parents[2] / "docs" / "results" / "ppo" / "heldout_pid"
@@ -79,8 +79,9 @@ def test_the_shipped_cards_runs_reproduce_its_recorded_choice():
     # the confirmation (studies/confirm_ppo.py) re-flies the chosen recipe's best checkpoints on fresh
     # held-out episodes and may ship another seed of that recipe; without one, the rule's seed ships.
     # A fine-tune keeps what it started from under "start", down to the recipe's confirmation (the
-    # deepest start; a fine-tune's seed is its own)
-    recipe_stage = start_chain(training)[0]
+    # deepest start; a fine-tune's seed is its own); a policy shipped over another keeps that one's
+    # card under "replaces", and the oldest is the one the recipe choice shipped
+    recipe_stage = start_chain(shipped_history(training)[-1])[0]
     confirmed = recipe_stage.get("confirmation", {}).get("chosen", {}).get("run", stage_one["run"])
     assert confirmed in {r["run"] for r in rows if (r["recipe"], r["changes"]) == (stage_one["recipe"],
                                                                                    stage_one["changes"])}

@@ -1,5 +1,11 @@
-"""The second look at one PPO candidate on fresh episodes: the rule's three tests, and its CLI."""
+"""The second look at one PPO candidate on fresh episodes: the rule's three tests, its CLI, and the
+ship it licenses."""
 
+import dataclasses
+import io
+import json
+import shutil
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -7,11 +13,14 @@ from forked_cli import run_many
 
 from controllers.atomic_files import dump_yaml
 from controllers.policy_file import same_tensors
+from studies.harness.content_hash import sha256_file
 from studies.training.ppo_confirmation import confirmation_seeds
 from studies.training.ppo_selection import selection_seeds
 from studies.training.reconfirmation import Flown, reconfirmation_seeds, reconfirmed
 
 ROOT = Path(__file__).resolve().parents[2]
+CARD = ROOT / "controllers" / "data" / "ppo_policy.json"
+CANDIDATE = ROOT / "docs" / "results" / "ppo" / "ftdw12" / "s1" / "policy.pt"
 SEEDS = tuple(range(10))
 
 
@@ -96,6 +105,88 @@ def test_the_committed_second_look_at_ftdw12_seed_1_reproduces_its_verdict():
     shipped = Flown.from_rows("shipped", study_rows(folder / "shipped", "ppo", seeds, None, "yolo_kcf"))
     candidate = Flown.from_rows(policy, study_rows(folder / "ftdw12_s1", "ppo", seeds, {"ppo": {"policy": policy}},
                                                    "yolo_kcf"))
-    text = verdict_table(pid, shipped, candidate, reconfirmed(pid, shipped, candidate))
-    assert (ROOT / "docs/ppo_reconfirm_kept_verdict.md").read_text() == text
+    verdict = reconfirmed(pid, shipped, candidate)
+    assert (ROOT / "docs/ppo_reconfirm_kept_verdict.md").read_text() == verdict_table(pid, shipped, candidate, verdict)
     assert same_tensors(ROOT / policy, ROOT / "docs/results/ppo/confirm_ftdw12/ppo_ftdw12_s1_30000/policy.pt")
+    # and the swap it licensed: the shipped weights are the candidate's, the card records this verdict,
+    # the replaced file is the one the incumbent's study flew, and the start is the run's --init
+    training = json.loads(CARD.read_text())["training"]
+    assert same_tensors(CARD.with_suffix(".pt"), ROOT / policy)
+    record = training["reconfirmation"]
+    assert record["verdict"] == dataclasses.asdict(verdict) and record["run"] == "ppo_ftdw12_s1"
+    assert (record["candidate"]["kept"], record["incumbent"]["kept"], record["pid"]["kept"]) == (78, 68, 64)
+    flown_files = json.loads((folder / "shipped" / "study.json").read_text())["files"]
+    assert training["replaces"]["sha256"] in {sha for f, sha in flown_files.items() if f.endswith("ppo_policy.pt")}
+    assert training["start"]["policy"] == training["setup"]["init"] == "docs/results/ppo/dw6yaw/s0/policy.pt"
+    assert training["start"]["sha256"] == sha256_file(ROOT / training["start"]["policy"])
+
+
+def _fingerprint(study: Path, policy: Path) -> Path:
+    """The ``study.json`` a study that flew ``policy`` writes (only its files matter here)."""
+    (study / "study.json").write_text(json.dumps({"files": {str(policy.resolve()): sha256_file(policy)}}))
+    return study
+
+
+def _run_of(policy: Path, folder: Path) -> Path:
+    """A training run folder whose checkpoint at the candidate card's selected step holds ``policy``'s
+    tensors."""
+    import torch
+
+    from studies.training.ppo_setup import checkpoint_path
+
+    source = CANDIDATE.parent
+    folder.mkdir()
+    for name in ("setup.yaml", "evaluations.csv", "segments.json"):
+        shutil.copy(source / name, folder / name)
+    shutil.copy(CARD.parent / "ppo_training" / "episodes.csv", folder / "episodes.csv")
+    step = json.loads(CANDIDATE.with_suffix(".json").read_text())["training"]["selection"]["selected"]["timesteps"]
+    checkpoint = checkpoint_path(folder, step)
+    checkpoint.parent.mkdir()
+    buffer = io.BytesIO()
+    torch.save(torch.load(policy, weights_only=True), buffer)
+    with zipfile.ZipFile(checkpoint, "w") as z:
+        z.writestr("policy.pth", buffer.getvalue())
+    return folder
+
+
+def test_a_ship_needs_the_rules_yes_and_the_incumbents_own_file_and_keeps_what_it_replaced(tmp_path):
+    """``--ship``: refused for a verdict that keeps the incumbent, for a destination other than the file
+    the incumbent's study flew, and for a run that did not make the candidate; otherwise the candidate's
+    tensors ship, with the verdict, the replaced card, the start's card and the recipe choice."""
+    from controllers.typed_config import ConfigError
+    from studies.reconfirm_ppo import ship
+
+    replaced = ROOT / "docs" / "results" / "ppo" / "confirm_ftdw12" / "shipped_start" / "policy.pt"
+    dest = tmp_path / "data"
+    dest.mkdir()
+    shutil.copy(replaced, dest / "ppo_policy.pt")
+    shutil.copy(replaced.with_suffix(".json"), dest / "ppo_policy.json")
+    before = json.loads((dest / "ppo_policy.json").read_text())["training"]
+    run = _run_of(CANDIDATE, tmp_path / "ppo_ftdw12_s1")
+    studies = {"pid": _study(tmp_path / "pid", "pid", 2),
+               "incumbent": _fingerprint(_study(tmp_path / "shipped", "ppo", 2), dest / "ppo_policy.pt"),
+               "candidate": _fingerprint(_study(tmp_path / "cand", "ppo", 10), CANDIDATE)}
+    pid, shipped = flown("pid", 2), flown("shipped", 2)
+    yes, no = reconfirmed(pid, shipped, flown("c", 10)), reconfirmed(pid, shipped, flown("c", 5))
+    runs = {"pid": pid, "incumbent": shipped, "candidate": flown("c", 10)}
+    with pytest.raises(ConfigError, match="does not replace the shipped policy"):
+        ship(dest, CANDIDATE, run, runs, studies, no, "yolo_kcf")
+    with pytest.raises(ConfigError, match="did not fly"):
+        ship(dest, CANDIDATE, run, runs, {**studies, "incumbent": studies["candidate"]}, yes, "yolo_kcf")
+    other = _run_of(replaced, tmp_path / "other")  # its checkpoint holds the incumbent's tensors
+    with pytest.raises(ConfigError, match="its checkpoint at 30000 steps is not"):
+        ship(dest, CANDIDATE, other, runs, studies, yes, "yolo_kcf")
+    assert same_tensors(dest / "ppo_policy.pt", replaced)  # nothing was written by the refusals
+    ship(dest, CANDIDATE, run, runs, studies, yes, "yolo_kcf")
+    assert same_tensors(dest / "ppo_policy.pt", CANDIDATE)
+    training = json.loads((dest / "ppo_policy.json").read_text())["training"]
+    assert training["reconfirmation"]["verdict"] == dataclasses.asdict(yes)
+    assert training["reconfirmation"]["candidate"] == {"name": "c", "kept": 10, "episodes": 10,
+                                                      "median_distance": 9.0}
+    assert training["replaces"] == {"policy": str(dest / "ppo_policy.pt"), "sha256": sha256_file(replaced),
+                                    **{k: v for k, v in before.items() if k != "recipe_choice"}}
+    assert training["start"]["policy"] == "docs/results/ppo/dw6yaw/s0/policy.pt"
+    assert training["recipe_choice"] == before.get("recipe_choice")
+    assert (dest / "ppo_training" / "evaluations.csv").read_text() == (run / "evaluations.csv").read_text()
+    with pytest.raises(ConfigError, match="did not fly"):  # the incumbent's study flew the file now replaced
+        ship(dest, CANDIDATE, run, runs, studies, yes, "yolo_kcf")

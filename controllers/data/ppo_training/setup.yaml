@@ -21,12 +21,14 @@ sb3:
 training:
   max_steps: 1000
   shaping: 2.0
-  distance_weight: 6.0
+  centring: 0.0
+  distance_weight: 12.0
   normalize_observation: false
   normalize_reward: false
   mix: ''
-  yz_fraction: 0.8
+  yz_fraction: 0.5
   jitter_scale: 1.0
+  yaw_fraction: 1.0
 env: {}
-init: docs/results/ppo/confirm_ft/ppo_ft_s1_60000/policy.pt
-init_sha256: 434f9f234cf9cc89400693713702ff72e7a6315bcef33f04083a1fcf76ffe51a
+init: docs/results/ppo/dw6yaw/s0/policy.pt
+init_sha256: 14a65ce248c1f43f36e577cdadd355789c191b539075eeb5de54acb358195bcf
