@@ -211,3 +211,44 @@ controllers:
     config:
       policy: ''
       sample: false
+merged:
+- controllers:
+  - pid
+  - ekf_ibvs
+  - mpc
+  distribution: high_amp
+  episodes: 25
+  max_steps: 1000
+  perception: yolo_kcf
+  hardware: none
+  seed: 0
+  workers: 0
+  env:
+    pipeline:
+      ego_motion: false
+      verify_every: 0
+      lost_search_every: 1
+  controller_config: {}
+  save_episodes: none
+  step_budget_s: 1.0
+  executor: local
+  ray_address: null
+- controllers:
+  - ppo
+  distribution: high_amp
+  episodes: 25
+  max_steps: 1000
+  perception: yolo_kcf
+  hardware: none
+  seed: 0
+  workers: 0
+  env:
+    pipeline:
+      ego_motion: false
+      verify_every: 0
+      lost_search_every: 1
+  controller_config: {}
+  save_episodes: none
+  step_budget_s: 1.0
+  executor: local
+  ray_address: null
