@@ -29,7 +29,8 @@ CANDIDATES_FT = ROOT / "docs" / "results" / "ppo" / "confirm_ft"
 CANDIDATES_FTYZ = ROOT / "docs" / "results" / "ppo" / "confirm_ftyz"
 RESULTS = ROOT / "docs" / "results" / "ppo"
 CARD = ROOT / "controllers" / "data" / "ppo_policy.json"
-REPLACED = CANDIDATES_FTYZ / "ppo_ftyz_s1_90000" / "policy.pt"  # shipped while the unshipped runs were confirmed
+REPLACED = CANDIDATES_FTYZ / "ppo_ftyz_s1_90000" / "policy.pt"  # the policy the second look replaced
+SHIPPED = RESULTS / "confirm_ftdw12" / "ppo_ftdw12_s1_30000" / "policy.pt"  # the policy the second look shipped
 
 
 def row(step: int, kept: int, error: float) -> dict[str, float]:
@@ -131,14 +132,15 @@ def test_the_replaced_policy_is_the_end_of_a_chain_of_committed_confirmations():
     assert same_tensors(RESULTS / "confirm_ftdw12" / "shipped_start" / "policy.pt", REPLACED)
 
 
-UNSHIPPED = {  # fine-tune: each seed's selected step and its confirmation's kept of 100, in seed order
-    "ftxy": ([150_000, 30_000, 0], [73, 53, 67]),  # seed 2's own choice is the start
-    "ftc": ([0, 60_000, 150_000], [67, 68, 72]),  # seed 0's own choice is the start
-    "ftyaw": ([30_000, 0, 60_000], [54, 42, 57]),  # turns at 60 deg/s: seed 1's step 0 is not the start
-    "dw6yaw": ([650_000, 650_000, 500_000], [75, 60, 52]),  # from scratch: the shipped policy is the incumbent
-    "ftdw12": ([60_000, 30_000, 241_664], [75, 80, 68]),  # begun from dw6yaw s0: judged against the incumbent
+UNSHIPPED = {  # fine-tune: each seed's selected step and its confirmation's kept of 100, in seed order;
+    # the policy shipped when it was confirmed, and that policy's kept of the same 100 (full pipeline)
+    "ftxy": ([150_000, 30_000, 0], [73, 53, 67], REPLACED, 67),  # seed 2's own choice is the start
+    "ftc": ([0, 60_000, 150_000], [67, 68, 72], REPLACED, 67),  # seed 0's own choice is the start
+    "ftyaw": ([30_000, 0, 60_000], [54, 42, 57], REPLACED, 67),  # turns at 60 deg/s: seed 1's step 0 is not the start
+    "dw6yaw": ([650_000, 650_000, 500_000], [75, 60, 52], REPLACED, 67),  # from scratch: judged against the incumbent
+    "ftdw12": ([60_000, 30_000, 241_664], [75, 80, 68], REPLACED, 67),  # begun from dw6yaw s0: against the incumbent
+    "ftdw24": ([0, 40_000, 0], [80, 42, 80], SHIPPED, 80),  # the shipped policy's fine-tune: seed 1 under the PID's 49
 }
-START_KEPT = 67  # the shipped policy on the 100 confirmation episodes, full pipeline
 
 
 @pytest.mark.parametrize("name", UNSHIPPED)
@@ -154,7 +156,7 @@ def test_the_unshipped_confirmations_keep_the_start(name):
     from studies.training.ppo_confirmation import candidate_name
     from studies.training.ppo_setup import load_setup
 
-    steps, kept = UNSHIPPED[name]
+    steps, kept, shipped_then, shipped_kept = UNSHIPPED[name]
     bar = read_baseline(PID_FULL, "pid", confirmation_seeds(), perception="yolo_kcf")
     found, own_table = [], set()
     for k in range(3):
@@ -172,7 +174,7 @@ def test_the_unshipped_confirmations_keep_the_start(name):
         assert same_tensors(RESULTS / name / f"s{k}" / "policy.pt", folder / "policy.pt")
     assert len(own_table) == 1  # the three seeds fly one table
     init = load_setup(RESULTS / name / "s0").init
-    incumbent = not init or not same_tensors(ROOT / init, REPLACED)  # not begun from it
+    incumbent = not init or not same_tensors(ROOT / init, shipped_then)  # not begun from it
     apart = incumbent or not own_table.pop()
     start = RESULTS / f"confirm_{name}" / candidate_name({"run": INCUMBENT if incumbent else f"ppo_{name}_s0",
                                                          "timesteps": 0, "start": apart})
@@ -181,11 +183,11 @@ def test_the_unshipped_confirmations_keep_the_start(name):
         found.append(Candidate(f"ppo_{name}_s0", 0, 0, 0, 0, 0.0, score.kept, score.episodes, score.mean_abs_error,
                                True))
     assert [c.timesteps for c in found[:3]] == steps and [c.kept for c in found[:3]] == kept
-    assert same_tensors(start / "policy.pt", REPLACED)
-    assert _confirmation_score(start).kept == START_KEPT and bar.kept == 49
+    assert same_tensors(start / "policy.pt", shipped_then)
+    assert _confirmation_score(start).kept == shipped_kept and bar.kept == 49
     chosen = confirmed(found, bar.kept / bar.episodes)  # kept decides below the bar, closeness above it
     assert chosen.start if apart else chosen.timesteps == 0
-    assert _outcomes(start / "nominal" / "episodes.csv") == _outcomes(REPLACED.parent / "nominal" / "episodes.csv")
+    assert _outcomes(start / "nominal" / "episodes.csv") == _outcomes(shipped_then.parent / "nominal" / "episodes.csv")
 
 
 def _confirmation_score(folder: Path):
