@@ -82,15 +82,18 @@ def test_the_cli_prints_the_verdict_and_refuses_a_candidate_study_of_another_pol
     candidate = _study(tmp_path / "cand", "ppo", 10, {"ppo": {"policy": policy}})
     args = ["--pid", str(pid), "--incumbent", str(shipped), "--candidate", str(candidate), "--episodes", "10"]
     script = ROOT / "studies" / "reconfirm_ppo.py"
-    out, wrong, bad = run_many([(script, [*args, "--policy", policy, "--table", str(tmp_path / "verdict.md")], ROOT),
-                                (script, [*args, "--policy", "another/policy.pt"], ROOT),
-                                (script, [*args[:-1], "0", "--policy", policy], ROOT)])
+    out, wrong, bad, no_run = run_many([
+        (script, [*args, "--policy", policy, "--table", str(tmp_path / "verdict.md")], ROOT),
+        (script, [*args, "--policy", "another/policy.pt"], ROOT),
+        (script, [*args[:-1], "0", "--policy", policy], ROOT),
+        (script, [*args, "--policy", policy, "--ship", str(tmp_path)], ROOT)])
     assert out.returncode == 0, out.stderr
     assert "8 / 0 (exact McNemar p = 0.0078)" in out.stdout and "replaces the shipped policy." in out.stdout
     assert (tmp_path / "verdict.md").read_text() == out.stdout
     assert wrong.returncode == 2 and wrong.stderr.count("\n") == 1 and "another/policy.pt" in wrong.stderr
     assert bad.returncode == 2
     assert bad.stderr.strip() == "reconfirm_ppo.py: error: --episodes 0 is invalid: allowed >= 1"
+    assert no_run.returncode == 2 and no_run.stderr.count("\n") == 1 and "--ship needs --run" in no_run.stderr
 
 
 def test_the_committed_second_look_at_ftdw12_seed_1_reproduces_its_verdict():
