@@ -49,6 +49,7 @@ from sim.env import ActiveTrackingEnv, Truth
 from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS, distribution
 
+ROOT = Path(__file__).resolve().parents[2]  # the folder a run's --init path is relative to
 LR_SCHEDULES = ("constant", "linear")
 VEC_ENVS: dict[str, type[DummyVecEnv] | type[SubprocVecEnv]] = {"dummy": DummyVecEnv, "subproc": SubprocVecEnv}
 
@@ -438,9 +439,6 @@ def restore_normalization(venv: VecEnv, state: dict[str, Any] | None) -> None:
         rms.mean = np.asarray(state[name]["mean"], dtype=np.float64).reshape(rms.mean.shape)
         rms.var = np.asarray(state[name]["var"], dtype=np.float64).reshape(rms.var.shape)
         rms.count = float(state[name]["count"])
-
-
-ROOT = Path(__file__).resolve().parents[2]  # the folder a run's --init path is relative to
 
 
 def start_card(setup: TrainingSetup) -> PolicyCard | None:
