@@ -22,6 +22,8 @@ from studies.train_ppo import TRAIN_SEED_BASE, checkpoint_path, parser, train
 from studies.training.ppo_selection import CASE_STUDY_SEEDS, SELECTION_BAR, SELECTION_SEED, selection_seeds
 
 ROOT = Path(__file__).resolve().parents[2]
+SHIPPED_YAW = load_card(SHIPPED_POLICY).yaw_fraction if SHIPPED_POLICY.exists() else 0.5  # the shipped table
+OTHER_YAW = 0.5 if SHIPPED_YAW == 1.0 else 1.0  # another table, for a fine-tune that flies its own
 
 
 def _args(out: Path, steps: int, resume: bool = False, *extra: str) -> Namespace:
@@ -227,7 +229,8 @@ def fine_tuned(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("ft") / "ppo_ft_s0"
     train(parser().parse_args(["--out", str(out), "--steps", "512", "--n-envs", "1", "--eval-every", "0",
                                "--eval-episodes", "1", "--eval-max-steps", "30", "--init", str(SHIPPED_POLICY),
-                               "--no-tensorboard", "--quiet", "--set", "sb3.n_steps=256", "--set", "sb3.n_epochs=1"]))
+                               "--no-tensorboard", "--quiet", "--set", "sb3.n_steps=256", "--set", "sb3.n_epochs=1",
+                               "--set", f"training.yaw_fraction={SHIPPED_YAW}"]))
     return out
 
 
@@ -270,6 +273,11 @@ def test_init_refuses_another_network_and_a_normalised_start(trained, tmp_path):
         TrainingSetup(recipe="shaped", training=recipe("shaped", {})[1], init="p.pt", init_sha256="0" * 64)
 
 
+def _record(training: dict) -> dict:
+    """A training record as a later card keeps it: less the file it names and the recipe choice."""
+    return {k: v for k, v in training.items() if k not in ("policy", "sha256", "recipe_choice")}
+
+
 def _shipped_copy(tmp_path: Path) -> tuple[Path, dict]:
     """A copy of the shipped policy and card to ship over, and the card's training record before."""
     dest = tmp_path / "data"
@@ -291,8 +299,9 @@ def test_a_fine_tune_ships_only_over_its_start_and_its_card_keeps_the_starts_rec
     assert all(torch.equal(new[k], flown[k]) for k in flown)
     card = json.loads((dest / "ppo_policy.json").read_text())["training"]
     assert card["recipe_choice"] == before["recipe_choice"]
-    assert card["start"]["confirmation"] == before["confirmation"] and card["start"]["policy"] == str(SHIPPED_POLICY)
-    assert card["start"]["start"] == before["start"]  # a fine-tune of a fine-tune keeps the whole chain
+    assert card["start"]["policy"] == str(SHIPPED_POLICY)
+    # the start's whole record, its own start and confirmations (a fine-tune of a fine-tune keeps the chain)
+    assert _record(card["start"]) == _record(before)
     assert card["confirmation"]["chosen"] == {"run": fine_tuned.name, "timesteps": 512}
     # trained on projected perception, confirmed (--perception) on the full pipeline: the card says which
     assert card["setup"]["perception"] == "projected" and card["confirmation"]["perception"] == "yolo_kcf"
@@ -301,31 +310,31 @@ def test_a_fine_tune_ships_only_over_its_start_and_its_card_keeps_the_starts_rec
 
 
 @pytest.fixture(scope="module")
-def fast_turning(tmp_path_factory) -> Path:
-    """The ``fine_tuned`` run with the table's turns at the full yaw-rate limit."""
+def other_table(tmp_path_factory) -> Path:
+    """The ``fine_tuned`` run with the table's turns at another rate than the shipped policy's."""
     out = tmp_path_factory.mktemp("ftyaw") / "ppo_ftyaw_s0"
     train(parser().parse_args(["--out", str(out), "--steps", "512", "--n-envs", "1", "--eval-every", "0",
                                "--eval-episodes", "1", "--eval-max-steps", "30", "--init", str(SHIPPED_POLICY),
                                "--no-tensorboard", "--quiet", "--set", "sb3.n_steps=256", "--set", "sb3.n_epochs=1",
-                               "--set", "training.yaw_fraction=1.0"]))
+                               "--set", f"training.yaw_fraction={OTHER_YAW}"]))
     return out
 
 
 def test_a_fine_tune_on_another_table_flies_its_step_0_on_its_table_and_the_start_on_its_own(
-        fast_turning, fine_tuned, tmp_path):
-    """The start is the shipped policy as it was trained (30 deg/s turns): a run that turns at 60 deg/s
-    offers its step 0 as its own candidate and the start apart, once; a run on the start's table offers
-    its step 0 as the start, as before."""
+        other_table, fine_tuned, tmp_path):
+    """The start is the shipped policy as it was trained (its own turn rate): a run that turns at
+    another rate offers its step 0 as its own candidate and the start apart, once; a run on the
+    start's table offers its step 0 as the start, as before."""
     from sim.discrete import DiscreteActions
     from studies.confirm_ppo import flight_plan, is_start
     from studies.training.ppo_confirmation import Candidate
 
-    assert load_card(fast_turning / "policy.pt").yaw_fraction == 1.0
+    assert load_card(other_table / "policy.pt").yaw_fraction == OTHER_YAW
     env = ActiveTrackingEnv()
     sc = env.config.scenario
-    ctl = PpoPolicy(PpoConfig(policy=str(fast_turning / "policy.pt")))
+    ctl = PpoPolicy(PpoConfig(policy=str(other_table / "policy.pt")))
     ctl.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits))
-    trained_table = DiscreteActions(env, yaw_fraction=1.0).commands
+    trained_table = DiscreteActions(env, yaw_fraction=OTHER_YAW).commands
     _, info = env.reset(seed=3)
     for _ in range(20):  # each command is the training env's action of the same index
         cmd = ctl.act(info["measurement"])
@@ -334,25 +343,25 @@ def test_a_fine_tune_on_another_table_flies_its_step_0_on_its_table_and_the_star
     env.close()
     assert action_commands(env.limits, 1.0, 1.0)[2].yaw_rate == pytest.approx(env.limits.yaw_rate)  # turn_left
     starts: set[str] = set()
-    plan = flight_plan(fast_turning, tmp_path, 2, True, starts)
+    plan = flight_plan(other_table, tmp_path, 2, True, starts)
     own, start = [f for f in plan if not f.start], [f for f in plan if f.start]
     assert sorted(int(f.row["timesteps"]) for f in own) == [0, 512]
-    assert all(f.card.yaw_fraction == 1.0 for f in own)
-    assert len(start) == 1 and start[0].card.yaw_fraction == 0.5 and start[0].source == SHIPPED_POLICY
+    assert all(f.card.yaw_fraction == OTHER_YAW for f in own)
+    assert len(start) == 1 and start[0].card.yaw_fraction == SHIPPED_YAW and start[0].source == SHIPPED_POLICY
     assert start[0].policy == tmp_path / "ppo_ftyaw_s0_start" / "policy.pt"
     assert start[0].row["kept"] == load_card(SHIPPED_POLICY).training["selection"]["selected"]["kept"]
-    assert [f.start for f in flight_plan(fast_turning, tmp_path, 2, True, starts)] == [False, False]  # once
+    assert [f.start for f in flight_plan(other_table, tmp_path, 2, True, starts)] == [False, False]  # once
     same = flight_plan(fine_tuned, tmp_path, 2, True, set())
     assert sorted(int(f.row["timesteps"]) for f in same) == [0, 512] and not any(f.start for f in same)
-    assert all(f.card.yaw_fraction == 0.5 for f in same)
+    assert all(f.card.yaw_fraction == SHIPPED_YAW for f in same)
 
     def step_0(run: Path, start: bool = False) -> Candidate:
         return Candidate(run.name, 0, 0, 1, 1, 2.0, 60, 100, 2.5, start)
 
-    runs = [fast_turning, fine_tuned]
+    runs = [other_table, fine_tuned]
     assert is_start(step_0(fine_tuned), runs)  # the same tensors on the same table: the start
-    assert not is_start(step_0(fast_turning), runs)  # the same tensors turning faster: a candidate of its own
-    assert is_start(step_0(fast_turning, start=True), runs)
+    assert not is_start(step_0(other_table), runs)  # the same tensors on another table: a candidate of its own
+    assert is_start(step_0(other_table, start=True), runs)
 
 
 def test_fresh_runs_confirmed_against_the_incumbent_ship_only_over_it_and_keep_what_they_replace(
@@ -384,8 +393,8 @@ def test_fresh_runs_confirmed_against_the_incumbent_ship_only_over_it_and_keep_w
     new, flown = read_state_dict(dest / "ppo_policy.pt"), read_state_dict(checkpoint_path(trained, 3072))
     assert all(torch.equal(new[k], flown[k]) for k in flown)
     card = json.loads((dest / "ppo_policy.json").read_text())["training"]
-    assert "start" not in card and card["replaces"]["confirmation"] == before["confirmation"]
-    assert card["replaces"]["start"] == before["start"] and card["recipe_choice"] == before["recipe_choice"]
+    assert "start" not in card and _record(card["replaces"]) == _record(before)
+    assert card["recipe_choice"] == before["recipe_choice"]
     assert card["confirmation"]["incumbent"] == str(SHIPPED_POLICY)
     with pytest.raises(ValueError, match="allowed only over the policy the candidates were judged against"):
         ship(dest, [closer, incumbent], closer, pid, [trained], 1, "yolo_kcf", SHIPPED_POLICY)  # dest moved on
@@ -423,6 +432,6 @@ def test_a_run_begun_from_another_policy_is_judged_against_the_incumbent_and_kee
     incumbent = Candidate(INCUMBENT, 0, 0, 12, 20, 2.47, 67, 100, 2.62, True)
     ship(dest, [chosen, incumbent], chosen, Baseline("pid", 49, 100, 1.06), [run], 1, "yolo_kcf", SHIPPED_POLICY)
     card = json.loads((dest / "ppo_policy.json").read_text())["training"]
-    assert card["replaces"]["confirmation"] == before["confirmation"]
+    assert _record(card["replaces"]) == _record(before)
     assert card["start"]["sha256"] == load_setup(run).init_sha256
     assert card["start"]["candidate_of"] == fine_tuned.name and card["start"]["timesteps"] == 512
