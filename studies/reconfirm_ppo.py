@@ -39,6 +39,7 @@ from controllers.typed_config import ConfigError
 from sim.frontends import FRONT_ENDS
 from studies.harness.cli import OneLineParser, run_cli
 from studies.harness.content_hash import sha256_file
+from studies.harness.provenance import study_flew
 from studies.training.policy_export import copy_training_logs, export_policy
 from studies.training.ppo_setup import checkpoint_path, load_setup, start_card
 from studies.training.recipe_choice import study_rows
@@ -73,16 +74,6 @@ def parser() -> OneLineParser:
     return p
 
 
-def flew(study: Path, policy: Path) -> bool:
-    """Whether ``study`` (its ``study.json``) read a file with ``policy``'s name and contents."""
-    fingerprint = study / "study.json"
-    if not fingerprint.is_file():
-        raise ConfigError(f"{study} has no study.json: allowed only a study folder that case_study.py wrote")
-    files = json.loads(fingerprint.read_text())["files"]
-    digest = sha256_file(policy)
-    return any(Path(path).name == policy.name and sha == digest for path, sha in files.items())
-
-
 def _summary(f: Flown) -> dict[str, Any]:
     return {"name": f.name, "kept": f.kept_count, "episodes": len(f.seeds), "median_distance": f.median_distance}
 
@@ -95,10 +86,10 @@ def ship(dest: Path, policy: Path, run: Path, flown: dict[str, Flown], studies: 
     if not verdict.replaces:
         raise ConfigError(f"--ship: {policy} does not replace the shipped policy by the rule: allowed only a "
                           f"candidate whose three tests hold; nothing shipped")
-    if not flew(studies["incumbent"], shipped):
+    if not study_flew(studies["incumbent"], shipped):
         raise ConfigError(f"--ship: {studies['incumbent']} did not fly {shipped} as it is now: allowed only over "
                           f"the policy the candidate was judged against")
-    if not flew(studies["candidate"], policy):
+    if not study_flew(studies["candidate"], policy):
         raise ConfigError(f"--ship: {studies['candidate']} did not fly {policy} as it is now")
     card = json.loads(policy.with_suffix(".json").read_text())
     training: dict[str, Any] = card["training"]
