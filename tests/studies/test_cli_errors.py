@@ -87,6 +87,8 @@ CASES = [
     ("episode.py", ["--seed", "-1"], "--seed -1 is invalid: allowed >= 0"),
     ("episode.py", ["--max-steps", "0", "--perception", "projected"], "max_steps=0 is invalid: allowed >= 1"),
     ("episode.py", ["--from", "{d}/bad.npz"], "is unreadable"),
+    ("why_lost.py", ["{d}/bad.npz"], "is unreadable"),
+    ("why_lost.py", ["{d}/short.npz"], "array 'box' has shape (4, 4)"),
     ("train_ppo.py", ["--steps", "0"], "--steps 0 is invalid: allowed >= 1"),
     ("train_ppo.py", ["--selection-bar", "1.5"], "--selection-bar 1.5 is invalid: allowed a fraction"),
     ("control_analysis.py", ["--max-steps", "0"], "--max-steps 0 is invalid: allowed >= 1"),

@@ -1,0 +1,51 @@
+"""Why an episode ended lost: a target that left the camera's view, or perception that missed one in it.
+
+A lost episode ends after ``lost_steps`` steps without a box. If the target's centre was outside the
+image (or occluded) on every one of them, perception had nothing to see and the loss is the
+controller's; if it was in view on some, perception missed a visible target. Counting this over an
+episode's log separates the two, which the kept-to-the-end count alone cannot.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from studies.harness.episode_log import EpisodeLog
+
+LEFT_VIEW = "left the view"
+MISSED = "missed in view"
+KEPT = "kept"
+
+
+@dataclass(frozen=True)
+class LossAccount:
+    """One episode's frames by what the target did and what perception reported."""
+
+    controller: str
+    seed: int
+    steps: int
+    termination: str
+    in_view: int  # steps with the target's centre in the image
+    missed: int  # of those, steps without a box
+    carried: int  # steps with a box while the target was out of view (an estimate carried on)
+    visible_at_loss: int  # steps of the final loss window with the target in view (0 unless lost)
+    cause: str
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def account(log: EpisodeLog) -> LossAccount:
+    """Counts over the control steps (the reset row excluded)."""
+    in_view = np.asarray(log["in_view"][1:], dtype=bool)
+    boxed = np.asarray(log["source"][1:]) != "none"
+    lost = log.meta["termination"] == "lost"
+    window = int(log.meta.get("lost_steps", 25))
+    visible_at_loss = int(in_view[-window:].sum()) if lost else 0
+    cause = KEPT if not lost else (LEFT_VIEW if visible_at_loss == 0 else MISSED)
+    return LossAccount(str(log.meta["controller"]), int(log.meta["seed"]), log.steps, str(log.meta["termination"]),
+                       int(in_view.sum()), int((in_view & ~boxed).sum()), int((~in_view & boxed).sum()),
+                       visible_at_loss, cause)
