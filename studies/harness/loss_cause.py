@@ -31,6 +31,8 @@ class LossAccount:
     in_view: int  # steps with the target's centre in the image
     missed: int  # of those, steps without a box
     carried: int  # steps with a box while the target was out of view (an estimate carried on)
+    longest_miss: int  # the longest run of consecutive steps in view without a box
+    last_in_view: int  # the last step (1-based) with the target in view; 0 if never
     visible_at_loss: int  # steps of the final loss window with the target in view (0 unless lost)
     cause: str
 
@@ -46,6 +48,15 @@ def account(log: EpisodeLog) -> LossAccount:
     window = int(log.meta.get("lost_steps", 25))
     visible_at_loss = int(in_view[-window:].sum()) if lost else 0
     cause = KEPT if not lost else (LEFT_VIEW if visible_at_loss == 0 else MISSED)
+    missed = in_view & ~boxed
+    seen = np.flatnonzero(in_view)
     return LossAccount(str(log.meta["controller"]), int(log.meta["seed"]), log.steps, str(log.meta["termination"]),
-                       int(in_view.sum()), int((in_view & ~boxed).sum()), int((~in_view & boxed).sum()),
-                       visible_at_loss, cause)
+                       int(in_view.sum()), int(missed.sum()), int((~in_view & boxed).sum()), _longest_run(missed),
+                       int(seen[-1]) + 1 if len(seen) else 0, visible_at_loss, cause)
+
+
+def _longest_run(flags: np.ndarray) -> int:
+    """The longest run of True in a boolean array."""
+    edges = np.diff(np.concatenate(([0], flags.astype(np.int8), [0])))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    return int((ends - starts).max()) if len(starts) else 0

@@ -11,14 +11,16 @@ from studies.harness.loss_cause import KEPT, LEFT_VIEW, MISSED
 from studies.reporting.formats import num, table
 
 EPISODE_HEADER = ["episode log", "controller", "seed", "steps", "ended", "steps in view", "in view, no box",
-                  "box, out of view", "in view in the final loss window", "why"]
+                  "longest run in view, no box", "box, out of view", "last step in view",
+                  "in view in the final loss window", "why"]
 SUMMARY_HEADER = ["logs", "episodes", "kept", "lost: left the view", "lost: missed in view",
-                  "steps in view without a box"]
+                  "steps in view without a box", "longest run of them"]
 
 
 def episode_table(rows: list[dict[str, Any]]) -> str:
     return table(EPISODE_HEADER, [[r["label"], r["controller"], str(r["seed"]), str(r["steps"]), r["termination"],
-                                   str(r["in_view"]), str(r["missed"]), str(r["carried"]),
+                                   str(r["in_view"]), str(r["missed"]), str(r["longest_miss"]), str(r["carried"]),
+                                   str(r["last_in_view"]),
                                    str(r["visible_at_loss"]) if r["termination"] == "lost" else "-", r["cause"]]
                                   for r in rows])
 
@@ -31,7 +33,8 @@ def summary_table(rows: list[dict[str, Any]]) -> str:
         in_view, missed = sum(r["in_view"] for r in mine), sum(r["missed"] for r in mine)
         share = f" ({num(100 * missed / in_view, 2)} %)" if in_view else ""
         causes = [str(sum(r["cause"] == c for r in mine)) for c in (KEPT, LEFT_VIEW, MISSED)]
-        out.append([label, str(len(mine)), *causes, f"{missed} of {in_view}{share}"])
+        out.append([label, str(len(mine)), *causes, f"{missed} of {in_view}{share}",
+                    str(max(r["longest_miss"] for r in mine))])
     return table(SUMMARY_HEADER, out)
 
 

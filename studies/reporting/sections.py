@@ -24,6 +24,7 @@ from studies.reporting.case_tables import (
     plane_table,
     power_table,
 )
+from studies.reporting.loss_tables import summary_table_from
 from studies.reporting.perception_tables import detector_table, perception_table
 from studies.reporting.ppo_tables import (
     bar_table,
@@ -75,6 +76,7 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
                      root / "docs/results/ppo/confirm_ftyz/ppo_ftyz_s1_90000/nominal"),
          "high_amp": (root / HELDOUT / "previous/high_amp", root / HELDOUT / "default/high_amp")},
         "before camera motion"),
+    "camera_motion_losses": lambda root: summary_table_from(root / "docs/results/camera_motion_losses/why_lost.json"),
     "planes": lambda root: plane_table({**{f"full {d}": f for d, f in per_dist(root, FULL).items()},
                                         **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
     "compare_full": lambda root: comparison_table(per_dist(root, FULL)),

@@ -33,6 +33,7 @@ def test_a_target_that_leaves_the_view_is_the_controllers_loss():
     boxed = [True] * 45 + [False] * 25
     a = account(_log(in_view, boxed, "lost"))
     assert (a.steps, a.in_view, a.missed, a.carried, a.visible_at_loss) == (70, 40, 0, 5, 0)
+    assert (a.last_in_view, a.longest_miss) == (40, 0)
     assert a.cause == LEFT_VIEW
 
 
@@ -41,15 +42,15 @@ def test_a_visible_target_without_a_box_is_perceptions_loss():
     in_view = [True] * 48 + [False] * 22
     boxed = [True] * 45 + [False] * 25
     a = account(_log(in_view, boxed, "lost"))
-    assert (a.missed, a.visible_at_loss) == (3, 3)
+    assert (a.missed, a.visible_at_loss, a.longest_miss, a.last_in_view) == (3, 3, 3, 48)
     assert a.cause == MISSED
 
 
 def test_an_episode_flown_to_the_end_is_kept_whatever_it_missed():
     in_view = [True] * 60
-    boxed = [True] * 30 + [False] * 30
+    boxed = [True] * 20 + [False, True] * 5 + [False] * 30
     a = account(_log(in_view, boxed, "max_steps"))
-    assert (a.missed, a.visible_at_loss, a.cause) == (30, 0, KEPT)
+    assert (a.missed, a.longest_miss, a.visible_at_loss, a.cause) == (35, 30, 0, KEPT)
 
 
 def test_a_hovering_chaser_loses_a_high_amp_target_by_letting_it_leave_the_view():
@@ -77,8 +78,8 @@ def test_the_cli_prints_and_writes_one_row_per_log(tmp_path):
     assert [(r["label"], r["cause"]) for r in rows] == [("gone", LEFT_VIEW), ("kept", KEPT)]
     assert (out / "why_lost.md").read_text() == proc.stdout
     summary, episodes = proc.stdout.split("\n\n")
-    assert summary.splitlines()[2:] == ["| gone | 1 | 0 | 1 | 0 | 0 of 40 (0 %) |",
-                                        "| kept | 1 | 1 | 0 | 0 | 0 of 60 (0 %) |"]
+    assert summary.splitlines()[2:] == ["| gone | 1 | 0 | 1 | 0 | 0 of 40 (0 %) | 0 |",
+                                        "| kept | 1 | 1 | 0 | 0 | 0 of 60 (0 %) | 0 |"]
     assert episodes.count("\n") == 4  # header, rule, two rows
 
 
