@@ -140,6 +140,7 @@ UNSHIPPED = {  # fine-tune: each seed's selected step and its confirmation's kep
     "dw6yaw": ([650_000, 650_000, 500_000], [75, 60, 52], REPLACED, 67),  # from scratch: judged against the incumbent
     "ftdw12": ([60_000, 30_000, 241_664], [75, 80, 68], REPLACED, 67),  # begun from dw6yaw s0: against the incumbent
     "ftdw24": ([0, 40_000, 0], [80, 42, 80], SHIPPED, 80),  # the shipped policy's fine-tune: seed 1 under the PID's 49
+    "ftlr": ([120_000, 0, 0], [84, 80, 80], SHIPPED, 80),  # at lr 1e-4: seed 0 keeps more, farther on the mean
 }
 
 
