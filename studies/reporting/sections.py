@@ -45,6 +45,8 @@ CARD = Path("controllers/data/ppo_policy.json")
 THREE_SEED_RECIPES = ("shape2", "dw6", "dw12", "dw6bar", "dw6lin", "dw6mix", "dw6jit", "ft", "ftyz", "ftxy", "ftc",
                       "ftyaw", "dw6yaw", "ftdw12", "ftdw24")
 PPO_RECIPES = {name: Path(f"docs/results/ppo/{name}") for name in THREE_SEED_RECIPES}
+# recipes whose other seeds chose the start, the shipped policy's tensors: their rows are the shipped policy's
+FLOWN_SEEDS = {name: (0, 1, 2) for name in THREE_SEED_RECIPES} | {"ftlr": (0,)}
 CONTROL = Path("docs/control_analysis/summary.json")
 LATENCY = Path("docs/results/latency")
 HELDOUT = Path("docs/results/camera_motion_heldout")  # both pipelines on the confirmation seeds
@@ -55,8 +57,9 @@ def per_dist(root: Path, base: Path) -> dict[str, Path]:
 
 
 def ppo_seed_runs(root: Path) -> dict[str, Path]:
-    """Every training seed of the three-seed recipes: label -> its results folder."""
-    return {f"{name} seed {k}": root / folder / f"s{k}" for name, folder in PPO_RECIPES.items() for k in range(3)}
+    """Every flown training seed of the three-seed recipes: label -> its results folder."""
+    return {f"{name} seed {k}": root / "docs/results/ppo" / name / f"s{k}" for name, seeds in FLOWN_SEEDS.items()
+            for k in seeds}
 
 
 SECTIONS: dict[str, Callable[[Path], str]] = {
