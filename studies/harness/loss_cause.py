@@ -15,6 +15,7 @@ import numpy as np
 
 from studies.harness.episode_log import EpisodeLog
 
+FAR_PX = 20.0  # a box whose centre is this far from the truth's is on something else, not a loose fit
 LEFT_VIEW = "left the view"
 MISSED = "missed in view"
 KEPT = "kept"
@@ -33,6 +34,9 @@ class LossAccount:
     carried: int  # steps with a box while the target was out of view (an estimate carried on)
     longest_miss: int  # the longest run of consecutive steps in view without a box
     last_in_view: int  # the last step (1-based) with the target in view; 0 if never
+    boxed_in_view: int  # steps in view with a box
+    box_error_sq: float  # sum over those of the squared centre error against the true box (px^2)
+    far_boxes: int  # of those, boxes whose centre is over FAR_PX from the truth's
     visible_at_loss: int  # steps of the final loss window with the target in view (0 unless lost)
     cause: str
 
@@ -50,9 +54,13 @@ def account(log: EpisodeLog) -> LossAccount:
     cause = KEPT if not lost else (LEFT_VIEW if visible_at_loss == 0 else MISSED)
     missed = in_view & ~boxed
     seen = np.flatnonzero(in_view)
+    both = in_view & boxed
+    box, truth = np.asarray(log["box"][1:])[both], np.asarray(log["true_box"][1:])[both]
+    error = np.hypot(*((box[:, 0:2] + box[:, 2:4] - truth[:, 0:2] - truth[:, 2:4]) / 2).T)
     return LossAccount(str(log.meta["controller"]), int(log.meta["seed"]), log.steps, str(log.meta["termination"]),
                        int(in_view.sum()), int(missed.sum()), int((~in_view & boxed).sum()), _longest_run(missed),
-                       int(seen[-1]) + 1 if len(seen) else 0, visible_at_loss, cause)
+                       int(seen[-1]) + 1 if len(seen) else 0, int(both.sum()), float(np.sum(error ** 2)),
+                       int(np.sum(error > FAR_PX)), visible_at_loss, cause)
 
 
 def _longest_run(flags: np.ndarray) -> int:

@@ -4,17 +4,19 @@ target's steps in view and perception's misses."""
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
-from studies.harness.loss_cause import KEPT, LEFT_VIEW, MISSED
+from studies.harness.loss_cause import FAR_PX, KEPT, LEFT_VIEW, MISSED
 from studies.reporting.formats import num, table
 
 EPISODE_HEADER = ["episode log", "controller", "seed", "steps", "ended", "steps in view", "in view, no box",
                   "longest run in view, no box", "box, out of view", "last step in view",
                   "in view in the final loss window", "why"]
 SUMMARY_HEADER = ["logs", "episodes", "kept", "lost: left the view", "lost: missed in view",
-                  "steps in view without a box", "longest run of them"]
+                  "steps in view without a box", "longest run of them", "box centre error in view, RMS",
+                  f"boxes over {FAR_PX:.0f} px off"]
 
 
 def episode_table(rows: list[dict[str, Any]]) -> str:
@@ -33,8 +35,11 @@ def summary_table(rows: list[dict[str, Any]]) -> str:
         in_view, missed = sum(r["in_view"] for r in mine), sum(r["missed"] for r in mine)
         share = f" ({num(100 * missed / in_view, 2)} %)" if in_view else ""
         causes = [str(sum(r["cause"] == c for r in mine)) for c in (KEPT, LEFT_VIEW, MISSED)]
+        boxed, far = sum(r["boxed_in_view"] for r in mine), sum(r["far_boxes"] for r in mine)
+        rms = f"{num(math.sqrt(sum(r['box_error_sq'] for r in mine) / boxed))} px" if boxed else "n/a"
+        far_share = f"{far} ({num(100 * far / boxed, 2)} %)" if boxed else "0"
         out.append([label, str(len(mine)), *causes, f"{missed} of {in_view}{share}",
-                    str(max(r["longest_miss"] for r in mine))])
+                    str(max(r["longest_miss"] for r in mine)), rms, far_share])
     return table(SUMMARY_HEADER, out)
 
 

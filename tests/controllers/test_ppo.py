@@ -65,6 +65,22 @@ def test_training_resumes_from_its_newest_checkpoint_and_writes_its_logs(trained
     assert {"train/entropy_loss", "train/approx_kl", "train/clip_fraction"} <= set(progress)
 
 
+def test_the_same_seed_and_config_train_the_same_tensors(trained, tmp_path):
+    """Training is deterministic on one machine: a second run of the fixture's first segment gives its
+    2048-step checkpoint bit for bit, with the same evaluations, training episodes and frozen
+    normalisation (a full 700,416-step run of the ``dw6yaw`` recipe reproduced the same way)."""
+    again = tmp_path / "run"
+    train(_args(again, 2048))
+    first, second = (read_state_dict(checkpoint_path(run, 2048)) for run in (trained, again))
+    assert first.keys() == second.keys() and all(torch.equal(first[k], second[k]) for k in first)
+    lines = (trained / "evaluations.csv").read_text().splitlines()
+    assert (again / "evaluations.csv").read_text().splitlines() == lines[:3]  # header, 1024, 2048
+    ours = (again / "episodes.csv").read_text().splitlines()
+    assert ours == (trained / "episodes.csv").read_text().splitlines()[:len(ours)]
+    stats = checkpoint_path(trained, 2048).with_suffix(".json")
+    assert json.loads(checkpoint_path(again, 2048).with_suffix(".json").read_text()) == json.loads(stats.read_text())
+
+
 def test_the_shipped_file_is_the_best_evaluated_checkpoint(trained):
     rows = np.loadtxt(trained / "evaluations.csv", delimiter=",", skiprows=1, ndmin=2)
     card = json.loads((trained / "policy.json").read_text())

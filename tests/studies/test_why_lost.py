@@ -53,6 +53,17 @@ def test_an_episode_flown_to_the_end_is_kept_whatever_it_missed():
     assert (a.missed, a.longest_miss, a.visible_at_loss, a.cause) == (35, 30, 0, KEPT)
 
 
+def test_box_errors_count_only_boxes_with_the_target_in_view():
+    # 10 boxed steps in view: 8 exact, one 3-4-5 px off, one 30 px off; a box out of view is not scored
+    log = _log([True] * 10 + [False], [True] * 11, "max_steps")
+    log.arrays["box"][1:, :] = log.arrays["true_box"][1:, :] = [100.0, 100.0, 120.0, 120.0]
+    log.arrays["box"][9] += [3.0, 4.0, 3.0, 4.0]
+    log.arrays["box"][10] += [30.0, 0.0, 30.0, 0.0]
+    log.arrays["box"][11] += [500.0, 0.0, 500.0, 0.0]
+    a = account(log)
+    assert (a.boxed_in_view, a.box_error_sq, a.far_boxes) == (10, 25.0 + 900.0, 1)
+
+
 def test_a_hovering_chaser_loses_a_high_amp_target_by_letting_it_leave_the_view():
     # a real replay: the Hover sample controller never moves, so the target flies out of the image
     log = replay("sample_controllers:Hover", "high_amp", 5, "projected", 400)
@@ -78,8 +89,8 @@ def test_the_cli_prints_and_writes_one_row_per_log(tmp_path):
     assert [(r["label"], r["cause"]) for r in rows] == [("gone", LEFT_VIEW), ("kept", KEPT)]
     assert (out / "why_lost.md").read_text() == proc.stdout
     summary, episodes = proc.stdout.split("\n\n")
-    assert summary.splitlines()[2:] == ["| gone | 1 | 0 | 1 | 0 | 0 of 40 (0 %) | 0 |",
-                                        "| kept | 1 | 1 | 0 | 0 | 0 of 60 (0 %) | 0 |"]
+    assert summary.splitlines()[2:] == ["| gone | 1 | 0 | 1 | 0 | 0 of 40 (0 %) | 0 | 0 px | 0 (0 %) |",
+                                        "| kept | 1 | 1 | 0 | 0 | 0 of 60 (0 %) | 0 | 0 px | 0 (0 %) |"]
     assert episodes.count("\n") == 4  # header, rule, two rows
 
 
