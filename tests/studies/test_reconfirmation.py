@@ -124,6 +124,30 @@ def test_the_committed_second_look_at_ftdw12_seed_1_reproduces_its_verdict():
     assert training["start"]["sha256"] == sha256_file(ROOT / training["start"]["policy"])
 
 
+def test_the_committed_second_look_at_ftlr_seed_0_keeps_the_shipped_policy():
+    """The same rule on the same fresh episodes for the next candidate: the PID's study is the first
+    look's, the incumbent's is the shipped policy flown on its defaults (equal to the first look's
+    ``ftdw12_s1`` study, the same tensors by another path, but for act()), and the verdict in docs
+    is what the rule gives: 6 / 3 discordant is no resolved gain, so nothing ships."""
+    from studies.training.recipe_choice import study_rows
+    from studies.training.reconfirmation import verdict_table
+
+    first, folder = ROOT / "docs/results/ppo/reconfirm_ftdw12", ROOT / "docs/results/ppo/reconfirm_ftlr"
+    policy = "docs/results/ppo/ftlr/s0/policy.pt"
+    seeds = reconfirmation_seeds()
+    pid = Flown.from_rows("pid", study_rows(first / "pid", "pid", seeds, None, "yolo_kcf"))
+    shipped_rows = study_rows(folder / "shipped", "ppo", seeds, None, "yolo_kcf")
+    shipped = Flown.from_rows("shipped", shipped_rows)
+    candidate = Flown.from_rows(policy, study_rows(folder / "ftlr_s0", "ppo", seeds, {"ppo": {"policy": policy}},
+                                                   "yolo_kcf"))
+    verdict = reconfirmed(pid, shipped, candidate)
+    assert not verdict.replaces
+    assert (ROOT / "docs/ppo_reconfirm_ftlr_verdict.md").read_text() == verdict_table(pid, shipped, candidate, verdict)
+    assert same_tensors(ROOT / policy, ROOT / "docs/results/ppo/confirm_ftlr/ppo_ftlr_s0_120000/policy.pt")
+    flown_files = json.loads((folder / "shipped" / "study.json").read_text())["files"]
+    assert sha256_file(CARD.with_suffix(".pt")) in {sha for f, sha in flown_files.items() if f.endswith("ppo_policy.pt")}
+
+
 def _fingerprint(study: Path, policy: Path) -> Path:
     """The ``study.json`` a study that flew ``policy`` writes (only its files matter here)."""
     (study / "study.json").write_text(json.dumps({"files": {str(policy.resolve()): sha256_file(policy)}}))
