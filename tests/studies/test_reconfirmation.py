@@ -145,7 +145,8 @@ def test_the_committed_second_look_at_ftlr_seed_0_keeps_the_shipped_policy():
     assert (ROOT / "docs/ppo_reconfirm_ftlr_verdict.md").read_text() == verdict_table(pid, shipped, candidate, verdict)
     assert same_tensors(ROOT / policy, ROOT / "docs/results/ppo/confirm_ftlr/ppo_ftlr_s0_120000/policy.pt")
     flown_files = json.loads((folder / "shipped" / "study.json").read_text())["files"]
-    assert sha256_file(CARD.with_suffix(".pt")) in {sha for f, sha in flown_files.items() if f.endswith("ppo_policy.pt")}
+    flown = {sha for f, sha in flown_files.items() if f.endswith("ppo_policy.pt")}
+    assert sha256_file(CARD.with_suffix(".pt")) in flown  # the incumbent flew the shipped file itself
 
 
 def _fingerprint(study: Path, policy: Path) -> Path:
