@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from sim.config import ScenarioConfig
 from studies.harness.episode_log import EpisodeLog
 
 FAR_PX = 20.0  # a box whose centre is this far from the truth's is on something else, not a loose fit
@@ -49,7 +50,7 @@ def account(log: EpisodeLog) -> LossAccount:
     in_view = np.asarray(log["in_view"][1:], dtype=bool)
     boxed = np.asarray(log["source"][1:]) != "none"
     lost = log.meta["termination"] == "lost"
-    window = int(log.meta.get("lost_steps", 25))
+    window = int(log.meta.get("lost_steps", ScenarioConfig().lost_steps))  # logs that predate the key
     visible_at_loss = int(in_view[-window:].sum()) if lost else 0
     cause = KEPT if not lost else (LEFT_VIEW if visible_at_loss == 0 else MISSED)
     missed = in_view & ~boxed

@@ -45,7 +45,7 @@ CARD = Path("controllers/data/ppo_policy.json")
 THREE_SEED_RECIPES = ("shape2", "dw6", "dw12", "dw6bar", "dw6lin", "dw6mix", "dw6jit", "ft", "ftyz", "ftxy", "ftc",
                       "ftyaw", "dw6yaw", "ftdw12", "ftdw24")
 PPO_RECIPES = {name: Path(f"docs/results/ppo/{name}") for name in THREE_SEED_RECIPES}
-# recipes whose other seeds chose the start, the shipped policy's tensors: their rows are the shipped policy's
+# the seeds flown on the case-study seeds; ftlr's seeds 1 and 2 chose the start, the shipped tensors (the shipped row)
 FLOWN_SEEDS = {name: (0, 1, 2) for name in THREE_SEED_RECIPES} | {"ftlr": (0,)}
 CONTROL = Path("docs/control_analysis/summary.json")
 LATENCY = Path("docs/results/latency")
