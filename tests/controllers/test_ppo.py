@@ -14,7 +14,7 @@ from cli_scripts import command
 
 from controllers.actions import action_commands
 from controllers.base import ControllerContext, VelocityCommand
-from controllers.policy_file import read_state_dict
+from controllers.policy_file import read_state_dict, same_tensors
 from controllers.ppo import SHIPPED_POLICY, PolicyCard, PolicyError, PpoConfig, PpoPolicy, load_card
 from controllers.typed_config import ConfigError
 from sim import ActiveTrackingEnv
@@ -71,8 +71,7 @@ def test_the_same_seed_and_config_train_the_same_tensors(trained, tmp_path):
     normalisation (a full 700,416-step run of the ``dw6yaw`` recipe reproduced the same way)."""
     again = tmp_path / "run"
     train(_args(again, 2048))
-    first, second = (read_state_dict(checkpoint_path(run, 2048)) for run in (trained, again))
-    assert first.keys() == second.keys() and all(torch.equal(first[k], second[k]) for k in first)
+    assert same_tensors(checkpoint_path(trained, 2048), checkpoint_path(again, 2048))
     lines = (trained / "evaluations.csv").read_text().splitlines()
     assert (again / "evaluations.csv").read_text().splitlines() == lines[:3]  # header, 1024, 2048
     ours = (again / "episodes.csv").read_text().splitlines()

@@ -8,9 +8,8 @@ import json
 from pathlib import Path
 
 import pytest
-import torch
 
-from controllers.policy_file import read_state_dict
+from controllers.policy_file import same_tensors
 from controllers.ppo import SHIPPED_POLICY
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -21,15 +20,10 @@ RERUNS = {  # rerun folder -> the original run's committed folder
 }
 
 
-def _same_tensors(a: Path, b: Path) -> bool:
-    x, y = read_state_dict(a), read_state_dict(b)
-    return x.keys() == y.keys() and all(torch.equal(x[k], y[k]) for k in x)
-
-
 @pytest.mark.parametrize("name", RERUNS)
 def test_a_rerun_trains_the_same_policy_and_evaluates_it_the_same(name):
     rerun, original = RESULTS / "repro" / name, RERUNS[name]
-    assert _same_tensors(rerun / "policy.pt", original / "policy.pt")
+    assert same_tensors(rerun / "policy.pt", original / "policy.pt")
     assert (rerun / "evaluations.csv").read_text() == (original / "evaluations.csv").read_text()
     ours, theirs = (json.loads((d / "policy.json").read_text())["training"] for d in (rerun, original))
     assert ours["setup"] == theirs["setup"] and ours["seed"] == theirs["seed"]
@@ -38,6 +32,6 @@ def test_a_rerun_trains_the_same_policy_and_evaluates_it_the_same(name):
 
 
 def test_the_rerun_lineage_ends_in_the_shipped_weights():
-    assert _same_tensors(RESULTS / "repro/ftdw12_s1/policy.pt", SHIPPED_POLICY)
+    assert same_tensors(RESULTS / "repro/ftdw12_s1/policy.pt", SHIPPED_POLICY)
     start = json.loads((RESULTS / "repro/ftdw12_s1/policy.json").read_text())["training"]["setup"]["init"]
-    assert _same_tensors(ROOT / start, RESULTS / "repro/dw6yaw_s0/policy.pt")
+    assert same_tensors(ROOT / start, RESULTS / "repro/dw6yaw_s0/policy.pt")
