@@ -68,9 +68,14 @@ class WorkerPool:
             return
         # the pool has no public way to stop running work (terminate_workers arrives in Python 3.14)
         processes = list((getattr(pool, "_processes", None) or {}).values())
+        manager = getattr(pool, "_executor_manager_thread", None)
         pool.shutdown(wait=not terminate, cancel_futures=True)
         if terminate:
             _terminate(processes)
+            # joined here, not at interpreter exit: CPython 3.11's exit hook can write to the wakeup
+            # pipe this thread is closing ("Exception ignored ... Bad file descriptor" on stderr)
+            if manager is not None:
+                manager.join(timeout=5)
 
 
 def local(todo: Sequence[EpisodeTask], workers: int) -> Iterator[EpisodeResult]:
