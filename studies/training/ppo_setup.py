@@ -121,7 +121,10 @@ class TrainingOptions:
     limit (0.5: the paper's 30 deg/s). Unlike everything above it changes the actions themselves,
     so it is carried by the policy's card: selection, confirmation and the studies fly the table
     the policy was trained with. A named deviation, for a policy that loses sideways targets which
-    sweep across the view faster than 30 deg/s; the other controllers turn at up to the limit."""
+    sweep across the view faster than 30 deg/s; the other controllers turn at up to the limit.
+    ``desired_distance``: the d* of the training envs' ``R_t`` and distance shaping, in metres (0:
+    the task's, 8 m). A named deviation that changes the training task only, for a policy that
+    settles behind d* on moving targets; selection, confirmation and the studies keep the task's d*."""
 
     max_steps: int = 500
     shaping: float = 0.0
@@ -133,8 +136,12 @@ class TrainingOptions:
     yz_fraction: float = 0.5
     jitter_scale: float = 1.0
     yaw_fraction: float = PAPER_YAW_FRACTION
+    desired_distance: float = 0.0
 
     def __post_init__(self) -> None:
+        if not (math.isfinite(self.desired_distance) and self.desired_distance >= 0):
+            raise ConfigError(f"training.desired_distance={self.desired_distance} is invalid: allowed a number "
+                              f"> 0 (metres), or 0 for the task's d*")
         if not (math.isfinite(self.yaw_fraction) and 0 < self.yaw_fraction <= 1):
             raise ConfigError(f"training.yaw_fraction={self.yaw_fraction} is invalid: allowed a number in (0, 1]")
         if not (math.isfinite(self.jitter_scale) and self.jitter_scale > 0):
@@ -245,8 +252,11 @@ class TrainingSetup:
             raise ConfigError(str(exc)) from exc
 
     def training_env_config(self) -> EnvConfig:
-        """The training envs' config: ``env_config()`` with the training-only sensing change."""
+        """The training envs' config: ``env_config()`` with the training-only sensing and d* changes."""
         config = self.env_config()
+        if self.training.desired_distance:
+            scenario = dataclasses.replace(config.scenario, desired_distance=self.training.desired_distance)
+            config = dataclasses.replace(config, scenario=scenario)
         scale = self.training.jitter_scale
         if scale == 1.0:
             return config

@@ -333,3 +333,40 @@ def test_a_full_rate_turn_turns_the_chaser_twice_as_far():
         env.close()
     assert turned[0] > 0.1
     assert turned[1] / turned[0] == pytest.approx(2.0, rel=0.05)
+
+
+def test_desired_distance_moves_the_training_d_star_only():
+    """The training envs' R_t and shaping aim at 6 m; the selection's env and its score keep the
+    task's 8 m. On the same seed and actions the two envs fly the same states (d* enters the
+    reward only), so R_t differs exactly as exp(-alpha_2 |d - d*|) with each d* (to 1e-12)."""
+    setup = TrainingSetup(recipe="authors", n_envs=1, vec_env="dummy",
+                          training=TrainingOptions(desired_distance=6.0, shaping=2.0))
+    assert setup.training_env_config().scenario.desired_distance == 6.0
+    assert evaluation_config(setup.env_config()).scenario.desired_distance == EnvConfig().scenario.desired_distance
+    venv = make_vec(setup, 0)
+    wrapper = venv.envs[0].env
+    while not isinstance(wrapper, DistanceShaping):
+        wrapper = wrapper.env
+    assert wrapper.desired == 6.0  # the shaping's potential aims at the training d*
+    venv.close()
+    moved, task = ActiveTrackingEnv(setup.training_env_config()), ActiveTrackingEnv(setup.env_config())
+    alpha = EnvConfig().reward.alpha_2
+    for env in (moved, task):
+        env.reset(seed=3)
+    checked = 0
+    for _ in range(40):
+        (_, _, tm, rm, im), (_, _, tt, rt, it) = moved.step(np.zeros(4)), task.step(np.zeros(4))
+        d = it["truth"].distance
+        assert im["truth"].distance == d
+        if it["reward_terms"].distance > 0:
+            assert im["reward_terms"].distance == pytest.approx(math.exp(-alpha * abs(d - 6.0)), abs=1e-12)
+            assert it["reward_terms"].distance == pytest.approx(math.exp(-alpha * abs(d - 8.0)), abs=1e-12)
+            checked += 1
+        if tm or rm or tt or rt:
+            break
+    moved.close()
+    task.close()
+    assert checked >= 10
+    assert TrainingSetup(recipe="authors").training_env_config().scenario.desired_distance == 8.0
+    with pytest.raises(ConfigError, match=r"training.desired_distance=-1.0 is invalid: allowed a number > 0"):
+        TrainingOptions(desired_distance=-1.0)
