@@ -20,6 +20,8 @@ import numpy as np
 
 from studies.training.ppo_selection import SELECTION_BAR, selection_key
 
+LEGEND_COLUMN_CHARS = 90  # at fontsize 7 two such labels fill the 18-inch figure's width
+
 
 def read_rows(path: Path) -> list[dict[str, float]]:
     if not path.exists():
@@ -104,9 +106,10 @@ def learning_curves(runs: Sequence[tuple[str, Path]], out: Path) -> Path:
     legend_rows = 0
     if labelled is not None:  # runs without training logs (committed folders) draw only their evaluations
         handles, labels = labelled.get_legend_handles_labels()
-        legend_rows = math.ceil(len(labels) / 2)
+        ncol = 1 if max(map(len, labels)) > LEGEND_COLUMN_CHARS else 2  # long labels side by side get cut off
+        legend_rows = math.ceil(len(labels) / ncol)
         fig.set_figheight(3.8 + 0.2 * legend_rows)
-        fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=7, frameon=False)
+        fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=7, frameon=False)
     fig.tight_layout(rect=(0, 0.2 * legend_rows / fig.get_figheight() + 0.01 * legend_rows, 1, 1))
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=120)
