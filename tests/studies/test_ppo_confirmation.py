@@ -141,6 +141,7 @@ UNSHIPPED = {  # fine-tune: each seed's selected step and its confirmation's kep
     "ftdw12": ([60_000, 30_000, 241_664], [75, 80, 68], REPLACED, 67),  # begun from dw6yaw s0: against the incumbent
     "ftdw24": ([0, 40_000, 0], [80, 42, 80], SHIPPED, 80),  # the shipped policy's fine-tune: seed 1 under the PID's 49
     "ftlr": ([120_000, 0, 0], [84, 80, 80], SHIPPED, 80),  # at lr 1e-4: seed 0 keeps more, farther on the mean
+    "ftd6": ([0, 0, 0], [80, 80, 80], SHIPPED, 80),  # a 6 m training d*: every seed's own choice is the start
 }
 
 
