@@ -113,7 +113,7 @@ def seed_full_table(runs: dict[str, Path], baseline: dict[str, Path], projected:
 
 
 def _subset_cell(episodes: Path, controller: str, seeds: set[int]) -> str:
-    rows = _on_seeds(read_episodes(episodes), controller, seeds, episodes)
+    rows = on_seeds(read_episodes(episodes), controller, seeds, episodes)
     kept_n = sum(r.termination == "max_steps" for r in rows)
     return f"{kept_n}/{len(rows)}, {num(statistics.median(r.metrics['avg_distance'] for r in rows))} m"
 
@@ -204,7 +204,7 @@ def bar_table(fronts: dict[str, dict[str, Path]], seeds: range) -> str:
         cells, met = [], True
         for dist, limit in BAR_DISTANCE_M.items():
             episodes = read_episodes(folders[dist] / "episodes.csv")
-            ppo, pid = (_on_seeds(episodes, c, seeds, folders[dist]) for c in ("ppo", "pid"))
+            ppo, pid = (on_seeds(episodes, c, seeds, folders[dist]) for c in ("ppo", "pid"))
             kept_ppo, kept_pid = (sum(r.termination == "max_steps" for r in x) for x in (ppo, pid))
             median = statistics.median(r.metrics["avg_distance"] for r in ppo)
             ok_kept, ok_distance = kept_ppo >= kept_pid, median <= limit
@@ -216,7 +216,7 @@ def bar_table(fronts: dict[str, dict[str, Path]], seeds: range) -> str:
                   "nominal median avg distance", "low_amp kept (PID)", "low_amp median avg distance", "meets"], rows)
 
 
-def _on_seeds(episodes: list[EpisodeResult], controller: str, seeds: Collection[int], source: Path
+def on_seeds(episodes: list[EpisodeResult], controller: str, seeds: Collection[int], source: Path
               ) -> list[EpisodeResult]:
     """``controller``'s episodes on exactly ``seeds``, every one finished, or a SourceError naming the gap."""
     rows = [r for r in episodes if r.controller == controller and r.seed in seeds and not r.failed]

@@ -16,6 +16,7 @@ from studies.reporting.analysis_tables import (
     latency_kept_table,
     margins_table,
 )
+from studies.reporting.bar_heldout import HeldOutSet, heldout_bar_table
 from studies.reporting.case_tables import (
     ablation_table,
     ablations_table,
@@ -36,7 +37,9 @@ from studies.reporting.ppo_tables import (
     seed_table,
     shipped_recipe,
 )
+from studies.training.ppo_confirmation import confirmation_seeds
 from studies.training.ppo_selection import CASE_STUDY_SEEDS
+from studies.training.reconfirmation import reconfirmation_seeds
 
 DISTRIBUTIONS = ("nominal", "low_amp", "high_amp")
 FULL = Path("docs/results/full")
@@ -50,6 +53,15 @@ FLOWN_SEEDS = {name: (0, 1, 2) for name in THREE_SEED_RECIPES} | {"ftlr": (0,)}
 CONTROL = Path("docs/control_analysis/summary.json")
 LATENCY = Path("docs/results/latency")
 HELDOUT = Path("docs/results/camera_motion_heldout")  # both pipelines on the confirmation seeds
+# the shipped policy's newest flights of the two 100-episode held-out sets, beside the PID's
+BAR_HELDOUT = {"confirmation (took part in choosing it)": HeldOutSet(
+                   Path("docs/results/ppo/confirm_ftd6/ppo_ftd6_s0_0/nominal"),
+                   Path("docs/results/ppo/confirm_pid_full"), confirmation_seeds()),
+               "second look (took part in choosing it)": HeldOutSet(
+                   Path("docs/results/ppo/reconfirm_ftlr/shipped"), Path("docs/results/ppo/reconfirm_ftdw12/pid"),
+                   reconfirmation_seeds()),
+               "fresh (chooses nothing: docs/ppo_bar_fresh.md)": HeldOutSet(
+                   Path("docs/results/ppo/bar_fresh"), Path("docs/results/ppo/bar_fresh"), range(10_300, 10_400))}
 
 
 def per_dist(root: Path, base: Path) -> dict[str, Path]:
@@ -93,6 +105,9 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
     "ppo_finetune_yz": lambda root: confirmation_table(root / CARD, root / "docs/results/ppo/confirm_ftyz", 2, 1),
     "ppo_bar": lambda root: bar_table({"full pipeline": per_dist(root, FULL), "projected": per_dist(root, PROJECTED)},
                                       CASE_STUDY_SEEDS),
+    "ppo_bar_heldout": lambda root: heldout_bar_table(
+        root, root / "controllers/data/ppo_policy.pt",
+        {label: HeldOutSet(root / h.ppo, root / h.pid, h.seeds) for label, h in BAR_HELDOUT.items()}),
     "ppo_seed_rows": lambda root: seed_rows_table(ppo_seed_runs(root), per_dist(root, PROJECTED), root / CARD),
     "ppo_seed_full": lambda root: seed_full_table(ppo_seed_runs(root), per_dist(root, FULL),
                                                   per_dist(root, PROJECTED), root / CARD),
