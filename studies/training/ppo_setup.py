@@ -97,7 +97,8 @@ class PpoHyperparameters:
 
 @dataclass(frozen=True)
 class TrainingOptions:
-    """Training help, and two named deviations from the paper's task (``distance_weight``, ``yaw_fraction``).
+    """Training help, and three named deviations from the paper's task (``distance_weight``, ``yaw_fraction``,
+    ``desired_distance``).
 
     ``max_steps``: training episode length (the paper 500, evaluation 1000). ``shaping``: the
     potential-based distance shaping coefficient per metre (0: the paper's reward only).
