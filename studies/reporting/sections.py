@@ -53,7 +53,7 @@ FLOWN_SEEDS = {name: (0, 1, 2) for name in THREE_SEED_RECIPES} | {"ftlr": (0,)}
 CONTROL = Path("docs/control_analysis/summary.json")
 LATENCY = Path("docs/results/latency")
 HELDOUT = Path("docs/results/camera_motion_heldout")  # both pipelines on the confirmation seeds
-# the shipped policy's newest flights of the two 100-episode held-out sets, beside the PID's
+# the shipped policy's newest flights of the 100-episode held-out sets, each beside the PID's on the same seeds
 BAR_HELDOUT = {"confirmation (took part in choosing it)": HeldOutSet(
                    Path("docs/results/ppo/confirm_ftd6/ppo_ftd6_s0_0/nominal"),
                    Path("docs/results/ppo/confirm_pid_full"), confirmation_seeds()),
