@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from controllers.policy_file import same_tensors
+from controllers.typed_config import load_yaml
 from studies.harness.content_hash import sha256_file
 from studies.harness.intervals import wilson
 from studies.harness.paired_tests import mcnemar_exact
@@ -61,14 +62,15 @@ def _kept(kept: list[bool]) -> str:
 
 
 def _check_flew(root: Path, study: Path, shipped: Path) -> None:
-    """The study flew ``shipped``: its own policy file has the same tensors, or, flown on the default
-    policy, the file it recorded has the shipped file's hash."""
-    info = read_json(study / "study.json")
-    policy = info["study"]["controller_config"].get("ppo", {}).get("policy")
-    if policy is not None:
+    """The study flew ``shipped``: the policy file its config names has the same tensors, or, flown on
+    the default policy, the file its ``study.json`` recorded has the shipped file's hash (committed
+    for such studies: see .gitignore)."""
+    policy = load_yaml(study / "config.yaml")["study"]["controller_config"].get("ppo", {}).get("policy")
+    if policy:
         flew = same_tensors(root / policy, shipped)
     else:
-        recorded = [h for name, h in info["files"].items() if name.endswith("controllers/data/ppo_policy.pt")]
-        flew = recorded == [sha256_file(shipped)]
+        files = read_json(study / "study.json")["files"]
+        flew = [h for name, h in files.items() if name.endswith("controllers/data/ppo_policy.pt")] == [
+            sha256_file(shipped)]
     if not flew:
         raise SourceError(f"{study} did not fly the shipped policy {shipped}: fly it again on these seeds")

@@ -5,6 +5,7 @@ import json
 import shutil
 
 import pytest
+import yaml
 from cli_scripts import ROOT
 
 from studies.reporting.bar_heldout import HeldOutSet, heldout_bar_table
@@ -43,11 +44,25 @@ def test_a_study_of_another_policy_is_refused(tmp_path):
     must not be quoted as the shipped policy's."""
     study = tmp_path / "study"
     shutil.copytree(ROOT / CONFIRMATION.ppo, study)
-    info = json.loads((study / "study.json").read_text())
-    info["study"]["controller_config"]["ppo"]["policy"] = "docs/results/ppo/ftd6/probe/s0_60000.pt"
-    (study / "study.json").write_text(json.dumps(info))
+    config = yaml.safe_load((study / "config.yaml").read_text())
+    config["study"]["controller_config"]["ppo"]["policy"] = "docs/results/ppo/ftd6/probe/s0_60000.pt"
+    (study / "config.yaml").write_text(yaml.safe_dump(config))
     with pytest.raises(SourceError, match="did not fly the shipped policy"):
         heldout_bar_table(ROOT, SHIPPED, {"x": HeldOutSet(study, ROOT / CONFIRMATION.pid, confirmation_seeds())})
+
+
+def test_a_default_policy_study_of_another_file_is_refused(tmp_path):
+    """A study flown on the default policy proves which file that was by the hash its study.json
+    recorded; a hash of another file (the policy shipped before) is refused."""
+    fresh = next(h for label, h in BAR_HELDOUT.items() if label.startswith("fresh"))
+    study = tmp_path / "study"
+    shutil.copytree(ROOT / fresh.ppo, study)
+    info = json.loads((study / "study.json").read_text())
+    shipped_key = next(k for k in info["files"] if k.endswith("controllers/data/ppo_policy.pt"))
+    info["files"][shipped_key] = "0" * 64
+    (study / "study.json").write_text(json.dumps(info))
+    with pytest.raises(SourceError, match="did not fly the shipped policy"):
+        heldout_bar_table(ROOT, SHIPPED, {"x": HeldOutSet(study, study, fresh.seeds)})
 
 
 def test_a_summary_of_other_episodes_is_refused(tmp_path):
