@@ -11,13 +11,13 @@ from pathlib import Path
 
 from controllers.policy_file import same_tensors
 from controllers.typed_config import load_yaml
-from studies.harness.content_hash import sha256_file
 from studies.harness.intervals import wilson
 from studies.harness.paired_tests import mcnemar_exact
+from studies.harness.provenance import study_flew
 from studies.harness.results import read_episodes
 from studies.reporting.formats import num, pvalue, table
 from studies.reporting.ppo_tables import BAR_DISTANCE_M, on_seeds
-from studies.reporting.sources import SourceError, read_json, study_summary
+from studies.reporting.sources import SourceError, study_summary
 
 CSV_ROUNDING_M = 1e-4  # episodes.csv keeps distances to about 1e-6 m, the summary at full precision
 
@@ -66,11 +66,6 @@ def _check_flew(root: Path, study: Path, shipped: Path) -> None:
     the default policy, the file its ``study.json`` recorded has the shipped file's hash (committed
     for such studies: see .gitignore)."""
     policy = load_yaml(study / "config.yaml")["study"]["controller_config"].get("ppo", {}).get("policy")
-    if policy:
-        flew = same_tensors(root / policy, shipped)
-    else:
-        files = read_json(study / "study.json")["files"]
-        flew = [h for name, h in files.items() if name.endswith("controllers/data/ppo_policy.pt")] == [
-            sha256_file(shipped)]
+    flew = same_tensors(root / policy, shipped) if policy else study_flew(study, shipped)
     if not flew:
         raise SourceError(f"{study} did not fly the shipped policy {shipped}: fly it again on these seeds")
