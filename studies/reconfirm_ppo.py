@@ -39,7 +39,7 @@ from controllers.typed_config import ConfigError
 from sim.frontends import FRONT_ENDS
 from studies.harness.cli import OneLineParser, run_cli
 from studies.harness.content_hash import sha256_file
-from studies.harness.provenance import study_flew
+from studies.harness.study_folder import study_flew
 from studies.training.policy_export import copy_training_logs, export_policy
 from studies.training.ppo_setup import checkpoint_path, load_setup, start_card
 from studies.training.recipe_choice import study_rows

@@ -9,7 +9,6 @@ one table. Each episode checks the files again before it builds its controller.
 from __future__ import annotations
 
 import hashlib
-import json
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
@@ -73,16 +72,3 @@ def check_unchanged(files: dict[str, str]) -> None:
         if now != expected:
             raise DependencyChangedError(f"{path} changed since the study started: its results would mix two "
                                          f"versions; restore it, or start a new study into another --out")
-
-
-def study_flew(study: Path, path: Path) -> bool:
-    """Whether the study in folder ``study`` read a file with ``path``'s name and its contents now
-    (its fingerprint's sha256 of each file it depended on)."""
-    from studies.harness.journal import FINGERPRINT  # the journal imports the rollout, which imports this
-
-    fingerprint = study / FINGERPRINT
-    if not fingerprint.is_file():
-        raise ConfigError(f"{study} has no {FINGERPRINT}: allowed only a study folder that case_study.py wrote")
-    digest = sha256_file(path)
-    return any(Path(f).name == path.name and sha == digest
-               for f, sha in json.loads(fingerprint.read_text())["files"].items())

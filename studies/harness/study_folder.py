@@ -10,11 +10,14 @@ and how it was run, the whole env config, and the same content for every file bo
 from __future__ import annotations
 
 import copy
+import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from controllers.typed_config import ConfigError, load_yaml
+from studies.harness.content_hash import sha256_file
+from studies.harness.journal import FINGERPRINT
 from studies.harness.results import read_episodes
 from studies.harness.rollout import EpisodeResult
 
@@ -95,3 +98,14 @@ def merge(studies: Sequence[tuple[Path, dict[str, Any], list[EpisodeResult]]]) -
     if not config["merged"]:
         config.pop("merged")
     return config, episodes
+
+
+def study_flew(study: Path, path: Path) -> bool:
+    """Whether the study in folder ``study`` read a file with ``path``'s name and its contents now
+    (its fingerprint's sha256 of each file it depended on)."""
+    fingerprint = study / FINGERPRINT
+    if not fingerprint.is_file():
+        raise ConfigError(f"{study} has no {FINGERPRINT}: allowed only a study folder that case_study.py wrote")
+    digest = sha256_file(path)
+    return any(Path(f).name == path.name and sha == digest
+               for f, sha in json.loads(fingerprint.read_text())["files"].items())

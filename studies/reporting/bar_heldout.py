@@ -13,7 +13,7 @@ from controllers.policy_file import same_tensors
 from controllers.typed_config import load_yaml
 from studies.harness.intervals import wilson
 from studies.harness.paired_tests import mcnemar_exact
-from studies.harness.provenance import study_flew
+from studies.harness.study_folder import study_flew
 from studies.harness.results import read_episodes
 from studies.reporting.formats import num, pvalue, table
 from studies.reporting.ppo_tables import BAR_DISTANCE_M, on_seeds
