@@ -19,7 +19,7 @@ Defaults and why:
   still spans 18 px (64 / 3.5), and a 100 px window costs a 64 px one's time plus the resampling
   (0.27 against 0.18 ms), not twice it (0.36 ms unresampled; ``benchmarks/kcf_speed.py``); on the
   development sequences the YOLO calls, RMSE and lost frames did not move measurably against 96
-  (``docs/perception_tuning.md``).
+  (``docs/concepts/perception.md``).
 - Window sizes come from ``cv2.getOptimalDFTSize``. Spectra are OpenCV's packed real DFT (CCS) in
   float32, multiplied by ``cv2.mulSpectrums`` as OpenCV's own KCF does (``cv2.dft`` took half the
   time of ``scipy.fft.rfft2``/``irfft2`` at 100 x 100 here); the regression's one division is in
@@ -33,7 +33,7 @@ By default the box size is fixed between initialisations: in the tracking pipeli
 re-detections refresh it. ``scale_step > 1`` searches three scales per detection (the window and
 the box times 1/step, 1 and step; the off-unit peaks weighted by ``scale_weight``, as in the
 multi-scale KCF of Li and Zhu 2014); measured on the development sequences in
-``docs/perception_tuning.md``, it is off.
+``docs/concepts/perception.md``, it is off.
 """
 
 from __future__ import annotations

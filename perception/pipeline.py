@@ -19,7 +19,7 @@ Thresholds (``PipelineConfig``): ``P_T = max(physics_px, physics_box_factor * bo
 ``apce_window`` frames restarted at each (re)training (``apce_min`` alone for the first
 ``apce_warmup`` frames); ``appearance_min`` on the NCC; ``redetect_side`` for the region. How each
 was set, on the development sequences only, and what was measured on the way:
-``docs/perception_tuning.md``.
+``docs/concepts/perception.md``.
 A KCF result's confidence is ``min(1, APCE / running mean)``.
 
 It reads frames through ``perception.pixels`` (``update_pixels``): before each read it names the
@@ -67,7 +67,7 @@ class PipelineConfig:
     frames between search the region around the propagated prediction (where a target that left
     the view re-enters), a compute budget for a lost target.
     All three are on by default, as chosen on the development sequences and checked in the closed
-    loop (``docs/perception_tuning.md``).
+    loop (``docs/concepts/perception.md``).
     ``PipelineConfig.paper()`` is the published flowchart: no appearance check, whole-frame
     re-detection, no camera motion, no verification; ``PipelineConfig.previous()`` the default of
     the release before camera motion (the checks and the region, neither addition).

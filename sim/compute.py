@@ -12,8 +12,8 @@ profile of per-call costs (deterministic). The modelled figures and where they c
 
 - ``laptop``: this machine (2-core x86 VM): YOLO 4.1 ms (torch, one thread) on the 400 x 300 frame
   and 0.8 ms on the pipeline's 96 px re-detection region, KCF detect + update 0.44 ms, the checks
-  0.02 ms (``benchmarks/detector_speed.py``, ``benchmarks/kcf_speed.py``; their history:
-  ``docs/perception_tuning.md``).
+  0.02 ms (``benchmarks/detector_speed.py``, ``benchmarks/kcf_speed.py``; how they were measured:
+  ``docs/concepts/perception.md``).
 - ``orin_nano`` (Jetson Orin Nano class, CPU inference): the laptop figures x 3. Assumption, not
   a measurement: a Cortex-A78AE core at 1.5 GHz against this x86 core at 2-3x slower on scalar and
   SIMD-bound code (vendor single-thread benchmark ratios); the GPU is not used.

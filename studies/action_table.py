@@ -1,8 +1,8 @@
 """What the paper's 13 discrete actions cost a controller: each command replaced by the nearest action.
 
-    python studies/action_table.py --controllers pid,mpc --episodes 20 > docs/results/action_table.txt
+    python studies/action_table.py --controllers pid,mpc --episodes 20 > results/benchmarks/action_table.txt
     python studies/action_table.py --controllers pid --episodes 40 --yaw-fractions 0.5,1.0 \
-        > docs/results/action_table_turns.txt
+        > results/benchmarks/action_table_turns.txt
 
 Flies each controller on the PPO selection's held-out episodes (nominal, 1000 steps, projected
 perception, seeds from 10000), once as it is and once with every command replaced by the action of

@@ -51,7 +51,7 @@ from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
 from studies.training.detector_data import load_rgb, read_labels
 
 TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf", "yolo_kcf_ego")
-# the ego-motion row's settings, chosen on the development sequences (docs/perception_tuning.md)
+# the ego-motion row's settings, chosen on the development sequences (docs/concepts/perception.md)
 EGO = PipelineConfig()  # the default: camera motion, a 96 px verification every 7th KCF frame, lost search every 2nd
 PLOT_SEQUENCE = "random_complex_0"
 

@@ -1,6 +1,6 @@
 """Render one FPV frame of an episode with the true and the perceived box drawn on it.
 
-    python studies/snapshot.py --seed 0 --step 40 --out docs/fpv.png
+    python studies/snapshot.py --seed 0 --step 40 --out docs/assets/fpv.png
 
 The chaser flies the PID baseline up to ``--step`` on the ``--dist`` distribution, then the frame
 is written as PNG (true box green, perceived box orange), 2x upscaled for the page.
@@ -25,7 +25,7 @@ def main() -> int:
     p.add_argument("--dist", default="nominal", choices=list(DISTRIBUTIONS))
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--step", type=int, default=40, help="control steps to fly before the frame (default: 40)")
-    p.add_argument("--out", type=Path, default=Path("docs/fpv.png"))
+    p.add_argument("--out", type=Path, default=Path("docs/assets/fpv.png"))
     args = p.parse_args()
     if args.step < 0 or args.seed < 0:
         fail("snapshot.py", f"--step={args.step}, --seed={args.seed}: both must be >= 0")

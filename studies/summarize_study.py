@@ -1,8 +1,8 @@
 """Rewrite a study folder's summary.json and figures from its episodes.csv, or merge studies.
 
-    python studies/summarize_study.py docs/results/full/nominal
+    python studies/summarize_study.py results/full/nominal
     python studies/summarize_study.py runs/all --merge runs/cs/nominal --merge runs/ppo/nominal
-    python studies/summarize_study.py docs/results/projected/nominal --drop ppo --merge runs/ppo_new/nominal
+    python studies/summarize_study.py results/projected/nominal --drop ppo --merge runs/ppo_new/nominal
 
 The summary is a function of the episodes alone, so a folder written by an older release gains its
 intervals and paired tests without flying a step. ``--merge`` joins studies flown on the same episodes

@@ -76,7 +76,7 @@ def front_end_latency_table(summary_path: Path) -> str:
 
 
 def benchmark_table(path: Path) -> str:
-    """The table of a benchmark's committed output (``benchmarks/*.py ... > docs/results/*.txt``)."""
+    """The table of a benchmark's committed output (``benchmarks/*.py ... > results/benchmarks/*.txt``)."""
     if not path.is_file():
         raise SourceError(f"{path} is missing")
     lines = [line for line in path.read_text().splitlines() if line.startswith("|")]

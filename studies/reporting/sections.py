@@ -42,17 +42,17 @@ from studies.training.ppo_selection import CASE_STUDY_SEEDS
 from studies.training.reconfirmation import reconfirmation_seeds
 
 DISTRIBUTIONS = ("nominal", "low_amp", "high_amp")
-FULL = Path("docs/results/full")
-PROJECTED = Path("docs/results/projected")
+FULL = Path("results/full")
+PROJECTED = Path("results/projected")
 CARD = Path("controllers/data/ppo_policy.json")
 THREE_SEED_RECIPES = ("shape2", "dw6", "dw12", "dw6bar", "dw6lin", "dw6mix", "dw6jit", "ft", "ftyz", "ftxy", "ftc",
                       "ftyaw", "dw6yaw", "ftdw12", "ftdw24")
 PPO_RECIPES = {name: Path(f"docs/results/ppo/{name}") for name in THREE_SEED_RECIPES}
 # the seeds flown on the case-study seeds; ftlr's seeds 1 and 2 chose the start, the shipped tensors (the shipped row)
 FLOWN_SEEDS = {name: (0, 1, 2) for name in THREE_SEED_RECIPES} | {"ftlr": (0,)}
-CONTROL = Path("docs/control_analysis/summary.json")
-LATENCY = Path("docs/results/latency")
-HELDOUT = Path("docs/results/camera_motion_heldout")  # both pipelines on the confirmation seeds
+CONTROL = Path("results/control_analysis/summary.json")
+LATENCY = Path("results/latency")
+HELDOUT = Path("results/ablations/camera_motion_heldout")  # both pipelines on the confirmation seeds
 # the shipped policy's newest flights of the 100-episode held-out sets, each beside the PID's on the same seeds
 BAR_HELDOUT = {"confirmation (took part in choosing it)": HeldOutSet(
                    Path("docs/results/ppo/confirm_ftd6/ppo_ftd6_s0_0/nominal"),
@@ -75,23 +75,23 @@ def ppo_seed_runs(root: Path) -> dict[str, Path]:
 
 
 SECTIONS: dict[str, Callable[[Path], str]] = {
-    "sim_speed": lambda root: benchmark_table(root / "docs/results/sim_speed.txt"),
-    "controller_latency": lambda root: benchmark_table(root / "docs/results/controller_latency.txt"),
-    "kcf_speed": lambda root: benchmark_table(root / "docs/results/kcf_speed.txt"),
-    "detector_speed": lambda root: benchmark_table(root / "docs/results/detector_speed.txt"),
+    "sim_speed": lambda root: benchmark_table(root / "results/benchmarks/sim_speed.txt"),
+    "controller_latency": lambda root: benchmark_table(root / "results/benchmarks/controller_latency.txt"),
+    "kcf_speed": lambda root: benchmark_table(root / "results/benchmarks/kcf_speed.txt"),
+    "detector_speed": lambda root: benchmark_table(root / "results/benchmarks/detector_speed.txt"),
     "case_full": lambda root: case_table(per_dist(root, FULL)),
     "case_projected": lambda root: case_table(per_dist(root, PROJECTED)),
-    "flowchart": lambda root: ablation_table(root / "docs/results/full_flowchart/nominal", root / FULL / "nominal",
+    "flowchart": lambda root: ablation_table(root / "results/ablations/full_flowchart/nominal", root / FULL / "nominal",
                                              "paper's flowchart"),
     "before_camera_motion": lambda root: ablations_table(
-        {d: (root / "docs/results/full_previous" / d, f) for d, f in per_dist(root, FULL).items()},
+        {d: (root / "results/ablations/full_previous" / d, f) for d, f in per_dist(root, FULL).items()},
         "before camera motion"),
     "camera_motion_heldout": lambda root: ablations_table(
         {"nominal": (root / HELDOUT / "previous/nominal",
-                     root / "docs/results/ppo/confirm_ftyz/ppo_ftyz_s1_90000/nominal"),
+                     root / HELDOUT / "default/nominal"),
          "high_amp": (root / HELDOUT / "previous/high_amp", root / HELDOUT / "default/high_amp")},
         "before camera motion"),
-    "camera_motion_losses": lambda root: summary_table_from(root / "docs/results/camera_motion_losses/why_lost.json"),
+    "camera_motion_losses": lambda root: summary_table_from(root / "results/ablations/camera_motion_losses/why_lost.json"),
     "planes": lambda root: plane_table({**{f"full {d}": f for d, f in per_dist(root, FULL).items()},
                                         **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
     "compare_full": lambda root: comparison_table(per_dist(root, FULL)),
@@ -117,12 +117,12 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
     "margins": lambda root: margins_table(root / CONTROL),
     "latency_check": lambda root: latency_check_table(root / CONTROL),
     "latency_kept": lambda root: latency_kept_table(per_dist(root, LATENCY)),
-    "latency_front_ends": lambda root: front_end_latency_table(root / "docs/results/latency_rendered/nominal"
+    "latency_front_ends": lambda root: front_end_latency_table(root / "results/latency_rendered/nominal"
                                                                / "latency_summary.json"),
-    "reward_breakdown": lambda root: benchmark_table(root / "docs/results/reward_breakdown.txt"),
-    "action_table": lambda root: benchmark_table(root / "docs/results/action_table.txt"),
-    "detector": lambda root: detector_table(root / "docs/results/detector/detector_eval.json"),
-    "perception": lambda root: perception_table(root / "docs/results/perception"),
+    "reward_breakdown": lambda root: benchmark_table(root / "results/benchmarks/reward_breakdown.txt"),
+    "action_table": lambda root: benchmark_table(root / "results/benchmarks/action_table.txt"),
+    "detector": lambda root: detector_table(root / "results/detector/detector_eval.json"),
+    "perception": lambda root: perception_table(root / "results/perception"),
 }
 
 

@@ -66,7 +66,7 @@ def test_an_ablation_over_distributions_corrects_over_every_row():
     row's p is below the same row's in a table of its distribution alone."""
     from studies.reporting.case_tables import ablation_table, ablations_table
 
-    variant, default = ROOT / "docs/results/full_flowchart/nominal", ROOT / "docs/results/full/nominal"
+    variant, default = ROOT / "results/ablations/full_flowchart/nominal", ROOT / "results/full/nominal"
 
     def rows(text: str) -> list[list[str]]:
         return [[c.strip() for c in line.strip("|").split("|")] for line in text.splitlines()[2:] if line]

@@ -14,7 +14,7 @@ from studies.harness.results import episodes_csv, read_episodes, summarize
 from studies.harness.study_folder import drop, load_study, merge
 
 # a committed 30-episode study of three controllers (pid, ekf_ibvs, mpc; 10 seeds each)
-STUDY = ROOT / "docs/results/latency/nominal/projected__none"
+STUDY = ROOT / "results/latency/nominal/projected__none"
 
 
 def _split(tmp_path: Path, name: str, controllers: list[str]) -> Path:
