@@ -27,10 +27,9 @@ from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.registry import make_detector, tracker_class
 from perception.tracking import Tracker
 from perception.yolo import DEFAULT_WEIGHTS, load_model
+from sim.front_end_names import FRONT_ENDS as FRONT_ENDS  # their names, also importable without this module
 from sim.lazy_frame import LazyFrame
 from sim.sensing import DetectorErrorModel, ProjectedPerception, TargetView
-
-FRONT_ENDS = ("projected", "yolo", "kcf", "yolo_kcf")
 
 
 @dataclass(frozen=True)

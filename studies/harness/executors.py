@@ -12,11 +12,13 @@ import sys
 from collections.abc import Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from controllers.typed_config import ConfigError
-from studies.harness.rollout import EpisodeResult, EpisodeTask, run_episode
 from studies.harness.stopping import init_worker
+
+if TYPE_CHECKING:  # the episode code (the simulator) loads when episodes run, not with the executor names
+    from studies.harness.rollout import EpisodeResult, EpisodeTask
 
 EXECUTORS = ("local", "ray")
 
@@ -42,6 +44,7 @@ class WorkerPool:
 
     def run(self, todo: Sequence[EpisodeTask]) -> Iterator[EpisodeResult]:
         """Results in completion order; in-process when one worker (or one task) is enough."""
+        from studies.harness.rollout import run_episode
         if self.workers <= 1 or len(todo) <= 1:
             for task in todo:
                 yield run_episode(task)
@@ -95,6 +98,8 @@ def _terminate(processes: Sequence[Any]) -> None:
 def ray(todo: Sequence[EpisodeTask], workers: int, address: str | None = None) -> Iterator[EpisodeResult]:
     """Tasks of one CPU each. Without ``address`` a local Ray of ``workers`` CPUs is started; with one,
     the cluster's nodes need chasebench (and any ``module:Class`` controller) importable."""
+    from studies.harness.rollout import run_episode
+
     ray_lib = require_ray()
     if not todo:
         return

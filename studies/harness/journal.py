@@ -16,7 +16,7 @@ import json
 import math
 import os
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 try:
     import fcntl
@@ -25,7 +25,9 @@ except ImportError:  # not POSIX: no folder lock
 
 from controllers.atomic_files import write_text_atomic
 from controllers.typed_config import ConfigError
-from studies.harness.rollout import EpisodeResult
+
+if TYPE_CHECKING:  # the episode code (the simulator) loads when a journal is read, not with FolderInUseError
+    from studies.harness.rollout import EpisodeResult
 
 FINGERPRINT, JOURNAL, LOCK = "study.json", "episodes.jsonl", ".lock"
 
@@ -47,6 +49,8 @@ def _from_json(d: dict[str, Any]) -> EpisodeResult:
         raise TypeError("metrics holds an infinite value")
     if not isinstance(d["episode"], int) or not isinstance(d["controller"], str):
         raise TypeError("controller or episode has the wrong type")
+    from studies.harness.rollout import EpisodeResult
+
     return EpisodeResult(d["controller"], d["episode"], d["seed"], d["maneuver"], d["metrics"], d["termination"],
                          failed=d["failed"], error=d["error"], stats=d["stats"])
 
