@@ -1,0 +1,45 @@
+name: ppo_shape8
+kind: ppo_recipe
+purpose: as shape2 with a shaping weight of 8
+command: python studies/train_ppo.py --recipe authors --seed {seed} --steps 1000000 --set training.max_steps=1000
+  --set training.shaping=8.0 --out runs/ppo_shape8_s{seed} --no-tensorboard --quiet
+recipe: authors
+overrides:
+  training.max_steps: '1000'
+  training.shaping: '8.0'
+perception: projected
+seeds:
+  training:
+  - 0
+  selection:
+  - 10000
+  - 10019
+  evaluation:
+    recipe_choice:
+    - 10000
+    - 10019
+selection_rule: most of the 20 selection episodes kept to the end, then the lowest mean |d - d*|; the earliest of
+  ties
+result:
+  runs:
+  - seed: 0
+    steps: 1003520
+    wall_min: 65.7
+    evaluations: 21
+    selected_step: 1003520
+    kept: 17/20
+    mean_abs_error_m: 4.25
+  recipe_choice:
+    rule: a recipe qualifies with a median held-out kept at least the PID's 12/20 over at least 3 seeds; the qualifying
+      recipe with the lowest median mean |d - d*| is chosen
+    median_kept: 17
+    median_mean_abs_error_m: 4.25
+    qualifies: false
+    chosen: false
+    baseline: pid kept 12/20, mean |d - d*| 1.18 m
+  headline: selection kept 17/20 (mean |d - d*| 4.25 m); did not qualify
+regenerate:
+  train:
+  - python studies/train_ppo.py --recipe authors --seed 0 --steps 1000000 --set training.max_steps=1000 --set training.shaping=8.0
+    --out runs/ppo_shape8_s0 --no-tensorboard --quiet
+  archived: git show 54e76b574a6aae1f73e9d544dd90ecd0832f38e8:docs/results/ppo/shape8/s<seed>/policy.pt (and policy.json)
