@@ -5,7 +5,9 @@ with ``torch.load(weights_only=True)``, which refuses every object but tensors a
 The architecture comes from the tensors' shapes and the card's ``network`` entry, not from a pickled
 object. An SB3 ``.zip`` (a training checkpoint) is read the same way: only its ``policy.pth`` entry,
 itself a state dict, is loaded; its ``data`` entry, where SB3 keeps pickled objects (spaces,
-schedules), is never opened, so a crafted one stays inert.
+schedules), is never opened, so a crafted one stays inert. Every entry of the archive is checked
+against its CRC before torch reads it (``perception.weights_file``: torch does not check them), and
+``controllers.ppo`` compares the file with the sha256 its model card records.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from controllers.typed_config import ConfigError, error_line
+from perception.weights_file import CorruptWeightsError, check_archive
 
 ACTIVATIONS = ("tanh", "relu")
 _LAYER = re.compile(r"^mlp_extractor\.(policy|value)_net\.(\d+)\.weight$")
@@ -27,6 +30,10 @@ _LAYER = re.compile(r"^mlp_extractor\.(policy|value)_net\.(\d+)\.weight$")
 
 class PolicyError(ConfigError):
     """A policy file that is missing, unreadable, or not compatible with this controller."""
+
+
+class CorruptPolicyError(PolicyError, CorruptWeightsError):
+    """A policy file whose bytes are not the ones written: a failed CRC, or not its card's sha256."""
 
 
 @dataclass(frozen=True)
@@ -53,6 +60,7 @@ def read_state_dict(path: Path) -> dict[str, Any]:
     if not path.is_file():
         raise PolicyError(f"policy {path} is not a file: train one with studies/train_ppo.py, or give "
                           f"policy=PATH to a .pt state dict (or an SB3 .zip)")
+    check_archive(path, "policy", CorruptPolicyError)
     try:
         if path.suffix == ".zip":
             with zipfile.ZipFile(path) as z:

@@ -9,7 +9,9 @@ A policy is its network's weights as a tensors-only ``.pt`` state dict (``contro
 nothing in it can run code when it is read) with a model card beside it (same name, ``.json``) that
 records the network's activation, the observation and action settings it was trained with, the
 frozen observation normalisation of its training env (SB3's ``VecNormalize`` statistics, as plain
-numbers) if it had one, and how it was trained (``studies/train_ppo.py`` writes both). An SB3
+numbers) if it had one, the sha256 of the weights file (``weights_sha256``: checked before the
+weights are read, with the archive's CRCs, so a corrupt or swapped file is refused), and how it was
+trained (``studies.training.policy_export`` writes the card). An SB3
 ``.zip`` with a card is read too, for its weights only. The shipped policy is
 ``controllers/data/ppo_policy.pt``.
 """
@@ -26,11 +28,12 @@ import numpy as np
 from controllers.actions import ACTION_TABLE, action_commands
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
 from controllers.observation import ObservationBuilder, ObservationConfig
-from controllers.policy_file import PolicyError, build_policy, infer_network, read_state_dict
+from controllers.policy_file import CorruptPolicyError, PolicyError, build_policy, infer_network, read_state_dict
 from controllers.typed_config import ConfigError, read_text_file
+from perception.weights_file import CARD_KEY, verify_weights
 
-__all__ = ["CARD_FORMAT", "SHIPPED_POLICY", "ObservationNormalization", "PolicyCard", "PolicyError", "PpoConfig",
-           "PpoPolicy", "load_card", "load_policy", "read_card"]
+__all__ = ["CARD_FORMAT", "SHIPPED_POLICY", "CorruptPolicyError", "ObservationNormalization", "PolicyCard",
+           "PolicyError", "PpoConfig", "PpoPolicy", "load_card", "load_policy", "read_card"]
 
 SHIPPED_POLICY = Path(__file__).parent / "data" / "ppo_policy.pt"
 CARD_FORMAT = "chasebench-ppo/3"
@@ -79,11 +82,13 @@ class PolicyCard:
     normalization: ObservationNormalization | None = None
     activation: str = "tanh"
     hidden: dict[str, list[int]] | None = None  # the layer widths, for readers; the weights decide
+    weights_sha256: str | None = None  # the weights file's content; None on cards written before it was kept
 
     def to_json(self) -> dict[str, Any]:
         o = self.observation
         norm = self.normalization.to_json() if self.normalization else None
-        return {"format": CARD_FORMAT,
+        digest = {CARD_KEY: self.weights_sha256} if self.weights_sha256 else {}
+        return {"format": CARD_FORMAT, **digest,
                 "network": {"activation": self.activation, **(self.hidden or {})},
                 "observation": {"history": o.history, "normalize": o.normalize, "range_scale": o.range_scale},
                 "normalization": norm,
@@ -107,9 +112,14 @@ class PolicyCard:
                 raise PolicyError(f"{where}: normalization has {len(normalization.mean)} entries; "
                                   f"the observation has {observation.history * 9}")
             network = data.get("network") or {}
+            digest = data.get(CARD_KEY)
+            if digest is not None and not (isinstance(digest, str) and len(digest) == 64
+                                           and all(c in "0123456789abcdef" for c in digest.lower())):
+                raise PolicyError(f"{where}: {CARD_KEY}={digest!r} is invalid: allowed 64 hex digits")
             return cls(observation, float(actions["linear_fraction"]), float(actions["yaw_fraction"]),
                        dict(data.get("training", {})), normalization, str(network.get("activation", "tanh")),
-                       {k: [int(w) for w in network[k]] for k in ("pi", "vf") if k in network} or None)
+                       {k: [int(w) for w in network[k]] for k in ("pi", "vf") if k in network} or None,
+                       digest)
         except PolicyError:
             raise
         except (KeyError, TypeError, ValueError) as exc:
@@ -139,7 +149,9 @@ def read_card(path: Path) -> PolicyCard:
 
 def load_policy(path: Path, card: PolicyCard) -> Any:
     """SB3's actor-critic network with the weights in ``path`` (tensors only), its input size checked
-    against the card's observation and its output against the 13 actions."""
+    against the card's observation and its output against the 13 actions. The file must have the
+    sha256 its card records (where the card records one) and intact archive CRCs."""
+    verify_weights(path, card.weights_sha256, "policy", card_path(path), CorruptPolicyError)
     state = read_state_dict(path)
     spec = infer_network(state, card.activation)
     n_obs = card.observation.history * 9
@@ -182,6 +194,10 @@ class PpoPolicy(Controller[PpoConfig]):
         torch.set_num_threads(1)
         self._torch = torch
         path = self.config.path()
+        if not path.is_file():  # before the card: a missing policy is not a missing card
+            what = "is not a regular file" if path.exists() else "does not exist"
+            raise PolicyError(f"policy {path} {what}: give policy=PATH to a .pt state dict (or an SB3 .zip) "
+                              f"with its .json model card beside it")
         self.card = load_card(path)
         self._policy = load_policy(path, self.card)
         self._builder: ObservationBuilder | None = None

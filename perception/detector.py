@@ -3,14 +3,27 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from pathlib import Path
 
 import numpy as np
 
 from perception.box import Detection
+from perception.weights_file import CorruptWeightsError
 
 
 class WeightsError(FileNotFoundError):
     """A weights file is missing, unreadable or of the wrong kind; the message names the path."""
+
+
+class CorruptDetectorWeightsError(WeightsError, CorruptWeightsError):
+    """Detector weights whose bytes are not the ones written (a failed CRC, or not the card's sha256)."""
+
+    def __init__(self, message: str, path: Path) -> None:
+        WeightsError.__init__(self, message)
+        self.path = path
+
+    def __str__(self) -> str:
+        return str(self.args[0])
 
 
 DETECTION_THRESHOLD = 0.75  # the paper's detector confidence threshold: the one default of every user

@@ -23,7 +23,8 @@ import torch
 from torch import nn
 
 from perception.box import BoundingBox, Detection
-from perception.detector import Detector, WeightsError
+from perception.detector import CorruptDetectorWeightsError, Detector, WeightsError
+from perception.weights_file import CARD_KEY, sha256_file, verify_weights
 
 STRIDES = (8, 16)
 
@@ -114,12 +115,31 @@ def nms(boxes: np.ndarray, scores: np.ndarray, iou_threshold: float = 0.45) -> n
     return kept[np.argsort(-scores[kept], kind="stable")]
 
 
+def card_sha256(weights: Path) -> str | None:
+    """The sha256 that the model card beside ``weights`` (same name, ``.json``) records, if any."""
+    card = weights.with_suffix(".json")
+    if not card.is_file():
+        return None
+    try:
+        data = json.loads(card.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise WeightsError(f"model card {card} of detector weights {weights} is unreadable "
+                           f"({type(exc).__name__}: {exc})") from None
+    digest = data.get(CARD_KEY) if isinstance(data, dict) else None
+    if digest is not None and not isinstance(digest, str):
+        raise WeightsError(f"model card {card}: {CARD_KEY}={digest!r} is invalid: allowed 64 hex digits")
+    return digest
+
+
 def load_model(path: str | Path) -> tuple[YoloTiny, dict]:
-    """A model and its metadata from a ``.pt`` checkpoint (``state_dict`` + ``config`` + ``meta``)."""
+    """A model and its metadata from a ``.pt`` checkpoint (``state_dict`` + ``config`` + ``meta``),
+    refused unless its archive's CRCs hold and it has the sha256 its model card records."""
     path = Path(path)
     if not path.is_file():
         problem = "are not a regular file" if path.exists() else "do not exist"
         raise WeightsError(f"detector weights {path} {problem}")
+    verify_weights(path, card_sha256(path), "detector weights", path.with_suffix(".json"),
+                   CorruptDetectorWeightsError)
     try:
         ckpt = torch.load(path, map_location="cpu", weights_only=True)
         fields: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in ckpt["config"].items()}
@@ -293,5 +313,11 @@ def export_onnx(model: YoloTiny, path: str | Path, height: int = 304, width: int
                           dynamic_axes={"image": {2: "h", 3: "w"}}, opset_version=17, dynamo=False)
 
 
-def write_model_card(path: str | Path, meta: dict) -> None:
-    Path(path).write_text(json.dumps(meta, indent=2) + "\n")
+def write_model_card(path: str | Path, meta: dict, weights: str | Path | None = None) -> None:
+    """The card ``path`` (JSON): ``meta`` and the sha256 of ``weights`` (default: the ``.pt`` of the
+    card's name), which ``load_model`` checks; written whole or not at all."""
+    path = Path(path)
+    weights = Path(weights) if weights is not None else path.with_suffix(".pt")
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps({**meta, CARD_KEY: sha256_file(weights)}, indent=2) + "\n")
+    tmp.replace(path)

@@ -1,11 +1,11 @@
 """Opening a policy file cannot run code: pickle payloads in an SB3 zip stay inert or are refused."""
 
 import base64
+import hashlib
 import io
 import json
 import os
 import pickle
-import shutil
 import subprocess
 import zipfile
 from pathlib import Path
@@ -41,8 +41,15 @@ def _sb3_zip(path: Path, marker: Path, payload_in: str) -> Path:
     with zipfile.ZipFile(path, "w") as z:
         z.writestr("data", json.dumps(data))
         z.writestr("policy.pth", pickle.dumps(_Payload(marker)) if payload_in == "policy.pth" else weights.getvalue())
-    shutil.copy(SHIPPED_POLICY.with_suffix(".json"), path.with_suffix(".json"))
+    _card_for(path)
     return path
+
+
+def _card_for(path: Path) -> None:
+    """The shipped card beside ``path``, recording ``path``'s sha256 (a card describes its own weights)."""
+    card = json.loads(SHIPPED_POLICY.with_suffix(".json").read_text())
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    path.with_suffix(".json").write_text(json.dumps({**card, "weights_sha256": digest}))
 
 
 def test_a_payload_in_data_stays_inert_and_the_weights_load(tmp_path):
@@ -60,7 +67,7 @@ def test_a_payload_in_the_weights_is_refused(tmp_path):
     with pytest.raises(PolicyError, match="holds no readable weights"):
         PpoPolicy(PpoConfig(policy=str(_sb3_zip(tmp_path / "evil.zip", marker, "policy.pth"))))
     (tmp_path / "evil.pt").write_bytes(pickle.dumps(_Payload(marker)))
-    shutil.copy(SHIPPED_POLICY.with_suffix(".json"), tmp_path / "evil.json")
+    _card_for(tmp_path / "evil.pt")
     with pytest.raises(PolicyError, match="holds no readable weights"):
         PpoPolicy(PpoConfig(policy=str(tmp_path / "evil.pt")))
     assert not marker.exists()

@@ -4,6 +4,7 @@ status 2, no traceback, and no output folder left behind.
 The cases run through ``forked_cli``: one warm interpreter forks a real process per case (a cold
 start costs about 5 s of imports each); one case runs cold as a user would start it."""
 
+import hashlib
 import json
 import os
 import shutil
@@ -44,12 +45,14 @@ def files(tmp_path_factory):
 def policy_files(d: Path) -> None:
     """Broken PPO policies, each with a valid card: SB3 zips with a corrupt or missing ``policy.pth``,
     and a policy whose card is a FIFO (reading it would block forever)."""
-    card = SHIPPED_POLICY.with_suffix(".json").read_text()
+    card = json.loads(SHIPPED_POLICY.with_suffix(".json").read_text())
     for name, entries in (("corrupt_pth", {"policy.pth": b"PK\x03\x04 not a torch file"}), ("no_pth", {})):
         with zipfile.ZipFile(d / f"{name}.zip", "w") as z:
             for entry, data in {"data": b"{}", **entries}.items():
                 z.writestr(entry, data)
-        (d / f"{name}.json").write_text(card)
+        # the card records these bytes, so what is refused is the content, not a swapped file
+        digest = hashlib.sha256((d / f"{name}.zip").read_bytes()).hexdigest()
+        (d / f"{name}.json").write_text(json.dumps({**card, "weights_sha256": digest}))
     shutil.copy(SHIPPED_POLICY, d / "fifo_card.pt")
     os.mkfifo(d / "fifo_card.json")
 
