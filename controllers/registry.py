@@ -2,7 +2,9 @@
 
 Names resolve as every plug point's do (``perception.plugins``): a ``module:Class`` name imports that
 module, which runs its code, with the current folder importable after the installed packages, so a
-``my_controllers.py`` beside you resolves as ``my_controllers:MyController``.
+``my_controllers.py`` beside you resolves as ``my_controllers:MyController``. A constructor that raises
+is refused as ``ControllerBuildError``, naming the controller and the error (a ``ConfigError`` it raises,
+such as a policy file refused, keeps its own message).
 """
 
 from __future__ import annotations
@@ -26,6 +28,10 @@ class UnknownControllerError(ConfigError, UnknownPluginError):
     """A controller name that is neither built in, registered, nor an importable ``module:Class``."""
 
 
+class ControllerBuildError(ConfigError):
+    """A controller's constructor raised: the message names the controller and the error."""
+
+
 def available() -> list[str]:
     """Names ``make`` accepts without a ``module:Class`` path."""
     return sorted(set(BUILTINS) | set(registered(ENTRY_POINT_GROUP)))
@@ -42,11 +48,24 @@ def make(name: str, config: object | None = None, **overrides: Any) -> Controlle
     if cls.Config is None:
         if overrides or config is not None:
             raise ConfigError(f"controller {name!r} takes no configuration")
-        return cls()
+        return _construct(name, cls)
     if config is None:
-        config = cls.Config()
+        config = _construct(name, cls.Config, "config")
     elif isinstance(config, dict):
-        config = merge(cls.Config(), config, name)
+        config = merge(_construct(name, cls.Config, "config"), config, name)
     if overrides:
         config = merge(config, overrides, name)
-    return cls(config)
+    return _construct(name, cls, "", config)
+
+
+def _construct(name: str, factory: Any, what: str = "", *args: Any) -> Any:
+    """``factory(*args)``; plugin code that raises (``SystemExit`` included) is one ``ControllerBuildError``."""
+    try:
+        return factory(*args)
+    except ConfigError:
+        raise
+    except (Exception, SystemExit) as exc:
+        part = f"{what} " if what else ""
+        detail = " ".join(str(exc).split())[:300] or "no message"
+        raise ControllerBuildError(f"controller {name!r}: its {part}constructor raised "
+                                   f"{type(exc).__name__}: {detail}") from exc

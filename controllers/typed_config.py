@@ -3,11 +3,16 @@
 Every config in chasebench is a dataclass with defaults. This module turns mappings (from YAML
 or ``--set a.b=1`` overrides) into those dataclasses, refusing unknown keys and wrong types with a
 message that names the key and what is allowed.
+
+One rule for every float: a value must be finite (NaN and infinities are refused with the field's
+dotted name), except in a field declared with ``inf_means_off(default)``, whose documentation says
+that infinity turns its feature off: it takes ``+inf`` too (never NaN, never ``-inf``).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import re
 import types
@@ -27,6 +32,28 @@ class ConfigError(ValueError):
     """A configuration value, key or file is invalid; the message names it and what is allowed."""
 
 
+INF_MEANS_OFF = "chasebench.inf_means_off"  # field metadata: +inf is a documented setting ("off")
+
+
+def inf_means_off(default: float) -> Any:
+    """A float field that takes ``+inf`` to mean "off" (say so in the class's docstring); NaN and
+    ``-inf`` are still refused. Use as ``limit: float = inf_means_off(math.inf)``."""
+    return dataclasses.field(default=default, metadata={INF_MEANS_OFF: True})
+
+
+def allows_infinity(field: dataclasses.Field[Any]) -> bool:
+    """Whether the float field was declared with ``inf_means_off``."""
+    return bool(field.metadata.get(INF_MEANS_OFF, False))
+
+
+def checked_float(number: float, where: str, infinity_ok: bool = False) -> float:
+    """``number`` if finite (or ``+inf`` where ``infinity_ok``), else ``ConfigError`` naming ``where``."""
+    if math.isfinite(number) or (infinity_ok and number == math.inf):
+        return number
+    allowed = "a finite number or .inf (off)" if infinity_ok else "a finite number"
+    raise ConfigError(f"{where}={number!r} is invalid: allowed {allowed}")
+
+
 def error_line(exc: BaseException) -> str:
     """The first non-empty line of an exception's message, or its type's name when it has none."""
     lines = [s.strip() for s in str(exc).splitlines() if s.strip()]
@@ -37,7 +64,7 @@ def _field_types(cls: type) -> dict[str, Any]:
     return typing.get_type_hints(cls)
 
 
-def _coerce(value: Any, tp: Any, where: str) -> Any:
+def _coerce(value: Any, tp: Any, where: str, infinity_ok: bool = False) -> Any:
     origin = typing.get_origin(tp)
     args = typing.get_args(tp)
     if tp is Any:
@@ -50,7 +77,7 @@ def _coerce(value: Any, tp: Any, where: str) -> Any:
             if arg is type(None):
                 continue
             try:
-                return _coerce(value, arg, where)
+                return _coerce(value, arg, where, infinity_ok)
             except ConfigError as exc:
                 errors.append(str(exc))
         raise ConfigError(errors[0] if errors else f"{where}: invalid value {value!r}")
@@ -70,9 +97,10 @@ def _coerce(value: Any, tp: Any, where: str) -> Any:
         if origin is tuple and args and args[-1] is not Ellipsis:
             if len(value) != len(args):
                 raise ConfigError(f"{where}: expected {len(args)} items, got {len(value)}")
-            return tuple(_coerce(v, a, f"{where}[{i}]") for i, (v, a) in enumerate(zip(value, args, strict=False)))
+            return tuple(_coerce(v, a, f"{where}[{i}]", infinity_ok)
+                         for i, (v, a) in enumerate(zip(value, args, strict=False)))
         item = args[0] if args else Any
-        seq = [_coerce(v, item, f"{where}[{i}]") for i, v in enumerate(value)]
+        seq = [_coerce(v, item, f"{where}[{i}]", infinity_ok) for i, v in enumerate(value)]
         return tuple(seq) if origin is tuple or tp is tuple else seq
     if origin is dict or tp is dict:
         if not isinstance(value, Mapping):
@@ -88,10 +116,13 @@ def _coerce(value: Any, tp: Any, where: str) -> Any:
         return value
     if tp is float:
         if isinstance(value, str) and _FLOAT_TEXT.match(value.strip()):
-            return float(value)
+            return checked_float(float(value), where, infinity_ok)
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ConfigError(f"{where}={value!r} is invalid: expected a number")
-        return float(value)
+        try:
+            return checked_float(float(value), where, infinity_ok)
+        except OverflowError:  # an int beyond float's range
+            raise ConfigError(f"{where}={value!r} is invalid: allowed a finite number") from None
     if tp is str:
         if not isinstance(value, str):
             raise ConfigError(f"{where}={value!r} is invalid: expected a string")
@@ -109,9 +140,10 @@ def from_dict(cls: type[T], data: Mapping[str, Any], where: str = "") -> T:
             f"unknown config key {prefix}{unknown[0]}: allowed keys are {', '.join(sorted(names))}"
         )
     hints = _field_types(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]  # T is a dataclass
     kwargs = {}
     for key, value in data.items():
-        kwargs[key] = _coerce(value, hints[key], f"{where}.{key}" if where else key)
+        kwargs[key] = _coerce(value, hints[key], f"{where}.{key}" if where else key, allows_infinity(fields[key]))
     try:
         return cls(**kwargs)
     except (TypeError, ValueError) as exc:
