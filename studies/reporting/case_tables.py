@@ -11,7 +11,7 @@ from studies.harness.power import episodes_needed, smallest_detectable
 from studies.harness.results import kept_cell as kept
 from studies.harness.study_folder import load_study
 from studies.harness.survival import kept_to_end
-from studies.reporting.formats import duration_ms, median_ci, median_iqr, pvalue, table
+from studies.reporting.formats import duration_ms, median_ci, median_iqr, num, pvalue, table
 from studies.reporting.sources import study_summary
 
 DISCORDANCE = (0.2, 0.3, 0.4)
@@ -133,3 +133,23 @@ def power_table(folders: dict[str, Path]) -> str:
             f"{statistics.median(seen):.2f} of paired episodes (range {min(seen):.2f}-{max(seen):.2f}, "
             f"{len(seen)} pairs).\n")
     return table(header, rows) + note
+
+
+def headline_table(folders: dict[str, Path]) -> str:
+    """One row per controller, one column per distribution (``folders``: distribution -> study): the
+    episodes kept to the end (Wilson 95 % interval) and the median average distance (bootstrap 95 %)."""
+    summaries = {dist: study_summary(folder)["controllers"] for dist, folder in folders.items()}
+    names = list(dict.fromkeys(n for s in summaries.values() for n in s))
+    rows = []
+    for name in names:
+        cells = []
+        for s in summaries.values():
+            e = s.get(name)
+            if e is None:
+                cells.append("-")
+                continue
+            m = e["metrics"]["avg_distance"]
+            low, high = m["median_ci"]
+            cells.append(f"{kept(e)}; {num(m['median'])} m ({num(low)}-{num(high)})")
+        rows.append([name, *cells])
+    return table(["controller", *(f"{d}: kept (95 % CI); median avg distance (95 % CI)" for d in folders)], rows)

@@ -1,4 +1,4 @@
-"""The tables of ``studies/why_lost.py``: per group of logs, how many were lost and why; per episode, the
+"""The tables of ``chasebench why-lost``: per group of logs, how many were lost and why; per episode, the
 target's steps in view and perception's misses."""
 
 from __future__ import annotations

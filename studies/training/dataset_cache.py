@@ -37,7 +37,7 @@ def ensure_set(folder: Path) -> None:
         raise ValueError(f"{folder} exists without a manifest.json: remove it to have it rendered again")
     config = DEFAULT_SETS.get(folder)
     if config is None:
-        raise ValueError(f"{folder} holds no data set: make one with studies/make_dataset.py")
+        raise ValueError(f"{folder} holds no data set: make one with chasebench make-dataset")
     partial = folder.with_name(folder.name + ".partial")
     shutil.rmtree(partial, ignore_errors=True)
     if isinstance(config, EvalSetConfig):

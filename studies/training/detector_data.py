@@ -12,7 +12,6 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from perception.box import BoundingBox
-from perception.yolo import DEFAULT_WEIGHTS
 
 
 @dataclass(frozen=True)
@@ -29,7 +28,7 @@ class Label:
 def read_labels(folder: Path) -> list[Label]:
     path = folder / "labels.csv"
     if not path.is_file():
-        raise FileNotFoundError(f"{path} does not exist: make the set with studies/make_dataset.py")
+        raise FileNotFoundError(f"{path} does not exist: make the set with chasebench make-dataset")
     out = []
     with path.open() as fh:
         for row in csv.DictReader(fh):
@@ -54,8 +53,9 @@ def load_rgb(path: Path) -> np.ndarray:
 
 def add_labelled_set_args(parser: argparse.ArgumentParser, set_flag: str, set_default: str, out_default: str) -> None:
     """The options of a command line that runs the detector over a labelled set: the weights, the
-    set, the target-free set and the output folder."""
-    parser.add_argument("--weights", type=Path, default=DEFAULT_WEIGHTS)
+    set, the target-free set and the output folder. ``--weights`` None stands for the shipped
+    detector's (``perception.yolo.DEFAULT_WEIGHTS``, not imported here: a command's --help loads no torch)."""
+    parser.add_argument("--weights", type=Path, default=None, help="detector weights (default: the shipped ones)")
     parser.add_argument(set_flag, type=Path, default=Path(set_default))
     parser.add_argument("--empty", type=Path, default=Path("data/detector/empty"))
     parser.add_argument("--out", type=Path, default=Path(out_default))

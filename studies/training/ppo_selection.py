@@ -7,10 +7,9 @@ to a bar, then by the mean over episodes of the average |d - d*| (lower is bette
 evaluation by mean length saturates and cannot tell a policy at 8 m from one at 14 m.
 
 The bar (``SELECTION_BAR``) is the fraction of these episodes the PID keeps (12 of 20,
-``docs/results/ppo/heldout_pid``): a checkpoint that keeps at least as many targets as the PID
-qualifies, and of the qualifying ones the closest to d* wins; keeping more earns nothing beyond
-the bar, as in the recipe rule (``recipe_choice``). Below the bar, more kept wins. A bar of 1 is
-the earlier rule, most kept first.
+``results/experiments/pid_baselines.yaml``): a checkpoint that keeps at least as many targets as the
+PID qualifies, and of the qualifying ones the closest to d* wins; keeping more earns nothing beyond
+the bar. Below the bar, more kept wins. A bar of 1 is the earlier rule, most kept first.
 """
 
 from __future__ import annotations

@@ -94,17 +94,22 @@ def test_an_interrupted_cli_study_leaves_a_consistent_folder_and_resumes(tmp_pat
     _wait_for_lines(out / "episodes.jsonl", 2, proc)
     if how == "ctrl-c":
         proc.send_signal(signal.SIGINT)
-        code = 130
-    else:
+        _, err = proc.communicate(timeout=120)
+        assert proc.returncode == 130 and "rerun with the same --out to resume" in err
+        assert not (out / "episodes.csv").exists()  # no final outputs from a partial study
+        done = len((out / "episodes.jsonl").read_text().splitlines())
+        assert 2 <= done < 8
+        retry: list[str] = []
+    else:  # the OOM killer's way: the episode it ran fails, the others finish, the status says so
         workers = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
         os.kill(int(workers[-1]), signal.SIGKILL)
-        code = 3
-    _, err = proc.communicate(timeout=120)
-    assert proc.returncode == code and "rerun with the same --out to resume" in err
-    assert not (out / "episodes.csv").exists()  # no final outputs from a partial study
-    done = len((out / "episodes.jsonl").read_text().splitlines())
-    assert 2 <= done < 8
-    again = subprocess.run(_cli(out, 2), env=_env(), capture_output=True, text=True, timeout=300)
+        _, err = proc.communicate(timeout=120)
+        assert proc.returncode == 4 and "1 of 8 episodes failed" in err and "--retry-failed" in err, err
+        assert "killed by SIGKILL" in (out / "episodes.csv").read_text()
+        kept = subprocess.run(_cli(out, 2), env=_env(), capture_output=True, text=True, timeout=300)
+        assert kept.returncode == 4 and "resumed: 8 episodes" in kept.stdout  # not retried unless asked
+        done, retry = 7, ["--retry-failed"]  # the seven that did not fail are kept
+    again = subprocess.run(_cli(out, 2) + retry, env=_env(), capture_output=True, text=True, timeout=300)
     assert again.returncode == 0, again.stderr
     assert f"resumed: {done} episodes" in again.stdout
     assert csv_without_timing(out / "episodes.csv") == csv_without_timing(ref / "episodes.csv")

@@ -106,7 +106,7 @@ def test_a_cli_study_with_a_plugin_calling_sys_exit_writes_its_outputs(tmp_path)
            "--no-plots"]
     proc = subprocess.run(cmd, env={**os.environ, "PYTHONPATH": str(HERE)}, capture_output=True, text=True,
                           timeout=120)
-    assert proc.returncode == 0, proc.stderr
+    assert proc.returncode == 4 and "1 of 2 episodes failed" in proc.stderr, proc.stderr  # 4: episodes failed
     rows = (tmp_path / "episodes.csv").read_text().splitlines()
     assert len(rows) == 3 and "SystemExit: 0" in rows[2]
 

@@ -1,41 +1,93 @@
-"""The README's results tables are the committed results: ``report.py --check`` holds them together."""
+"""The generated tables of README.md and the docs pages are the committed results: ``report.py --check``
+holds them together, across every file that carries a block."""
 
 import json
 import subprocess
+from pathlib import Path
 
 import pytest
 from cli_scripts import ROOT, command
 
+from studies.reporting.experiments import experiments
 from studies.reporting.readme_blocks import BlockError, block_text, replace_blocks
+from studies.reporting.sections import SECTIONS
 
 
 def _check(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(command("report.py", "--check", *args), capture_output=True, text=True, timeout=600)
 
 
-def test_the_readme_matches_the_committed_results():
+def _block(name: str, body: str) -> str:
+    return f"<!-- report:{name} -->\n{body}<!-- /report:{name} -->\n"
+
+
+@pytest.fixture(scope="module")
+def fresh() -> dict[str, str]:
+    return {name: make(ROOT) for name, make in SECTIONS.items()}
+
+
+@pytest.fixture()
+def pages(tmp_path, fresh) -> Path:
+    """A README with the headline and the first half of the blocks, a nested docs page with the rest."""
+    names = list(fresh)
+    half = names[: len(names) // 2]
+    readme = "# x\n\n" + "".join(_block(n, fresh[n]) + "\nprose\n" for n in half)
+    (tmp_path / "README.md").write_text(readme)
+    (tmp_path / "docs" / "results").mkdir(parents=True)
+    (tmp_path / "docs" / "index.md").write_text("# no blocks here\n")
+    page = "# results\n\n" + "".join(_block(n, fresh[n]) for n in names[len(half):])
+    (tmp_path / "docs" / "results" / "page.md").write_text(page)
+    return tmp_path
+
+
+def test_the_repository_pages_match_the_committed_results():
     proc = _check()
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "generated blocks match" in proc.stdout
 
 
-def test_a_number_typed_into_a_table_is_caught_and_named(tmp_path):
-    readme = (ROOT / "README.md").read_text()
-    body = block_text(readme)["case_full"]
-    row = next(line for line in body.splitlines() if line.startswith("| nominal | pid |"))
-    edited = row.replace("| nominal | pid | ", "| nominal | pid | 1", 1)  # a count typed by hand
-    (tmp_path / "README.md").write_text(replace_blocks(readme, {"case_full": body.replace(row, edited)}))
-    proc = _check("--readme", str(tmp_path / "README.md"), "--root", str(ROOT))
+def test_blocks_spread_over_the_readme_and_a_docs_page_are_checked_together(pages):
+    proc = _check("--pages", str(pages), "--root", str(ROOT))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert f"3 files, {len(SECTIONS)} generated blocks match" in proc.stdout
+
+
+def test_a_number_typed_into_a_docs_page_is_caught_and_the_file_and_block_named(pages, fresh):
+    page = pages / "docs" / "results" / "page.md"
+    text = page.read_text()
+    name = next(n for n in block_text(text) if "| pid |" in fresh[n])
+    row = next(line for line in fresh[name].splitlines() if "| pid |" in line)
+    edited = row.replace("| pid | ", "| pid | 1", 1)  # a count typed by hand
+    page.write_text(replace_blocks(text, {name: fresh[name].replace(row, edited)}))
+    proc = _check("--pages", str(pages), "--root", str(ROOT))
     assert proc.returncode == 1
-    assert "README block 'case_full' differs" in proc.stdout and edited in proc.stdout
+    assert f"docs/results/page.md: block {name!r} differs" in proc.stdout and edited in proc.stdout
 
 
-def test_unknown_or_missing_blocks_are_refused(tmp_path):
-    readme = (ROOT / "README.md").read_text()
-    (tmp_path / "README.md").write_text(readme + "\n<!-- report:nosuch -->\n| x |\n<!-- /report:nosuch -->\n")
-    proc = _check("--readme", str(tmp_path / "README.md"), "--root", str(ROOT))
-    assert proc.returncode == 2 and "block 'nosuch' has no generator" in proc.stderr
+def test_rewriting_restores_only_the_file_that_differs(pages, fresh):
+    page, readme = pages / "docs" / "results" / "page.md", pages / "README.md"
+    text, before = page.read_text(), readme.read_text()
+    name = next(iter(block_text(text)))
+    page.write_text(replace_blocks(text, {name: "| stale |\n"}))
+    proc = subprocess.run(command("report.py", "--pages", str(pages), "--root", str(ROOT), "--no-figures"),
+                          capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert page.read_text() == text and readme.read_text() == before
+    assert "docs/results/page.md: 1 of" in proc.stdout and "README.md:" not in proc.stdout
+
+
+def test_an_unknown_block_names_its_file_and_a_block_in_no_file_is_refused(pages):
+    page = pages / "docs" / "results" / "page.md"
+    text = page.read_text()
+    page.write_text(text + _block("nosuch", "| x |\n"))
+    proc = _check("--pages", str(pages), "--root", str(ROOT))
+    assert proc.returncode == 2 and "page.md: block 'nosuch' has no generator" in proc.stderr
     assert proc.stderr.count("\n") == 1
+    gone = next(iter(block_text(text)))
+    spans = text.split(f"<!-- report:{gone} -->")
+    page.write_text(spans[0] + spans[1].split(f"<!-- /report:{gone} -->\n", 1)[1])
+    proc = _check("--pages", str(pages), "--root", str(ROOT))
+    assert proc.returncode == 2 and f"no file holds the block {gone!r}" in proc.stderr
 
 
 def test_block_markers():
@@ -46,19 +98,6 @@ def test_block_markers():
         block_text("<!-- report:t -->\nx\n")
     with pytest.raises(BlockError, match="appears twice"):
         block_text(text + text)
-
-
-def test_the_bold_shipped_row_is_the_run_that_made_the_shipped_weights():
-    """The card's own command names the run folder that produced the weights; the README's bold row
-    must be that run (a hand-typed seed once labelled seed 0 while seed 2's weights shipped)."""
-    from studies.reporting.ppo_tables import shipped_recipe, shipped_run
-    from studies.reporting.sections import CARD
-
-    card = ROOT / CARD
-    run = shipped_run(card)
-    assert f"--out runs/{run} " in json.loads(card.read_text())["training"]["command"]
-    seed = run.rsplit("_s", 1)[1]
-    assert f"| **{shipped_recipe(card)} seed {seed} (shipped)** |" in (ROOT / "README.md").read_text()
 
 
 def test_an_ablation_over_distributions_corrects_over_every_row():
@@ -80,3 +119,24 @@ def test_an_ablation_over_distributions_corrects_over_every_row():
 
     assert all(p(joint[-1]) >= p(single[-1]) for single, joint in zip(alone * 2, both, strict=True))
     assert any(p(joint[-1]) > p(single[-1]) for single, joint in zip(alone * 2, both, strict=True))
+
+
+def test_every_experiment_file_has_its_fields_and_one_row_in_the_experiments_block(fresh):
+    found = experiments(ROOT)
+    assert len(found) == len(fresh["experiments"].splitlines()) - 2
+    for e in found:
+        assert f"| {e['name']} | {e['kind']} |" in fresh["experiments"]
+
+
+def test_the_experiment_that_made_the_shipped_weights_is_the_card_s_run():
+    """The shipped card's command names the run folder that produced the weights; exactly one experiment
+    file claims the shipped policy, and it is that run's experiment and seed."""
+    from controllers.ppo import SHIPPED_POLICY
+
+    command_line = json.loads(SHIPPED_POLICY.with_suffix(".json").read_text())["training"]["command"]
+    claims = [e for e in experiments(ROOT) if "shipped_policy" in e["result"]]
+    assert len(claims) == 1
+    e = claims[0]
+    seed = e["result"]["shipped_policy"]["seed"]
+    assert f"--out runs/{e['name']}_s{seed} " in command_line
+    assert e["result"]["shipped_policy"]["path"] == "controllers.ppo.SHIPPED_POLICY"

@@ -5,23 +5,23 @@ from pathlib import Path
 import pytest
 
 from studies.figures.learning_curves import selected
+from studies.reporting.experiments import experiment_path, read_experiment
 from studies.training.ppo_selection import SELECTION_BAR, SelectionBarError, SelectionScore, selection_key
-from studies.training.recipe_choice import read_baseline
 
-HELDOUT_PID = Path(__file__).resolve().parents[2] / "docs" / "results" / "ppo" / "heldout_pid"
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def row(step: int, kept: int, error: float) -> dict[str, float]:
     return {"timesteps": step, "kept": kept, "episodes": 20, "mean_abs_error": error}
 
 
-# dw6 seed 2's held-out evaluations at 250k, 950k and 1e6 steps (docs/results/ppo/dw6/s2/evaluations.csv)
+# a three-seed recipe's held-out evaluations at 250k, 450k, 950k and 1e6 steps (one run's evaluations.csv)
 CURVE = [row(250_000, 14, 3.5405), row(450_000, 10, 2.5476), row(950_000, 14, 2.4449), row(1_000_000, 17, 3.1751)]
 
 
 def test_the_default_bar_is_the_share_the_pid_keeps_on_the_held_out_episodes():
-    pid = read_baseline(HELDOUT_PID)
-    assert pid.kept / pid.episodes == SELECTION_BAR  # 12/20: exact, both are counts of the same 20 episodes
+    pid = read_experiment(experiment_path(ROOT, "pid_baselines"))["result"]["heldout_pid"]
+    assert pid["pid_kept"] / pid["episodes"] == SELECTION_BAR  # 12/20: exact, both are counts of the same 20 episodes
 
 
 def test_at_or_above_the_bar_only_closeness_counts():

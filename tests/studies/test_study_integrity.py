@@ -84,6 +84,24 @@ def _policy_copy(folder: Path, source: Path = SHIPPED_POLICY) -> Path:
     return dest
 
 
+def _other_policy(folder: Path) -> Path:
+    """Another policy of the shipped network's shape (its output layer nudged), with its own card."""
+    import dataclasses
+
+    import torch
+
+    from controllers.policy_file import read_state_dict, write_state_dict
+    from controllers.ppo import load_card
+    from studies.training.policy_export import export_policy
+
+    state = read_state_dict(SHIPPED_POLICY)
+    state["action_net.bias"] = state["action_net.bias"] + torch.linspace(0.0, 0.1, state["action_net.bias"].numel())
+    folder.mkdir(parents=True, exist_ok=True)
+    write_state_dict(state, folder / "weights.pt")
+    card = dataclasses.replace(load_card(SHIPPED_POLICY), weights_sha256=None)  # the card describes new weights
+    return export_policy(folder / "weights.pt", folder / "policy.pt", card)
+
+
 def _ppo_spec(policy: Path) -> StudySpec:
     return StudySpec(controllers=("ppo",), episodes=2, max_steps=5, workers=1,
                      controller_config={"ppo": {"policy": str(policy)}})
@@ -94,7 +112,7 @@ def test_a_policy_changed_between_runs_is_not_resumed_into_the_old_results(tmp_p
     run_study(_ppo_spec(policy), tmp_path / "out", progress=False)
     fingerprint = json.loads((tmp_path / "out" / "study.json").read_text())
     assert fingerprint["files"] and fingerprint["code"]["sources_sha256"] == code_version()["sources_sha256"]
-    _policy_copy(tmp_path / "p", ROOT / "docs" / "results" / "ppo" / "shape2" / "s1" / "policy.pt")  # same path
+    _policy_copy(tmp_path / "p", _other_policy(tmp_path / "other"))  # same path
     with pytest.raises(ConfigError, match=r"different study \(files\."):
         run_study(_ppo_spec(policy), tmp_path / "out", progress=False)
 
@@ -104,7 +122,7 @@ def test_a_policy_swapped_during_a_study_stops_it(tmp_path):
     spec = _ppo_spec(policy)
     first, second = tasks(spec, controller_configs(spec)["files"])
     run_episode(first)
-    _policy_copy(tmp_path / "p", ROOT / "docs" / "results" / "ppo" / "shape2" / "s1" / "policy.pt")
+    _policy_copy(tmp_path / "p", _other_policy(tmp_path / "other"))
     with pytest.raises(DependencyChangedError, match=r"p/policy\.(pt|json) changed since the study started"):
         run_episode(second)
 

@@ -1,0 +1,72 @@
+"""The experiment files (``results/experiments/<name>.yaml``): one small data file per experiment
+(a PPO recipe, a tuning sweep, an ablation) with its command, overrides, seeds, selection rule and
+result summary. The report reads them; no experiment name, recipe or seed list lives in the code.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from studies.reporting.formats import table
+from studies.reporting.sources import SourceError
+
+EXPERIMENTS = Path("results/experiments")
+REQUIRED = ("name", "kind", "purpose", "command", "overrides", "seeds", "selection_rule", "result", "regenerate")
+SEED_ROLES = ("training", "selection", "evaluation")
+
+
+def read_experiment(path: Path) -> dict[str, Any]:
+    """One experiment file, checked for the fields every experiment has (a SourceError names the gap)."""
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as e:
+        raise SourceError(f"{path} is unreadable: {e}") from e
+    if not isinstance(doc, dict):
+        raise SourceError(f"{path} is not a mapping of fields")
+    missing = [k for k in REQUIRED if k not in doc]
+    if missing:
+        raise SourceError(f"{path} lacks {', '.join(missing)}: allowed only files with {', '.join(REQUIRED)}")
+    if doc["name"] != path.stem:
+        raise SourceError(f"{path} names itself {doc['name']!r}: the name must be the file's stem")
+    seeds = doc["seeds"]
+    if not isinstance(seeds, dict) or any(k not in seeds for k in SEED_ROLES):
+        raise SourceError(f"{path}: seeds must name {', '.join(SEED_ROLES)}")
+    if not isinstance(doc["result"], dict) or "headline" not in doc["result"]:
+        raise SourceError(f"{path}: result needs a headline (the experiments table's cell)")
+    return doc
+
+
+def experiments(root: Path) -> list[dict[str, Any]]:
+    """Every experiment file under ``root``, by name."""
+    folder = root / EXPERIMENTS
+    paths = sorted(folder.glob("*.yaml"))
+    if not paths:
+        raise SourceError(f"{folder} holds no experiment files")
+    return [read_experiment(p) for p in paths]
+
+
+def experiment_path(root: Path, name: str) -> Path:
+    path = root / EXPERIMENTS / f"{name}.yaml"
+    if not path.is_file():
+        known = ", ".join(p.stem for p in sorted((root / EXPERIMENTS).glob("*.yaml")))
+        raise SourceError(f"experiment {name!r} has no file {path}: allowed {known}")
+    return path
+
+
+def of_kind(root: Path, kind: str) -> dict[str, Any]:
+    """The one experiment of ``kind`` (a kind that a report block reads has exactly one file)."""
+    found = [e for e in experiments(root) if e["kind"] == kind]
+    if len(found) != 1:
+        raise SourceError(f"{root / EXPERIMENTS}: expected one experiment of kind {kind!r}, found "
+                          f"{[e['name'] for e in found]}")
+    return found[0]
+
+
+def experiments_table(root: Path) -> str:
+    """One row per experiment file: its name, kind, purpose and result in a few words."""
+    rows = [[e["name"], e["kind"], e["purpose"], str(e["result"]["headline"]).replace("|", "\\|")]
+            for e in experiments(root)]
+    return table(["experiment", "kind", "purpose", "result"], rows)
