@@ -20,6 +20,11 @@ seeds:
     - 10019
 selection_rule: most of the 20 selection episodes kept to the end, then the lowest mean |d - d*|; the earliest of
   ties
+selection:
+  bar: 1.0
+  episodes: 20
+  max_steps: 1000
+  distribution: nominal
 result:
   runs:
   - seed: 0

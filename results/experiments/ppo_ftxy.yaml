@@ -33,6 +33,11 @@ seeds:
     - 24
 selection_rule: episodes kept to the end counted up to 0.6 of the 20 selection episodes (the PID's 12/20), then
   the lowest mean |d - d*|; the earliest of ties
+selection:
+  bar: 0.6
+  episodes: 20
+  max_steps: 1000
+  distribution: nominal
 result:
   runs:
   - seed: 0

@@ -70,3 +70,26 @@ def experiments_table(root: Path) -> str:
     rows = [[e["name"], e["kind"], e["purpose"], str(e["result"]["headline"]).replace("|", "\\|")]
             for e in experiments(root)]
     return table(["experiment", "kind", "purpose", "result"], rows)
+
+
+class _NoAliases(yaml.SafeDumper):
+    def ignore_aliases(self, data: Any) -> bool:
+        return True
+
+
+def write_experiment(path: Path, doc: dict[str, Any]) -> Path:
+    """``doc`` back into its file, fields in their order, written whole under a temporary name."""
+    from controllers.atomic_files import write_text_atomic
+
+    write_text_atomic(path, yaml.dump(doc, Dumper=_NoAliases, sort_keys=False, width=110, allow_unicode=True))
+    return path
+
+
+def resolve(name_or_path: str, root: Path) -> Path:
+    """An experiment named on a command line: a path to its file, or its name under ``root``."""
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml"):
+        if not path.is_file():
+            raise SourceError(f"experiment file {path} does not exist")
+        return path
+    return experiment_path(root, name_or_path)
