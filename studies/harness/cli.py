@@ -5,31 +5,57 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from contextvars import ContextVar
 from pathlib import Path
 from typing import Any, NoReturn
 
 from controllers.registry import UnknownControllerError
 from controllers.typed_config import ConfigError, deep_merge, error_line, load_yaml, parse_overrides
 from sim.maneuvers import UnknownDistributionError
-from studies.harness.executors import StudyInterruptedError
-from studies.harness.journal import FolderInUseError
 from studies.harness.stopping import StudyStopped, stop_on_signals
 
 # bad input, in files or values: one line and exit status 2 (configs raise ValueError subclasses)
 USER_ERRORS = (ConfigError, UnknownControllerError, UnknownDistributionError, ValueError, OSError, ImportError,
-               FolderInUseError, MemoryError)
+               MemoryError)
+
+
+# the name a command is shown under while the ``chasebench`` console runs it ("chasebench case-study")
+_INVOKED_AS: ContextVar[str | None] = ContextVar("invoked_as", default=None)
+
+
+@contextmanager
+def invoked_as(name: str) -> Iterator[None]:
+    """Show a command line's own name (``case_study.py``) as ``name`` in its usage, help and error
+    lines while the block runs. A parser's own sub-commands keep their names after it."""
+    token = _INVOKED_AS.set(name)
+    try:
+        yield
+    finally:
+        _INVOKED_AS.reset(token)
+
+
+def shown_name(prog: str) -> str:
+    """``prog``, or the name the console runs it under; ``prog`` with a space in it is a sub-command's
+    (argparse names it after its parent's, already shown name) and stays."""
+    name = _INVOKED_AS.get()
+    return name if name is not None and " " not in prog else prog
 
 
 class OneLineParser(argparse.ArgumentParser):
     """argparse whose errors are one line on stderr (no usage dump) and exit status 2."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.prog = shown_name(self.prog)
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
 def fail(prog: str, message: str) -> NoReturn:
-    sys.stderr.write(f"{prog}: error: {message}\n")
+    sys.stderr.write(f"{shown_name(prog)}: error: {message}\n")
     raise SystemExit(2)
 
 
@@ -44,12 +70,26 @@ def run_cli(prog: str, main: Callable[[], int], on_interrupt: str = "") -> NoRet
         fail(prog, error_line(exc))
     except (KeyboardInterrupt, StudyStopped) as exc:
         what = "terminated (SIGTERM)" if getattr(exc, "signum", None) == signal.SIGTERM else "interrupted"
-        sys.stderr.write(f"{prog}: {what}{'; ' + on_interrupt if on_interrupt else ''}\n")
+        sys.stderr.write(f"{shown_name(prog)}: {what}{'; ' + on_interrupt if on_interrupt else ''}\n")
         raise SystemExit(getattr(exc, "exit_code", 130)) from None
-    except StudyInterruptedError as exc:
-        sys.stderr.write(f"{prog}: {exc}\n")
-        raise SystemExit(3) from None
+    except RuntimeError as exc:
+        _study_stopped_early(prog, exc)
+        raise
     raise SystemExit(code)
+
+
+def _study_stopped_early(prog: str, exc: RuntimeError) -> None:
+    """A folder in use is bad input (exit 2); a study stopped before it finished exits 3. Both come
+    from modules that stand on the simulator, loaded by then since they raised; imported here, not
+    at the top, so that a command's --help and argument errors never load the simulator."""
+    from studies.harness.executors import StudyInterruptedError
+    from studies.harness.journal import FolderInUseError
+
+    if isinstance(exc, FolderInUseError):
+        fail(prog, error_line(exc))
+    if isinstance(exc, StudyInterruptedError):
+        sys.stderr.write(f"{shown_name(prog)}: {exc}\n")
+        raise SystemExit(3) from None
 
 
 def output_folder(path: Path) -> Path:
