@@ -5,7 +5,7 @@ target's outline points projected through the FPV camera, the fraction of it ins
 and occlusion by ray tests against the scenery. ``ProjectedPerception`` turns that truth into
 what a detector would report: misses that grow as the target gets small, leaves the image or
 hides behind scenery; box jitter; rare false positives. Its parameters are the defaults of
-``DetectorErrorModel``, fitted against the real detector by ``studies/calibrate_sensing.py``.
+``DetectorErrorModel``, fitted against the real detector by ``chasebench calibrate-sensing``.
 """
 
 from __future__ import annotations
@@ -93,7 +93,7 @@ class DetectorErrorModel:
     half the time. Confidences of kept detections lie in [threshold + (1 - threshold) / 2, 1].
 
     Defaults: fitted to the shipped detector (``perception/data/yolo_tiny.pt``) on 1800 rendered
-    frames by ``python studies/calibrate_sensing.py --data data/detector/val --empty
+    frames by ``chasebench calibrate-sensing --data data/detector/val --empty
     data/detector/empty`` (hit = confidence >= 0.75 and IoU >= 0.5), rounded. The detector finds
     half of the 3.6 px targets and 96 % from 5 px on; partly visible targets barely lower its hit
     rate (the fitted power is 0.08, from border cases: the frames hold little occlusion).

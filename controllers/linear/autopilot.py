@@ -1,7 +1,7 @@
 """The autopilot's closed velocity loops as second-order lags with dead time, one per axis.
 
 ``G(s) = K wn^2 / (s^2 + 2 zeta wn s + wn^2) e^(-L s)`` from command to achieved velocity (or
-yaw rate). The parameters are fitted to simulated step responses (``studies/identify_autopilot.py``
+yaw rate). The parameters are fitted to simulated step responses (``chasebench identify-autopilot``
 writes ``controllers/data/autopilot_model.yaml``); the dead time enters python-control as a
 Padé approximant.
 """

@@ -1,10 +1,10 @@
-"""studies/action_table.py: a controller flown as it is and confined to the 13 actions, on held-out seeds."""
+"""chasebench action-table: a controller flown as it is and confined to the 13 actions, on held-out seeds."""
 
 
 from cli_scripts import ROOT, script
 from forked_cli import run_many
 
-from studies.action_table import fly
+from studies.tools.action_table import fly
 
 
 def test_confining_the_pid_to_the_table_changes_what_it_flies():
@@ -22,9 +22,9 @@ def test_a_faster_turning_table_is_another_table():
 
 def test_cli_prints_both_rows_and_refuses_bad_input_in_one_line():
     ok, bad, fraction = run_many([
-        (script("action_table.py"), ["--controllers", "pid", "--episodes", "1", "--max-steps", "20"], ROOT),
-        (script("action_table.py"), ["--controllers", "nope"], ROOT),
-        (script("action_table.py"), ["--yaw-fractions", "0.5,2"], ROOT)])
+        (script("tools/action_table.py"), ["--controllers", "pid", "--episodes", "1", "--max-steps", "20"], ROOT),
+        (script("tools/action_table.py"), ["--controllers", "nope"], ROOT),
+        (script("tools/action_table.py"), ["--yaw-fractions", "0.5,2"], ROOT)])
     assert ok.returncode == 0, ok.stderr
     assert "| pid | its own | 1/1 |" in ok.stdout and "| pid | nearest of the 13 actions | 1/1 |" in ok.stdout
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "nope" in bad.stderr

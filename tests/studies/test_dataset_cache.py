@@ -27,7 +27,7 @@ def test_a_set_with_its_manifest_is_used_as_it_is(tmp_path):
 
 
 def test_a_missing_set_that_is_not_a_default_is_an_error(tmp_path):
-    with pytest.raises(ValueError, match="holds no data set: make one with studies/make_dataset.py"):
+    with pytest.raises(ValueError, match="holds no data set: make one with chasebench make-dataset"):
         ensure_set(tmp_path / "mine")
     assert not (tmp_path / "mine").exists() and not (tmp_path / "mine.partial").exists()
 

@@ -12,7 +12,7 @@ from studies.harness import episode_log
 from studies.harness.episode_log import ARRAY_SHAPES, EpisodeLog
 from studies.harness.loss_cause import KEPT, LEFT_VIEW, MISSED, account
 from studies.harness.replay import replay
-from studies.why_lost import default_label
+from studies.tools.why_lost import default_label
 
 LOST_STEPS = 25
 
@@ -83,8 +83,8 @@ def test_the_cli_prints_and_writes_one_row_per_log(tmp_path):
                          "dt": 0.1, "max_steps": 1000, "image_size": [4, 3]})
         paths.append(episode_log.save(tmp_path / name / "episode.npz", log))
     out = tmp_path / "out"
-    proc = subprocess.run(command("why_lost.py", *map(str, paths), "--out", str(out)), capture_output=True, text=True,
-                          check=True)
+    proc = subprocess.run(command("tools/why_lost.py", *map(str, paths), "--out", str(out)), capture_output=True,
+                          text=True, check=True)
     rows = json.loads((out / "why_lost.json").read_text())
     assert [(r["label"], r["cause"]) for r in rows] == [("gone", LEFT_VIEW), ("kept", KEPT)]
     assert (out / "why_lost.md").read_text() == proc.stdout
@@ -104,6 +104,6 @@ def test_labels_must_name_every_log_or_none(tmp_path, labels):
     args = [str(tmp_path / "x.npz"), str(tmp_path / "y.npz")]
     for label in labels:
         args += ["--label", label]
-    proc = subprocess.run(command("why_lost.py", *args), capture_output=True, text=True)
+    proc = subprocess.run(command("tools/why_lost.py", *args), capture_output=True, text=True)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
     assert f"--label was given {len(labels)} times for 2 logs" in proc.stderr

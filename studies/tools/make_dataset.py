@@ -1,9 +1,9 @@
 """Generate the detector's rendered datasets (see ``sim/datasets.py``).
 
-    python studies/make_dataset.py train --out data/detector/train --frames 8000 --seed 1
-    python studies/make_dataset.py train --out data/detector/val --frames 800 --scenes 8 --seed 2
-    python studies/make_dataset.py eval --out data/detector/eval --seed 900000
-    python studies/make_dataset.py train --out data/detector/empty --frames 1000 --scenes 10 \
+    chasebench make-dataset train --out data/detector/train --frames 8000 --seed 1
+    chasebench make-dataset train --out data/detector/val --frames 800 --scenes 8 --seed 2
+    chasebench make-dataset eval --out data/detector/eval --seed 900000
+    chasebench make-dataset train --out data/detector/empty --frames 1000 --scenes 10 \
         --empty-fraction 1 --seed 3
 
 The evaluation set (4 maneuvers x 2 backgrounds x 2 sequences of 300 frames) is seeded apart
@@ -16,18 +16,10 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from sim.datasets import (
-    BACKGROUNDS,
-    MANEUVERS,
-    EvalSetConfig,
-    TrainSetConfig,
-    generate_evaluation_set,
-    generate_training_set,
-)
 from studies.harness.cli import OneLineParser, fail, run_cli
 
 
-def main() -> int:
+def parser() -> OneLineParser:
     p = OneLineParser(prog="make_dataset.py", description=__doc__.split("\n\n")[0])
     p.add_argument("set", choices=["train", "eval"], help="train: independent frames; eval: operator sequences")
     p.add_argument("--out", type=Path, required=True, help="output folder (must be empty or absent)")
@@ -38,11 +30,24 @@ def main() -> int:
                    help="train: fraction of frames without the target (default: 0.12; 1 = a target-free set)")
     p.add_argument("--sequences-per-case", type=int, default=2, help="eval: sequences per maneuver x background")
     p.add_argument("--frames-per-sequence", type=int, default=300, help="eval: frames per sequence (10 Hz)")
-    args = p.parse_args()
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
     if args.out.exists() and (not args.out.is_dir() or any(args.out.iterdir())):
         fail("make_dataset.py", f"--out {args.out} exists and is not an empty folder: choose a new one")
     if args.seed is not None and args.seed < 0:
         fail("make_dataset.py", f"--seed={args.seed} is invalid: allowed >= 0")
+    from sim.datasets import (
+        BACKGROUNDS,
+        MANEUVERS,
+        EvalSetConfig,
+        TrainSetConfig,
+        generate_evaluation_set,
+        generate_training_set,
+    )
+
     if args.set == "train":
         train = TrainSetConfig(frames=args.frames, scenes=args.scenes, empty_fraction=args.empty_fraction,
                                seed=1 if args.seed is None else args.seed)

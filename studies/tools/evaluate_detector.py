@@ -1,6 +1,6 @@
 """Evaluate detector weights on held-out rendered sets: AP50, false positives, recall vs size.
 
-    python studies/evaluate_detector.py --eval data/detector/eval --empty data/detector/empty
+    chasebench evaluate-detector --eval data/detector/eval --empty data/detector/empty
 
 Apparent size is the geometric mean of the true box's sides, sqrt(w h), in pixels (the target
 at the desired 8 m is about 17 x 9 px: size 12.4). Reported: AP50 over all targets and over
@@ -25,20 +25,25 @@ from tqdm import tqdm
 from controllers.atomic_files import write_text_atomic
 from perception.detector import DETECTION_THRESHOLD
 from perception.evaluation import evaluate, iou
-from perception.yolo import YoloDetector
-from studies.figures import pyplot as plt
 from studies.harness.cli import OneLineParser, run_cli
-from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
 from studies.training.detector_data import add_labelled_set_args, load_rgb, read_labels
 
 SIZE_BINS = (0, 4, 6, 8, 10, 12, 16, 24, 48, 1000)
 THRESHOLD = DETECTION_THRESHOLD
 
 
-def main() -> int:
+def parser() -> OneLineParser:
     p = OneLineParser(prog="evaluate_detector.py", description=__doc__.split("\n\n")[0])
     add_labelled_set_args(p, "--eval", "data/detector/eval", "runs/detector_eval")
-    args = p.parse_args()
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
+    from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
+
+    args.weights = args.weights or DEFAULT_WEIGHTS
     det = YoloDetector(args.weights, threads=1)  # bad weights fail before any set is rendered
     for folder in (args.eval, args.empty):
         if folder in DEFAULT_SETS:
@@ -97,6 +102,8 @@ def markdown(r: dict) -> str:
 
 
 def plot(bins: list[dict], path: Path) -> None:
+    from studies.figures import pyplot as plt
+
     centers = [np.sqrt(max(b["size_px"][0], 1) * min(b["size_px"][1], 64)) for b in bins if b["recall"] is not None]
     recall = [b["recall"] for b in bins if b["recall"] is not None]
     fig, ax = plt.subplots(figsize=(5, 3.2))

@@ -1,8 +1,8 @@
 """Why episodes were lost: for each episode log, whether the target left the view or perception missed it.
 
     python studies/episode.py --controller mpc --dist high_amp --seed 23 --out runs/ep23
-    python studies/why_lost.py runs/ep23/episode.npz other/episode.npz --label default --label previous
-    python studies/why_lost.py runs/study_a/episodes/*.npz runs/study_b/episodes/*.npz
+    chasebench why-lost runs/ep23/episode.npz other/episode.npz --label default --label previous
+    chasebench why-lost runs/study_a/episodes/*.npz runs/study_b/episodes/*.npz
 
 Reads episode logs (``studies/episode.py`` writes one per replay; a study keeps them with
 ``--save-episodes``), prints a summary per label (episodes kept, lost with the target out of view, lost with it in
@@ -19,8 +19,6 @@ from pathlib import Path
 from controllers.atomic_files import write_text_atomic
 from studies.harness import episode_log
 from studies.harness.cli import OneLineParser, output_folder, run_cli
-from studies.harness.loss_cause import account
-from studies.reporting.loss_tables import loss_tables
 
 
 def parser() -> OneLineParser:
@@ -37,8 +35,11 @@ def default_label(log: Path) -> str:
     return folder.parent.name if folder.name == "episodes" else folder.name
 
 
-def main() -> int:
-    args = parser().parse_args()
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    from studies.harness.loss_cause import account
+    from studies.reporting.loss_tables import loss_tables
+
     if args.label and len(args.label) != len(args.logs):
         raise ValueError(f"--label was given {len(args.label)} times for {len(args.logs)} logs: "
                          "allowed none or one per log")

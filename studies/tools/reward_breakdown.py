@@ -1,6 +1,6 @@
 """What each controller earns under the training reward: return and mean reward terms per step.
 
-    python studies/reward_breakdown.py --controllers pid,ppo --episodes 25
+    chasebench reward-breakdown --controllers pid,ppo --episodes 25
 
 Flies the PPO training conditions (nominal, 500-step episodes, projected perception, seeds apart
 from the case studies' by default) and sums the env's reward terms (R_a alignment, R_t distance,
@@ -18,11 +18,9 @@ import numpy as np
 from controllers.registry import resolve
 from studies.harness import episode_log
 from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, run_cli
-from studies.harness.run import run_study
-from studies.harness.spec import StudySpec
 
 
-def main() -> int:
+def parser() -> OneLineParser:
     p = OneLineParser(prog="reward_breakdown.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--controllers", default="pid,ppo", help="comma-separated controllers (default: pid,ppo)")
     p.add_argument("--episodes", type=int, default=25, help="episodes per controller (default: 25)")
@@ -30,7 +28,14 @@ def main() -> int:
     p.add_argument("--seed", type=int, default=5000, help="episode i uses seed SEED+i (default: 5000)")
     p.add_argument("--workers", type=int, default=0, help="worker processes (default: one per core)")
     add_override_args(p)
-    args = p.parse_args()
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    from studies.harness.run import run_study
+    from studies.harness.spec import StudySpec
+
     controllers = tuple(c.strip() for c in args.controllers.split(",") if c.strip())
     for name in controllers:
         resolve(name)

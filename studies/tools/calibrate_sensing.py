@@ -1,6 +1,6 @@
 """Fit the projected perception's detector error model to the real detector on rendered frames.
 
-    python studies/calibrate_sensing.py --data data/detector/val --empty data/detector/empty
+    chasebench calibrate-sensing --data data/detector/val --empty data/detector/empty
 
 For each labelled frame the detector's outcome is a hit (confidence >= 0.75 and IoU >= 0.5 with
 the true box) or a miss. Fitted by maximum likelihood:
@@ -32,9 +32,7 @@ from tqdm import tqdm
 from controllers.atomic_files import write_text_atomic
 from perception.detector import DETECTION_THRESHOLD
 from perception.evaluation import iou
-from perception.yolo import YoloDetector
 from studies.harness.cli import OneLineParser, run_cli
-from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
 from studies.training.detector_data import add_labelled_set_args, load_rgb, read_labels
 
 THRESHOLD = DETECTION_THRESHOLD
@@ -69,11 +67,18 @@ def fit_jitter(size: np.ndarray, abs_err: np.ndarray) -> dict[str, float]:
     return {"jitter_px": float(coef[0]), "jitter_frac": float(coef[1])}
 
 
-def main() -> int:
+def parser() -> OneLineParser:
     p = OneLineParser(prog="calibrate_sensing.py", description=__doc__.split("\n\n")[0])
     add_labelled_set_args(p, "--data", "data/detector/val", "runs/calibration")
-    args = p.parse_args()
-    det = YoloDetector(args.weights, threads=1)  # bad weights fail before any set is rendered
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
+    from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
+
+    det = YoloDetector(args.weights or DEFAULT_WEIGHTS, threads=1)  # bad weights fail before any set is rendered
     for folder in (args.data, args.empty):
         if folder in DEFAULT_SETS:
             ensure_set(folder)
@@ -105,7 +110,7 @@ def main() -> int:
             rows.append({"size_px": f"{lo}-{hi}", "n": int(sel.sum()), "measured": float(hit_a[sel].mean()),
                          "fitted": float(model.mean())})
     args.out.mkdir(parents=True, exist_ok=True)
-    command = f"python studies/calibrate_sensing.py --data {args.data} --empty {args.empty}"
+    command = f"chasebench calibrate-sensing --data {args.data} --empty {args.empty}"
     write_text_atomic(args.out / "sensing.yaml", yaml.safe_dump({"env": {"sensing": fitted}}, sort_keys=False)
                       + f"# {command}\n")
     write_text_atomic(args.out / "calibration.json", json.dumps({"fitted": fitted, "by_size": rows,

@@ -1,7 +1,7 @@
 """What the paper's 13 discrete actions cost a controller: each command replaced by the nearest action.
 
-    python studies/action_table.py --controllers pid,mpc --episodes 20 > results/benchmarks/action_table.txt
-    python studies/action_table.py --controllers pid --episodes 40 --yaw-fractions 0.5,1.0 \
+    chasebench action-table --controllers pid,mpc --episodes 20 > results/benchmarks/action_table.txt
+    chasebench action-table --controllers pid --episodes 40 --yaw-fractions 0.5,1.0 \
         > results/benchmarks/action_table_turns.txt
 
 Flies each controller on the PPO selection's held-out episodes (nominal, 1000 steps, projected
@@ -24,9 +24,7 @@ import numpy as np
 from controllers.actions import PAPER_YAW_FRACTION, action_units
 from controllers.base import ControllerContext
 from controllers.registry import make, resolve
-from sim import ActiveTrackingEnv, EnvConfig
 from studies.harness.cli import OneLineParser, run_cli
-from studies.training.ppo_selection import SELECTION_MAX_STEPS, selection_seeds
 
 
 @dataclass(frozen=True)
@@ -40,6 +38,9 @@ class Flown:
 def fly(name: str, yaw_fraction: float | None, seeds: list[int], max_steps: int) -> Flown:
     """``name`` on one episode per seed, as it is (``yaw_fraction`` None) or with each command
     replaced by the nearest action of the table whose turns are ``yaw_fraction`` of the limit."""
+    from sim.config import EnvConfig
+    from sim.env import ActiveTrackingEnv
+
     config = EnvConfig(perception="projected")
     env = ActiveTrackingEnv(dataclasses.replace(config, scenario=dataclasses.replace(
         config.scenario, distribution="nominal", max_steps=max_steps)))
@@ -74,15 +75,25 @@ def fly(name: str, yaw_fraction: float | None, seeds: list[int], max_steps: int)
     return Flown(kept, float(np.mean(errors)), float(np.median(distances)), by_plane)
 
 
-def main() -> int:
+def parser() -> OneLineParser:
     p = OneLineParser(prog="action_table.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--controllers", default="pid,mpc", help="comma-separated controllers (default: pid,mpc)")
     p.add_argument("--episodes", type=int, default=20, help="held-out episodes (default: 20, the selection's)")
-    p.add_argument("--max-steps", type=int, default=SELECTION_MAX_STEPS, help="step limit (default: 1000)")
+    p.add_argument("--max-steps", type=int, default=None,
+                   help="step limit (default: the selection's, 1000)")
     p.add_argument("--yaw-fractions", default=str(PAPER_YAW_FRACTION),
                    help="comma-separated turn rates of the confining tables, in units of the yaw-rate limit "
                         "(default: 0.5, the paper's 30 deg/s)")
-    args = p.parse_args()
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    from sim.config import EnvConfig
+    from studies.training.ppo_selection import SELECTION_MAX_STEPS, selection_seeds
+
+    if args.max_steps is None:
+        args.max_steps = SELECTION_MAX_STEPS
     if args.episodes < 1 or args.max_steps < 1:
         raise ValueError(f"--episodes {args.episodes} / --max-steps {args.max_steps} are invalid: allowed >= 1")
     fractions = yaw_fractions(args.yaw_fractions)

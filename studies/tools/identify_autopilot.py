@@ -1,6 +1,6 @@
 """Identify the autopilot's velocity loops from simulated step responses (for controllers/linear).
 
-    python studies/identify_autopilot.py
+    chasebench identify-autopilot
 
 Steps of 2 m/s (vx, vy, vz) and 1 rad/s (yaw rate) from hover, 3 s each, recorded at the physics
 rate; a second-order lag with dead time is fitted per axis by least squares. Writes the fitted
@@ -13,14 +13,14 @@ from __future__ import annotations
 from pathlib import Path
 
 from controllers.linear.autopilot import AXES, MODEL_FILE, AutopilotModel, fit_step, response_error
-from sim.step_response import step_response
-from studies.figures import pyplot as plt
 from studies.harness.cli import OneLineParser, output_folder, run_cli
 
 STEPS = {"vx": 2.0, "vy": 2.0, "vz": 2.0, "yaw_rate": 1.0}
 
 
 def identify(seconds: float = 3.0) -> tuple[AutopilotModel, dict[str, dict[str, float]], dict]:
+    from sim.step_response import step_response
+
     models, errors, traces = {}, {}, {}
     for axis in AXES:
         rec = step_response(axis, STEPS[axis], seconds)
@@ -32,11 +32,17 @@ def identify(seconds: float = 3.0) -> tuple[AutopilotModel, dict[str, dict[str, 
     return AutopilotModel(**models), errors, traces
 
 
-def main() -> int:
+def parser() -> OneLineParser:
     p = OneLineParser(prog="identify_autopilot.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--model-out", type=Path, default=MODEL_FILE, help=f"fitted model YAML (default: {MODEL_FILE})")
     p.add_argument("--out", type=Path, default=Path("runs") / "identify", help="figure folder (default: runs/identify)")
-    args = p.parse_args()
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    from studies.figures import pyplot as plt
+
     out = output_folder(args.out)
     model, errors, traces = identify()
     model.save(args.model_out)
