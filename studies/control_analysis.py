@@ -4,7 +4,7 @@
     python studies/control_analysis.py --no-sim        # the linear analysis alone, seconds
 
 Loads the identified autopilot (controllers/data/autopilot_model.yaml, from
-studies/identify_autopilot.py), builds the PID and EKF-IBVS loops (controllers/linear), and writes
+chasebench identify-autopilot), builds the PID and EKF-IBVS loops (controllers/linear), and writes
 into --out: Bode, Nyquist and step-response plots, a PD design from specifications, the predicted
 (A, f) boundary over simulated episode lengths (XY-plane sines, projected perception), the
 one-step-latency check (the EKF-IBVS loop with its estimator's latency handling and fusing late
@@ -18,7 +18,7 @@ import json
 import math
 import os
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -30,13 +30,14 @@ from controllers.linear.design import axis_plant, pd_for_specs
 from controllers.linear.loops import LoopSetup, TrackingLoop, ekf_loop, fov_half_angles, pid_loop
 from controllers.linear.prediction import Boundary, boundary
 from controllers.pid import PidConfig
-from sim.camera import FpvCamera
+from perception.camera_model import CameraIntrinsics
 from sim.maneuvers import SineManeuver
 from studies.figures import control_plots
 from studies.harness.cli import OneLineParser, output_folder, run_cli
-from studies.harness.executors import local
-from studies.harness.rollout import EpisodeTask
-from studies.harness.spec import StudySpec
+
+if TYPE_CHECKING:  # the simulator: loaded by the functions that fly episodes, once the arguments are read
+    from sim.config import EnvConfig
+    from studies.harness.rollout import EpisodeTask
 
 AMPLITUDES = np.arange(1.0, 13.0, 1.0)
 FREQUENCIES = np.array([0.05, 0.1, 0.15, 0.2, 0.25, 0.3])
@@ -54,8 +55,11 @@ def build_loops(model: AutopilotModel, fx: float, setup: LoopSetup) -> list[Trac
 
 def simulate_grid(max_steps: int, workers: int, seed: int) -> dict[str, dict[str, np.ndarray]]:
     """Length and peak horizontal bearing (95th percentile of |beta| while in view) per cell."""
-    env_config = StudySpec(controllers=("pid",), max_steps=max_steps, perception="projected").env_config()
-    cam = FpvCamera(env_config.camera).intrinsics
+    from studies.harness.executors import local
+    from studies.harness.rollout import EpisodeTask
+
+    env_config = env_of(max_steps=max_steps, perception="projected")
+    cam = camera_intrinsics(env_config)
     todo = []
     for i, a in enumerate(AMPLITUDES):
         for j, f in enumerate(FREQUENCIES):
@@ -88,11 +92,13 @@ def latency_margins(model: AutopilotModel, fx: float, setup: LoopSetup) -> dict[
 def simulate_latency(workers: int) -> dict[str, dict[str, int]]:
     """Episodes kept to the end of 1000 steps on low_amp (projected perception), without latency and
     at ``rpi5`` (every result one step old), per latency variant."""
+    from studies.harness.executors import local
+    from studies.harness.rollout import EpisodeTask
+
     todo: list[EpisodeTask] = []
     index: dict[int, tuple[str, str]] = {}
     for hardware in ("none", "rpi5"):
-        env_config = StudySpec(controllers=("pid",), distribution="low_amp", perception="projected",
-                               hardware=hardware).env_config()
+        env_config = env_of(distribution="low_amp", perception="projected", hardware=hardware)
         for label, name, config in LATENCY_VARIANTS:
             for seed in LATENCY_SEEDS:
                 index[len(todo)] = (label, hardware)
@@ -128,7 +134,21 @@ def _fmt(x: float, digits: int = 1) -> str:
     return "inf" if not math.isfinite(x) else f"{x:.{digits}f}"
 
 
-def main() -> int:
+def env_of(**spec: Any) -> EnvConfig:
+    """The environment a study of the PID with these settings flies."""
+    from studies.harness.spec import StudySpec
+
+    return StudySpec(controllers=("pid",), **spec).env_config()
+
+
+def camera_intrinsics(env_config: EnvConfig) -> CameraIntrinsics:
+    """The FPV camera's intrinsics in ``env_config``."""
+    from sim.camera import FpvCamera
+
+    return FpvCamera(env_config.camera).intrinsics
+
+
+def parser() -> OneLineParser:
     p = OneLineParser(prog="control_analysis.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--out", type=Path, default=Path("runs") / "control_analysis", help="output folder")
     p.add_argument("--model", type=Path, default=MODEL_FILE, help="identified autopilot YAML")
@@ -136,13 +156,17 @@ def main() -> int:
     p.add_argument("--workers", type=int, default=0, help="worker processes (default: one per core)")
     p.add_argument("--seed", type=int, default=0, help="grid cell (i, j) uses seed SEED + 100 i + j (default: 0)")
     p.add_argument("--no-sim", action="store_true", help="skip the simulated grid")
-    args = p.parse_args()
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
     if args.max_steps < 1:
         raise ValueError(f"--max-steps {args.max_steps} is invalid: allowed >= 1")
     out = output_folder(args.out)
     model = AutopilotModel.load(args.model)
-    env_config = StudySpec(controllers=("pid",)).env_config()
-    cam = FpvCamera(env_config.camera).intrinsics
+    env_config = env_of()
+    cam = camera_intrinsics(env_config)
     half_h, half_v = fov_half_angles(cam.width, cam.height, cam.fx, cam.fy)
     setup = LoopSetup(env_config.scenario.desired_distance, env_config.scenario.dt, 0, Limits())
     loops = build_loops(model, cam.fx, setup)

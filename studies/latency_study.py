@@ -21,13 +21,9 @@ from typing import Any
 from controllers.atomic_files import write_text_atomic
 from controllers.registry import resolve
 from sim.compute import PROFILES
-from sim.frontends import FRONT_ENDS
+from sim.front_end_names import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
-from studies.figures import pyplot as plt
-from studies.figures.box_plots import boxes
 from studies.harness.cli import OneLineParser, output_folder, run_cli
-from studies.harness.run import run_study
-from studies.harness.spec import StudySpec
 
 CELL_METRICS = ("length", "avg_distance", "perception_age_s", "frames_dropped")
 
@@ -49,6 +45,9 @@ def cell(summary: dict[str, Any], controller: str, metric: str) -> dict[str, flo
 
 
 def plot(table: dict[str, Any], controllers: list[str], pairs: list[tuple[str, str]], path: Path, title: str) -> Path:
+    from studies.figures import pyplot as plt
+    from studies.figures.box_plots import boxes
+
     fig, axes = plt.subplots(1, len(controllers), figsize=(1.0 + 0.9 * len(pairs) * len(controllers), 4.0),
                              squeeze=False, sharey=True)
     for ax, name in zip(axes[0], controllers, strict=True):
@@ -64,7 +63,7 @@ def plot(table: dict[str, Any], controllers: list[str], pairs: list[tuple[str, s
     return path
 
 
-def main() -> int:
+def parser() -> OneLineParser:
     p = OneLineParser(prog="latency_study.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--dist", default="nominal", choices=list(DISTRIBUTIONS), help="maneuver distribution")
     p.add_argument("--controllers", default="pid,ekf_ibvs,mpc,ppo", help="comma-separated controllers")
@@ -79,7 +78,14 @@ def main() -> int:
     p.add_argument("--workers", type=int, default=0, help="worker processes (default: one per core)")
     p.add_argument("--out", type=Path, default=Path("runs") / "latency_study", help="output folder")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
-    args = p.parse_args()
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    from studies.harness.run import run_study
+    from studies.harness.spec import StudySpec
+
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     for name in controllers:
         resolve(name)

@@ -27,7 +27,7 @@ import os
 import time
 from collections import defaultdict
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
@@ -43,12 +43,11 @@ from perception.kcf import KcfConfig
 from perception.pipeline import PipelineConfig, YoloKcfTracker
 from perception.registry import tracker_class
 from perception.tracking import Tracker
-from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
-from studies.figures import pyplot as plt
-from studies.figures.axes import dress
 from studies.harness.cli import OneLineParser, fail, run_cli
-from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
 from studies.training.detector_data import load_rgb, read_labels
+
+if TYPE_CHECKING:  # torch: loaded by main() once the arguments are read
+    from perception.yolo import YoloDetector
 
 TRACKERS = ("yolo", "kcf", "yolo_kcf_paper", "yolo_kcf", "yolo_kcf_ego")
 # the ego-motion row's settings, chosen on the development sequences (docs/concepts/perception.md)
@@ -149,11 +148,11 @@ def _intrinsics(folder: Path) -> CameraIntrinsics:
     return CameraIntrinsics.from_fov(cam["width"], cam["height"], cam["hfov_deg"])
 
 
-def main() -> int:
+def parser() -> OneLineParser:
     p = OneLineParser(prog="perception_study.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--data", type=Path, default=DEFAULT_DATA,
                    help=f"evaluation sequences (default: {DEFAULT_DATA}, rendered there when absent)")
-    p.add_argument("--weights", type=Path, default=DEFAULT_WEIGHTS)
+    p.add_argument("--weights", type=Path, default=None, help="detector weights (default: the shipped ones)")
     p.add_argument("--backend", choices=["torch", "onnx"], default="torch")
     p.add_argument("--out", type=Path, default=Path("runs/perception_study"))
     p.add_argument("--trackers", default=",".join(TRACKERS),
@@ -164,11 +163,18 @@ def main() -> int:
                         "verify_side=96, lost_search_every=2), e.g. physics_px=8 (repeat for more)")
     p.add_argument("--kcf-set", action="append", default=[], metavar="KEY=VALUE",
                    help="a KcfConfig setting of yolo_kcf_ego's filter, e.g. scale_step=1.05 (repeat for more)")
-    args = p.parse_args()
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
     trackers = _trackers(args.trackers)
     ego = _overridden(EGO, args.ego_set, "--ego-set", "pipeline")
     ego_kcf = _overridden(KcfConfig(), args.kcf_set, "--kcf-set", "kcf")
-    detector = YoloDetector(args.weights, backend=args.backend, threads=1)  # bad weights fail first
+    from perception.yolo import DEFAULT_WEIGHTS, YoloDetector
+    from studies.training.dataset_cache import DEFAULT_SETS, ensure_set
+
+    detector = YoloDetector(args.weights or DEFAULT_WEIGHTS, backend=args.backend, threads=1)  # bad weights fail first
     if args.data in DEFAULT_SETS:
         ensure_set(args.data)
     elif not args.data.is_dir():
@@ -259,6 +265,9 @@ def table_markdown(summary: dict) -> str:
 
 
 def write_outputs(out: Path, rows: list[dict], summary: dict, traces: dict, detector: YoloDetector) -> None:
+    from studies.figures import pyplot as plt
+    from studies.figures.axes import dress
+
     out.mkdir(parents=True, exist_ok=True)
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")

@@ -15,10 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from controllers.typed_config import ConfigError
-from studies.figures.case_figures import case_figures
 from studies.harness.cli import OneLineParser, run_cli
-from studies.harness.results import summarize, write_outputs
-from studies.harness.study_folder import drop, load_study, merge
 
 
 def parser() -> OneLineParser:
@@ -33,8 +30,11 @@ def parser() -> OneLineParser:
     return p
 
 
-def main() -> int:
-    args = parser().parse_args()
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    from studies.harness.results import summarize, write_outputs
+    from studies.harness.study_folder import drop, load_study, merge
+
     own = (args.folder / "episodes.csv").exists() or not args.merge
     if args.drop and not own:
         raise ConfigError(f"--drop: {args.folder} holds no study to drop controllers from")
@@ -46,6 +46,8 @@ def main() -> int:
     summary = summarize(episodes, study["controllers"], int(study["seed"]))
     paths = write_outputs(args.folder, episodes, summary, config)
     if not args.no_plots:
+        from studies.figures.case_figures import case_figures
+
         scenario = config["env"]["scenario"]
         title = f"{study['distribution']}, {study['episodes']} episodes, {study['perception']} perception"
         paths.update(case_figures(episodes, study["controllers"], summary, title, args.folder,

@@ -1,4 +1,4 @@
-"""Train the YOLO-style target detector on rendered frames (``studies/make_dataset.py``).
+"""Train the YOLO-style target detector on rendered frames (``chasebench make-dataset``).
 
     python studies/train_detector.py --train data/detector/train --val data/detector/val \
         --epochs 24 --seed 0 --out runs/detector \
@@ -26,15 +26,13 @@ from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
-import torch
 from tqdm import tqdm
 
-from perception.yolo import YoloConfig, YoloTiny, save_model, write_model_card
 from studies.harness.cli import OneLineParser, fail, run_cli
-from studies.training.detector_training import Sampler, TrainConfig, detection_loss, prefetch, read_set, validate
+from studies.training.detector_config import TrainConfig
 
 
-def main() -> int:
+def parser() -> OneLineParser:
     p = OneLineParser(prog="train_detector.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--train", type=Path, default=Path("data/detector/train"))
     p.add_argument("--val", type=Path, default=Path("data/detector/val"))
@@ -47,10 +45,19 @@ def main() -> int:
     p.add_argument("--out", type=Path, default=Path("runs/detector"), help="checkpoints and log")
     p.add_argument("--ship", type=Path, default=None, help="write the best weights here (+ .json model card)")
     p.add_argument("--resume", action="store_true", help="continue from <out>/last.pt")
-    args = p.parse_args()
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
     if args.epochs < 1 or args.batch < 1 or not args.lr > 0 or args.samples_per_epoch < args.batch:
         fail("train_detector.py", f"--epochs={args.epochs}, --batch={args.batch}, --lr={args.lr}, --samples-per-epoch="
              f"{args.samples_per_epoch}: need epochs >= 1, batch >= 1, lr > 0, samples >= batch")
+    import torch
+
+    from perception.yolo import YoloConfig, YoloTiny, save_model, write_model_card
+    from studies.training.detector_training import Sampler, detection_loss, prefetch, read_set, validate
+
     config = TrainConfig(epochs=args.epochs, batch=args.batch, lr=args.lr, seed=args.seed,
                          samples_per_epoch=args.samples_per_epoch)
     torch.manual_seed(config.seed)

@@ -17,6 +17,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import yaml
@@ -24,9 +25,10 @@ from scipy.optimize import minimize
 
 from controllers.atomic_files import write_text_atomic
 from studies.harness.cli import OneLineParser, fail, run_cli
-from studies.harness.executors import WorkerPool
-from studies.harness.run import tasks
-from studies.harness.spec import StudySpec
+
+if TYPE_CHECKING:  # the episode code: loaded by main() once the arguments are read
+    from studies.harness.executors import WorkerPool
+    from studies.harness.spec import StudySpec
 
 TUNED = ("k_psi", "kd_psi", "k_y", "k_z", "kd_z", "k_x", "kd_x")
 # hand-set starting point (not the current defaults, so the command reproduces them)
@@ -36,6 +38,8 @@ INITIAL = {"k_psi": 1.6, "kd_psi": 0.05, "k_y": 0.6, "k_z": 1.0, "kd_z": 0.1, "k
 def objective_factory(spec: StudySpec, pool: WorkerPool):
     half_diag = math.hypot(spec.env_config().camera.width, spec.env_config().camera.height) / 2
     dstar = spec.env_config().scenario.desired_distance
+    from studies.harness.run import tasks
+
     history: list[tuple[float, dict[str, float]]] = []
 
     def objective(log_gains: np.ndarray) -> float:
@@ -55,7 +59,7 @@ def objective_factory(spec: StudySpec, pool: WorkerPool):
     return objective, history
 
 
-def main() -> int:
+def parser() -> OneLineParser:
     p = OneLineParser(prog="tune_pid.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--episodes", type=int, default=8, help="episodes per evaluation (default: 8)")
     p.add_argument("--max-steps", type=int, default=600, help="steps per episode (default: 600)")
@@ -63,9 +67,16 @@ def main() -> int:
     p.add_argument("--seed", type=int, default=1000, help="first episode seed (default: 1000)")
     p.add_argument("--workers", type=int, default=0, help="worker processes (default: one per core)")
     p.add_argument("--out", type=Path, default=Path("runs/tune_pid/best.yaml"), help="where the best gains go")
-    args = p.parse_args()
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
     if args.evals < 1:
         fail("tune_pid.py", f"--evals={args.evals} is invalid: allowed >= 1")
+    from studies.harness.executors import WorkerPool
+    from studies.harness.spec import StudySpec
+
     spec = StudySpec(controllers=("pid",), distribution="design", episodes=args.episodes,
                      max_steps=args.max_steps, seed=args.seed, workers=args.workers)
     x0 = np.log([INITIAL[k] for k in TUNED])
@@ -75,7 +86,7 @@ def main() -> int:
                  options={"maxfev": args.evals, "initial_simplex": x0 + np.vstack([np.zeros(len(x0)),
                                                                                   0.5 * np.eye(len(x0))])})
     cost, gains = min(history, key=lambda h: h[0])
-    text = yaml.safe_dump({"cost": cost, "pid": gains, "command": "python studies/tune_pid.py "
+    text = yaml.safe_dump({"cost": cost, "pid": gains, "command": "chasebench tune-pid "
                            f"--episodes {args.episodes} --max-steps {args.max_steps} --evals {args.evals} "
                            f"--seed {args.seed}"}, sort_keys=False)
     write_text_atomic(args.out, text)

@@ -4,14 +4,13 @@ Samples are random 256 x 192 crops of rescaled frames (scale 0.6-1.6), with back
 (the target's mask pasted onto another frame), brightness/contrast, blur, noise and flips.
 Loss: binary cross-entropy on objectness over every cell (normalised by the positives) plus
 2 x (1 - GIoU) on the positive cells; a target is assigned to stride 8 below 32 px and stride 16
-above, on its cell and the two nearest neighbours. The command line is ``studies/train_detector.py``.
+above, on its cell and the two nearest neighbours. The command line is ``chasebench train-detector``.
 """
 
 from __future__ import annotations
 
 import queue
 import threading
-from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
@@ -21,21 +20,10 @@ import torch
 from perception.box import BoundingBox, Detection
 from perception.evaluation import evaluate
 from perception.yolo import STRIDES, YoloTiny, detections, raw_boxes
+from studies.training.detector_config import TrainConfig
 from studies.training.detector_data import load_rgb, read_labels
 
 CROP_W, CROP_H = 256, 192
-
-
-@dataclass(frozen=True)
-class TrainConfig:
-    epochs: int = 24
-    batch: int = 32
-    lr: float = 3e-3
-    weight_decay: float = 5e-4
-    samples_per_epoch: int = 8000
-    scale: tuple[float, float] = (0.6, 1.6)
-    swap_prob: float = 0.3
-    seed: int = 0
 
 
 def read_set(folder: Path) -> tuple[list[np.ndarray], list[np.ndarray | None], list[BoundingBox | None]]:
