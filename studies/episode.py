@@ -1,14 +1,17 @@
 """Look at one episode: trajectory and time-series figures, and optionally an FPV video with the overlay.
 
-    python studies/episode.py --controller pid --dist high_amp --seed 3 --video
-    python studies/episode.py --from runs/case_study/high_amp/episodes/pid_ep003.npz
+    chasebench episode --controller pid --dist high_amp --seed 3 --video
+    chasebench episode --from runs/case_study/high_amp/episodes/pid_ep003.npz
+    chasebench episode --snapshot 40 --perception projected --out docs/assets   # docs/assets/fpv.png
 
 A study's episode i ran with seed SEED+i (episodes.csv has the seed column); replaying that
 seed with the study's controller, distribution, perception and step limit gives the same episode
 (``studies.harness.replay``).
 ``--from`` plots a log a study kept (``case_study.py --save-episodes``) without re-running.
 Writes into --out: episode.npz (the per-step log), trajectory.png, timeseries.png, metrics.json,
-and with --video episode.mp4 (plus a few PNG stills of it).
+and with --video episode.mp4 (plus a few PNG stills of it). ``--snapshot STEP`` writes only fpv.png:
+the FPV frame after STEP control steps (0: the reset's; the last one when the episode ends sooner)
+with the true box (green) and the perceived box (orange), upscaled 2x.
 """
 
 from __future__ import annotations
@@ -20,13 +23,10 @@ from typing import Any
 from controllers.atomic_files import write_text_atomic
 from controllers.registry import resolve
 from sim.compute import PROFILES
-from sim.frontends import FRONT_ENDS
+from sim.front_end_names import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
-from studies.figures.episode_plots import timeseries_figure, trajectory_figure
-from studies.figures.episode_video import EpisodeVideo, stills
 from studies.harness import episode_log
 from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
-from studies.harness.replay import replay
 
 
 def parser() -> OneLineParser:
@@ -45,6 +45,9 @@ def parser() -> OneLineParser:
     p.add_argument("--stills", type=int, default=4, help="PNG stills taken from the video (default: 4)")
     p.add_argument("--from", dest="source", type=Path, default=None,
                    help="plot a saved episode log (.npz) instead of running one")
+    p.add_argument("--snapshot", type=int, default=None, metavar="STEP",
+                   help="write only fpv.png: the FPV frame after STEP control steps with the true (green) and "
+                        "perceived (orange) boxes, 2x (for a page)")
     p.add_argument("--out", type=Path, default=None, help="output folder (default: runs/episode/<name>)")
     add_override_args(p)
     return p
@@ -52,6 +55,9 @@ def parser() -> OneLineParser:
 
 def _replay_with_video(args: Any, overrides: dict[str, Any], video: Path | None) -> episode_log.EpisodeLog:
     """The episode, with its FPV video written on the way when asked (removed again on a failure)."""
+    from studies.figures.episode_video import EpisodeVideo
+    from studies.harness.replay import replay
+
     writer = EpisodeVideo(video) if video else None
     try:
         log = replay(args.controller, args.dist, args.seed, args.perception, args.max_steps, overrides,
@@ -65,8 +71,23 @@ def _replay_with_video(args: Any, overrides: dict[str, Any], video: Path | None)
     return log
 
 
-def main() -> int:
-    args = parser().parse_args()
+def _snapshot(args: Any, out: Path, overrides: dict[str, Any]) -> int:
+    """``--snapshot``: the episode flown up to the frame, which alone is written."""
+    from studies.figures.fpv_snapshot import FpvSnapshot
+    from studies.harness.replay import replay
+
+    snapshot = FpvSnapshot(args.snapshot)
+    replay(args.controller, args.dist, args.seed, args.perception, max(1, min(args.max_steps, args.snapshot)),
+           overrides, observer=snapshot, step_budget_s=args.step_budget, hardware=args.hardware)
+    path = snapshot.save(out / "fpv.png")
+    print(f"wrote {path} (t = {snapshot.t:.1f} s, distance {snapshot.distance:.1f} m)")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    if args.snapshot is not None and (args.snapshot < 0 or args.source is not None or args.video):
+        raise ValueError(f"--snapshot {args.snapshot} is invalid: allowed a step >= 0, without --from or --video")
     if args.source is not None:
         log = episode_log.load(args.source)
         out = output_folder(args.out or args.source.with_suffix(""))
@@ -79,8 +100,13 @@ def main() -> int:
         name = f"{args.controller.replace(':', '_')}_{args.dist}_{args.perception}_s{args.seed}"
         out = output_folder(args.out or Path("runs") / "episode" / name)
         overrides = collect_overrides(args.config, args.overrides)
+        if args.snapshot is not None:
+            return _snapshot(args, out, overrides)
         log = _replay_with_video(args, overrides, out / "episode.mp4" if args.video else None)
         episode_log.save(out / "episode.npz", log)
+    from studies.figures.episode_plots import timeseries_figure, trajectory_figure
+    from studies.figures.episode_video import stills
+
     out.mkdir(parents=True, exist_ok=True)
     written = [trajectory_figure(log, out / "trajectory.png"), timeseries_figure(log, out / "timeseries.png")]
     write_text_atomic(out / "metrics.json", json.dumps({k: log.meta[k] for k in ("controller", "seed", "termination",
