@@ -5,12 +5,17 @@ reads its first argument: 48 bad-input cases cost about 5 min of a 12.7 min suit
 starts one runner (this file), which imports the scripts' modules once and then forks a child per
 call; the child runs the script as ``__main__`` exactly as ``python studies/<name>.py ARGS`` would
 (argv, working folder, ``sys.path[0]``), so its exit status, stdout and stderr are a real
-process's. A child that runs past ``timeout`` is killed and reported with exit status -9.
+process's. A call whose script is a subcommand's name (``"case-study"``) runs it as ``chasebench
+case-study ARGS`` would (``chasebench.console.main``). A child that runs past ``timeout`` is killed
+and reported with exit status -9.
 """
 
 from __future__ import annotations
 
+import ast
+import contextlib
 import importlib
+import importlib.util
 import json
 import os
 import runpy
@@ -22,13 +27,15 @@ import time
 import traceback
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 RUNNER = Path(__file__).resolve()
 
 
-def run_many(calls: Sequence[tuple[Path, Sequence[str], Path]], env: Mapping[str, str] | None = None,
+def run_many(calls: Sequence[tuple[Path | str, Sequence[str], Path]], env: Mapping[str, str] | None = None,
              timeout: float = 120.0) -> list[subprocess.CompletedProcess]:
-    """Run each ``(script, argv, cwd)``; results in the order given."""
+    """Run each ``(script, argv, cwd)``, ``script`` a path or a ``chasebench`` subcommand's name;
+    results in the order given."""
     payload = json.dumps({"timeout": timeout,
                           "calls": [{"script": str(s), "argv": list(a), "cwd": str(c)} for s, a, c in calls]})
     proc = subprocess.run([sys.executable, str(RUNNER)], input=payload, capture_output=True, text=True,
@@ -57,11 +64,17 @@ def _child(call: Mapping[str, object], out: int, err: int) -> None:
         os.dup2(err, 2)
         os.chdir(str(call["cwd"]))
         script = str(call["script"])
-        sys.argv = [script, *call["argv"]]  # type: ignore[misc]
-        sys.path.insert(0, str(Path(script).parent))
         try:
-            runpy.run_path(script, run_name="__main__")
-            code = 0
+            if script in _commands():
+                from chasebench.console import main as console_main
+
+                sys.argv = ["chasebench", script, *call["argv"]]  # type: ignore[misc]
+                code = console_main(sys.argv[1:])
+            else:
+                sys.argv = [script, *call["argv"]]  # type: ignore[misc]
+                sys.path.insert(0, str(Path(script).parent))
+                runpy.run_path(script, run_name="__main__")
+                code = 0
         except SystemExit as exc:
             code = _exit_status(exc.code)
     except BaseException:
@@ -85,9 +98,42 @@ def _wait(pid: int, timeout: float) -> int:
         time.sleep(0.01)
 
 
+def _commands() -> dict[str, Any]:
+    """The console's subcommands; imported only once the runner's own folder has left sys.path (its
+    tests/sim would shadow the sim package as a namespace)."""
+    from chasebench.console import COMMANDS
+
+    return COMMANDS
+
+
+def _source(script: str) -> Path:
+    """The file a call runs: the script, or a subcommand's module."""
+    if script in _commands():
+        name = _commands()[script].module
+        spec = importlib.util.find_spec(name)
+        if spec is None or spec.origin is None:
+            raise FileNotFoundError(f"no module {name} for chasebench {script}")
+        return Path(spec.origin)
+    return Path(script)
+
+
+def _warm(path: Path) -> None:
+    """Import every module the file imports, at its top or inside its functions (the commands load
+    torch, pybullet and the simulator only once their arguments are read): the children start warm."""
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        names = []
+        if isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names = [node.module]
+        for name in names:
+            with contextlib.suppress(ImportError):  # an optional extra (ray, onnx): the command says so itself
+                importlib.import_module(name)
+
+
 def _serve(calls: Sequence[Mapping[str, object]], timeout: float) -> list[dict[str, object]]:
-    for name in sorted({Path(str(c["script"])).stem for c in calls}):
-        importlib.import_module(f"studies.{name}")
+    for path in sorted({_source(str(c["script"])) for c in calls}):
+        _warm(path)
     results = []
     for call in calls:
         with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
