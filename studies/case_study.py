@@ -15,15 +15,11 @@ from pathlib import Path
 
 from controllers.registry import BUILTINS, resolve
 from sim.compute import PROFILES
-from sim.frontends import FRONT_ENDS
+from sim.front_end_names import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
-from studies.figures.case_figures import case_figures
 from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
 from studies.harness.episode_log import SAVE_CHOICES
-from studies.harness.executors import EXECUTORS
-from studies.harness.results import comparisons_table, summary_table
-from studies.harness.run import run_study
-from studies.harness.spec import StudySpec
+from studies.harness.executor_names import EXECUTORS
 
 TABLE_METRICS = ("length", "avg_distance", "mean_range_error", "in_view_fraction", "act_median_ms")
 
@@ -63,8 +59,12 @@ def parser() -> OneLineParser:
     return p
 
 
-def main() -> int:
-    args = parser().parse_args()
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    from studies.harness.results import comparisons_table, summary_table
+    from studies.harness.run import run_study
+    from studies.harness.spec import StudySpec
+
     controllers = tuple(c.strip() for c in args.controllers.split(",") if c.strip())
     for name in controllers:
         resolve(name)
@@ -79,6 +79,8 @@ def main() -> int:
     out = output_folder(args.out or Path("runs") / "case_study" / args.dist)
     results = run_study(spec, out, progress=not args.quiet)
     if not args.no_plots:
+        from studies.figures.case_figures import case_figures
+
         title = f"{spec.distribution}, {spec.episodes} episodes, {spec.perception} perception"
         scenario = spec.env_config().scenario
         results.paths.update(case_figures(results.episodes, spec.controllers, results.summary, title, out,
