@@ -20,6 +20,7 @@ from sim.maneuvers import DISTRIBUTIONS
 from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
 from studies.harness.episode_log import SAVE_CHOICES
 from studies.harness.executor_names import EXECUTORS
+from studies.harness.exit_status import study_exit_status
 
 TABLE_METRICS = ("length", "avg_distance", "mean_range_error", "in_view_fraction", "act_median_ms")
 
@@ -50,6 +51,8 @@ def parser() -> OneLineParser:
     p.add_argument("--seed", type=int, default=0, help="episode i uses seed SEED+i for every controller (default: 0)")
     p.add_argument("--out", type=Path, default=None,
                    help="output folder (default: runs/case_study/<dist>)")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="resuming into --out, run again the episodes recorded there as failed (default: keep them)")
     p.add_argument("--save-episodes", default="none", choices=list(SAVE_CHOICES),
                    help="keep per-step logs (episodes/*.npz, for studies/episode.py --from): the worst or best "
                         "episode of each controller, all, or none (default: none)")
@@ -77,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
         executor=args.executor, ray_address=args.ray_address,
     )
     out = output_folder(args.out or Path("runs") / "case_study" / args.dist)
-    results = run_study(spec, out, progress=not args.quiet)
+    results = run_study(spec, out, progress=not args.quiet, retry_failed=args.retry_failed)
     if not args.no_plots:
         from studies.figures.case_figures import case_figures
 
@@ -96,7 +99,7 @@ def main(argv: list[str] | None = None) -> int:
     print("\nwrote:")
     for key, path in results.paths.items():
         print(f"  {key:<14} {path}")
-    return 0
+    return study_exit_status("case_study.py", results.episodes)  # 4 when episodes failed
 
 
 if __name__ == "__main__":

@@ -6,99 +6,34 @@ differ in where. Results arrive in completion order; the caller sorts them.
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import sys
 from collections.abc import Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from concurrent.futures.process import BrokenProcessPool
 from typing import TYPE_CHECKING, Any
 
 from controllers.typed_config import ConfigError
-from studies.harness.stopping import init_worker
+from studies.harness.executor_names import EXECUTORS
+from studies.harness.worker_processes import StudyInterruptedError, WorkerPool
 
 if TYPE_CHECKING:  # the episode code (the simulator) loads when episodes run, not with the executor names
     from studies.harness.rollout import EpisodeResult, EpisodeTask
 
-EXECUTORS = ("local", "ray")
-
-
-class StudyInterruptedError(RuntimeError):
-    """The study stopped before every episode ran (a worker died); what finished is kept."""
-
-
-class WorkerPool:
-    """Spawned worker processes that outlive one batch of episodes (an optimiser's many evaluations
-    reuse them), with the study's stopping rules: workers ignore Ctrl-C and die with their parent,
-    and any stop terminates the running episodes instead of waiting for them."""
-
-    def __init__(self, workers: int) -> None:
-        self.workers = workers
-        self._pool: ProcessPoolExecutor | None = None
-
-    def __enter__(self) -> WorkerPool:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close(terminate=exc[0] is not None)
-
-    def run(self, todo: Sequence[EpisodeTask]) -> Iterator[EpisodeResult]:
-        """Results in completion order; in-process when one worker (or one task) is enough."""
-        from studies.harness.rollout import run_episode
-        if self.workers <= 1 or len(todo) <= 1:
-            for task in todo:
-                yield run_episode(task)
-            return
-        if self._pool is None:
-            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
-                                             initializer=init_worker, initargs=(os.getpid(),))
-        finished = False
-        try:
-            futures = [self._pool.submit(run_episode, t) for t in todo]
-            for fut in as_completed(futures):
-                yield fut.result()
-            finished = True
-        except BrokenProcessPool as exc:
-            raise StudyInterruptedError(f"a worker process died ({exc}); finished episodes are kept: "
-                                        f"rerun with the same --out to resume") from None
-        finally:  # on any stop (error, Ctrl-C, SIGTERM, the consumer giving up) nothing more runs
-            if not finished:
-                self.close(terminate=True)
-
-    def close(self, terminate: bool = False) -> None:
-        pool, self._pool = self._pool, None
-        if pool is None:
-            return
-        # the pool has no public way to stop running work (terminate_workers arrives in Python 3.14)
-        processes = list((getattr(pool, "_processes", None) or {}).values())
-        manager = getattr(pool, "_executor_manager_thread", None)
-        pool.shutdown(wait=not terminate, cancel_futures=True)
-        if terminate:
-            _terminate(processes)
-            # joined here, not at interpreter exit: CPython 3.11's exit hook can write to the wakeup
-            # pipe this thread is closing ("Exception ignored ... Bad file descriptor" on stderr)
-            if manager is not None:
-                manager.join(timeout=5)
+__all__ = ["EXECUTORS", "StudyInterruptedError", "WorkerPool", "execute", "local", "ray", "require_ray"]
 
 
 def local(todo: Sequence[EpisodeTask], workers: int) -> Iterator[EpisodeResult]:
+    """Episodes in spawned worker processes (one worker included), so a worker that dies fails only
+    the episode it ran (``studies.harness.worker_processes``)."""
+    if not todo:
+        return
     with WorkerPool(min(workers, len(todo))) as pool:
         yield from pool.run(todo)
-
-
-def _terminate(processes: Sequence[Any]) -> None:
-    """Stop the running episodes now instead of waiting for each to finish."""
-    for process in processes:
-        if process.is_alive():
-            process.terminate()
-    for process in processes:
-        process.join(timeout=5)
 
 
 def ray(todo: Sequence[EpisodeTask], workers: int, address: str | None = None) -> Iterator[EpisodeResult]:
     """Tasks of one CPU each. Without ``address`` a local Ray of ``workers`` CPUs is started; with one,
     the cluster's nodes need chasebench (and any ``module:Class`` controller) importable."""
-    from studies.harness.rollout import run_episode
+    from studies.harness.rollout import died, run_episode
 
     ray_lib = require_ray()
     if not todo:
@@ -116,13 +51,17 @@ def ray(todo: Sequence[EpisodeTask], workers: int, address: str | None = None) -
     try:
         remote = ray_lib.remote(num_cpus=1, max_retries=0)(run_episode)
         pending = [remote.remote(t) for t in todo]
+        task_of = dict(zip(pending, todo, strict=True))
+        crashed = (ray_lib.exceptions.WorkerCrashedError, ray_lib.exceptions.OutOfMemoryError)
         while pending:
             done, pending = ray_lib.wait(pending, num_returns=1)
             try:
                 yield ray_lib.get(done[0])
             except ray_lib.exceptions.RayTaskError as exc:  # an error inside the episode code: the real one
                 raise exc.as_instanceof_cause() from None
-            except ray_lib.exceptions.RayError as exc:  # a worker killed or a node lost: keep what finished
+            except crashed as exc:  # the episode's worker died (os._exit, a segfault, out of memory)
+                yield died(task_of[done[0]], f"the episode's Ray worker died ({type(exc).__name__})")
+            except ray_lib.exceptions.RayError as exc:  # a node lost: keep what finished
                 raise StudyInterruptedError(f"a Ray worker failed ({type(exc).__name__}); finished episodes are "
                                             f"kept: rerun with the same --out to resume") from None
     finally:

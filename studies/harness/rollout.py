@@ -8,12 +8,9 @@ goes on. Only ``StudyStopped`` (a real SIGINT/SIGTERM, ``studies.harness.stoppin
 from __future__ import annotations
 
 import math
-import signal
-import threading
 import time
 import traceback
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -25,8 +22,9 @@ from sim.bullet import pybullet
 from sim.config import EnvConfig
 from sim.env import ActiveTrackingEnv
 from sim.maneuvers import Maneuver
-from studies.harness.metrics import episode_metrics
+from studies.harness.metrics import METRICS, episode_metrics
 from studies.harness.provenance import check_unchanged
+from studies.harness.step_budget import StepBudgetError, check_step_budget, step_budget
 from studies.harness.step_record import StepRecord
 from studies.harness.stopping import StudyStopped, interrupts_handled
 
@@ -43,35 +41,8 @@ class EpisodeTask:
     step_budget_s: float = 1.0  # an act() running longer fails the episode ("hangs")
     files: tuple[tuple[str, str], ...] = ()  # (path, sha256) the study started with: checked per episode
 
-
-class StepBudgetError(TimeoutError):
-    """A controller's act() ran past the per-step budget."""
-
-
-@contextmanager
-def step_budget(seconds: float) -> Iterator[None]:
-    """Interrupt the block after ``seconds`` (SIGALRM; main thread of a POSIX process only). Where
-    signals are not available, or the controller is stuck in C code that does not return to Python,
-    the caller still checks the elapsed time afterwards."""
-    usable = hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
-    if not usable or not math.isfinite(seconds):
-        yield
-        return
-
-    def expire(signum: int, frame: Any) -> None:
-        raise StepBudgetError(f"act() ran past the {seconds:g} s step budget")
-
-    previous = signal.signal(signal.SIGALRM, expire)
-    try:
-        outer = signal.setitimer(signal.ITIMER_REAL, seconds)
-        try:
-            yield
-        finally:
-            signal.setitimer(signal.ITIMER_REAL, 0.0)
-    finally:  # restored even if the alarm fired between the block's end and the timer's cancel
-        signal.signal(signal.SIGALRM, previous)
-        if outer[0] > 0:  # someone else's timer was running: give it back what is left of it
-            signal.setitimer(signal.ITIMER_REAL, max(outer[0] - seconds, 1e-3), outer[1])
+    def __post_init__(self) -> None:
+        check_step_budget(self.step_budget_s)
 
 
 @dataclass
@@ -86,6 +57,19 @@ class EpisodeResult:
     error: str = ""
     stats: dict[str, float] = field(default_factory=dict)
     trajectory: dict[str, np.ndarray] | None = None
+
+
+WORKER_DIED = "WorkerDied"  # the error's prefix (its failure reason) for an episode whose process died
+
+
+def died(task: EpisodeTask, how: str) -> EpisodeResult:
+    """The failed result of an episode whose process ended without one (``os._exit`` in plugin code,
+    a crash in an extension, the OOM killer): no step of it is known, so its metrics are NaN but its
+    length, 0 recorded steps; its maneuver is left unknown."""
+    metrics = {name: math.nan for name in METRICS}
+    metrics["length"] = 0.0
+    return EpisodeResult(task.controller, task.episode, task.seed, {}, metrics, "failed", failed=True,
+                         error=f"{WORKER_DIED}: {how}"[:300])
 
 
 _ENV_CACHE: dict[EnvConfig, ActiveTrackingEnv] = {}

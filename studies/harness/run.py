@@ -1,7 +1,9 @@
 """``run_study``: paired episodes of several controllers on an executor, journaled, then the outputs.
 
 With an output folder the study is resumable: finished episodes are journaled as they arrive
-(``studies.harness.journal``), and a rerun with the same ``--out`` runs only the missing ones. The final
+(``studies.harness.journal``), and a rerun with the same ``--out`` runs only the missing ones: an
+episode recorded as failed (its controller raised or hung, or its process died) is not run again
+unless ``retry_failed`` (``--retry-failed``) asks for it. The final
 files are written from all of them, sorted, so they do not depend on the order episodes finished in.
 Everything is validated, and every file the results depend on hashed (``studies.harness.provenance``),
 before anything is written; the folder is locked while the study runs.
@@ -40,6 +42,12 @@ class Results:
     def of(self, controller: str) -> list[EpisodeResult]:
         return [r for r in self.episodes if r.controller == controller]
 
+    @property
+    def failed(self) -> list[EpisodeResult]:
+        """Episodes recorded as failed (not lost targets: a controller that raised or hung, a process
+        that died)."""
+        return [r for r in self.episodes if r.failed]
+
 
 def tasks(spec: StudySpec, files: dict[str, str] | None = None) -> list[EpisodeTask]:
     """Every (episode, controller) pair, each controller's typed config built and validated once."""
@@ -65,9 +73,11 @@ def controller_configs(spec: StudySpec) -> dict[str, Any]:
     return {"controllers": out, "files": dependency_files(spec.env_config(), built)}
 
 
-def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = True) -> Results:
-    """Run every (episode, controller) pair not already in ``out``; results do not depend on the
-    worker count, the executor, or on being resumed."""
+def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = True,
+              retry_failed: bool = False) -> Results:
+    """Run every (episode, controller) pair not already in ``out`` (with ``retry_failed``, those
+    recorded there as failed too); results do not depend on the worker count, the executor, or on
+    being resumed."""
     env_config = spec.env_config()
     check_front_end(env_config.perception, env_config.detector)
     built = controller_configs(spec)
@@ -79,13 +89,15 @@ def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = T
                    "files": files, "code": code_version()}
     journal = Journal(Path(out), fingerprint) if out is not None else _NoJournal()
     with stop_on_signals(), journal:
-        return _run(spec, out, todo, journal, config, files, progress)
+        return _run(spec, out, todo, journal, config, files, progress, retry_failed)
 
 
 def _run(spec: StudySpec, out: str | Path | None, todo: list[EpisodeTask], journal: Journal | _NoJournal,
-         config: dict[str, Any], files: dict[str, str], progress: bool) -> Results:
+         config: dict[str, Any], files: dict[str, str], progress: bool, retry_failed: bool) -> Results:
     env_config = spec.env_config()
     done = journal.open()
+    if retry_failed:  # their new results are journaled after the old ones, which reading then replaces
+        done = {k: r for k, r in done.items() if not r.failed}
     results = [done[k] for k in ((t.controller, t.episode) for t in todo) if k in done]
     remaining = [t for t in todo if (t.controller, t.episode) not in done]
     logs_dir = Path(out) / "episodes" if out is not None else None

@@ -12,6 +12,7 @@ from sim.config import EnvConfig
 from sim.maneuvers import distribution
 from studies.harness.episode_log import SAVE_CHOICES
 from studies.harness.executors import EXECUTORS, require_ray
+from studies.harness.step_budget import check_step_budget
 
 MAX_EPISODES = 100_000  # per controller: 1e5 x 100 s of flight is already weeks of compute
 
@@ -54,8 +55,7 @@ class StudySpec:
         if self.seed < 0:
             raise ConfigError(f"seed={self.seed} is invalid: allowed >= 0")
         distribution(self.distribution)
-        if not self.step_budget_s > 0:
-            raise ConfigError(f"step_budget_s={self.step_budget_s} is invalid: allowed > 0 seconds")
+        check_step_budget(self.step_budget_s)
         if self.executor not in EXECUTORS:
             raise ConfigError(f"executor={self.executor!r} is invalid: allowed {', '.join(EXECUTORS)}")
         if self.ray_address and self.executor != "ray":
