@@ -55,7 +55,12 @@ def checked_float(number: float, where: str, infinity_ok: bool = False) -> float
 
 
 def error_line(exc: BaseException) -> str:
-    """The first non-empty line of an exception's message, or its type's name when it has none."""
+    """The first non-empty line of an exception's message, or its type's name when it has none; an
+    operating system's error names its file first (``x.json: No such file or directory``, not
+    ``[Errno 2] ...``)."""
+    if isinstance(exc, OSError) and exc.strerror and exc.filename is not None:
+        other = f" -> {exc.filename2}" if exc.filename2 is not None else ""
+        return f"{exc.filename}{other}: {exc.strerror}"
     lines = [s.strip() for s in str(exc).splitlines() if s.strip()]
     return lines[0] if lines else type(exc).__name__
 

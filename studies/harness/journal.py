@@ -25,6 +25,7 @@ except ImportError:  # not POSIX: no folder lock
 
 from controllers.atomic_files import write_text_atomic
 from controllers.typed_config import ConfigError
+from studies.harness.results_files import ResultsFileError, read_json_file
 
 if TYPE_CHECKING:  # the episode code (the simulator) loads when a journal is read, not with FolderInUseError
     from studies.harness.rollout import EpisodeResult
@@ -47,8 +48,12 @@ def _from_json(d: dict[str, Any]) -> EpisodeResult:
         raise TypeError("metrics is not a mapping of numbers")
     if not all(math.isfinite(v) or math.isnan(v) for v in metrics.values()):
         raise TypeError("metrics holds an infinite value")
-    if not isinstance(d["episode"], int) or not isinstance(d["controller"], str):
-        raise TypeError("controller or episode has the wrong type")
+    kinds = {"controller": str, "episode": int, "seed": int, "maneuver": dict, "termination": str, "failed": bool,
+             "error": str, "stats": dict}
+    wrong = [k for k, kind in kinds.items()
+             if not isinstance(d[k], kind) or (kind is int and isinstance(d[k], bool))]
+    if wrong:
+        raise TypeError(f"{wrong[0]} is {d[wrong[0]]!r}, not a {kinds[wrong[0]].__name__}")
     from studies.harness.rollout import EpisodeResult
 
     return EpisodeResult(d["controller"], d["episode"], d["seed"], d["maneuver"], d["metrics"], d["termination"],
@@ -112,9 +117,9 @@ class Journal:
                               f"episodes belong to is unknown; remove the folder or pick another --out")
         if fp.exists():
             try:
-                previous = json.loads(fp.read_text())
-            except json.JSONDecodeError:
-                raise ConfigError(f"{fp} is corrupt: remove the folder or pick another --out") from None
+                previous = read_json_file(fp, "study fingerprint")
+            except ResultsFileError as exc:
+                raise ResultsFileError(f"{exc}: remove the folder or pick another --out") from None
             if previous != self.fingerprint:
                 diff = _first_difference(previous, self.fingerprint)
                 raise ConfigError(f"--out {self.out} holds a different study ({diff}): pick another --out")

@@ -14,10 +14,11 @@ import numpy as np
 import yaml
 
 from controllers.atomic_files import write_text_atomic
-from controllers.typed_config import to_dict
+from controllers.typed_config import read_text_file, to_dict
 from studies.harness.intervals import median_ci, proportion
 from studies.harness.metrics import METRICS
 from studies.harness.paired_tests import compare
+from studies.harness.results_files import ResultsFileError
 from studies.harness.rollout import EpisodeResult
 from studies.harness.survival import kept_to_end
 
@@ -43,18 +44,51 @@ def episodes_csv(results: Sequence[EpisodeResult]) -> str:
 
 
 def read_episodes(path: Path) -> list[EpisodeResult]:
-    """The rows of an ``episodes.csv`` (no per-episode stats or trajectories: the CSV does not keep them)."""
-    with path.open(newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows or set(CSV_COLUMNS) - set(rows[0]):
-        raise ValueError(f"{path} is not an episodes.csv: it needs the columns {', '.join(CSV_COLUMNS)}")
-    out = []
-    for row in rows:
-        maneuver = {"amplitude": float(row["amplitude"]), "frequency": float(row["frequency"]), "plane": row["plane"]}
-        out.append(EpisodeResult(row["controller"], int(row["episode"]), int(row["seed"]), maneuver,
-                                 {k: float(row[k]) for k in METRICS}, row["termination"],
-                                 failed=row["failed"] == "1", error=row["error"]))
+    """The rows of an ``episodes.csv`` (no per-episode stats or trajectories: the CSV does not keep them).
+    A row cut short, or a cell that is not what its column holds, is a ``ResultsFileError`` naming the
+    file, the line and the column."""
+    text = read_text_file(path, "episodes file", ResultsFileError)
+    reader = csv.DictReader(io.StringIO(text, newline=""))
+    try:
+        header = reader.fieldnames or []
+        missing = [c for c in CSV_COLUMNS if c not in header]
+        if missing:
+            raise ResultsFileError(f"{path} is not an episodes.csv: its header lacks {', '.join(missing)}")
+        out = []
+        for row in reader:
+            out.append(_episode(row, path, reader.line_num, len(header)))
+    except csv.Error as exc:
+        raise ResultsFileError(f"{path} line {reader.line_num} is not valid CSV ({exc})") from None
+    if not out:
+        raise ResultsFileError(f"{path} holds no episodes (a header only: the file is cut short)")
     return out
+
+
+def _episode(row: dict[str | Any, str | Any], path: Path, line: int, width: int) -> EpisodeResult:
+    """One ``episodes.csv`` row; ``line`` (its line in the file) and the column name any error."""
+    if None in row or any(v is None for v in row.values()):  # too many cells, or too few
+        cells = width + len(row.get(None) or []) if None in row else sum(v is not None for v in row.values())
+        raise ResultsFileError(f"{path} line {line} has {cells} cells, the header {width}: the row is cut short "
+                               f"or damaged")
+
+    def number(column: str, kind: type = float, blank: float | None = None) -> Any:
+        cell = row[column].strip()
+        if not cell and blank is not None:
+            return blank
+        try:
+            return kind(cell)
+        except ValueError:
+            wanted = "an integer" if kind is int else "a number"
+            raise ResultsFileError(f"{path} line {line}, column {column}: {row[column]!r} is not {wanted}") from None
+
+    if row["failed"] not in ("0", "1"):
+        raise ResultsFileError(f"{path} line {line}, column failed: {row['failed']!r} is not 0 or 1")
+    # an episode whose process died has no known maneuver: its cells are empty
+    maneuver = {"amplitude": number("amplitude", blank=math.nan), "frequency": number("frequency", blank=math.nan),
+                "plane": row["plane"]}
+    return EpisodeResult(row["controller"], number("episode", int), number("seed", int), maneuver,
+                         {k: number(k) for k in METRICS}, row["termination"], failed=row["failed"] == "1",
+                         error=row["error"])
 
 
 def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str], seed: int = 0) -> dict[str, Any]:

@@ -10,7 +10,6 @@ and how it was run, the whole env config, and the same content for every file bo
 from __future__ import annotations
 
 import copy
-import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -19,9 +18,15 @@ from controllers.typed_config import ConfigError, load_yaml
 from studies.harness.content_hash import sha256_file
 from studies.harness.journal import FINGERPRINT
 from studies.harness.results import read_episodes
+from studies.harness.results_files import ResultsFileError, key, read_json_file, typed
 from studies.harness.rollout import EpisodeResult
 
 HOW_RUN = ("controllers", "controller_config", "workers", "executor", "ray_address", "save_episodes")
+# what readers of a study folder take from its config.yaml (summarize, merge, the figures)
+READ_KEYS: dict[str, type | tuple[type, ...]] = {
+    "study.controllers": list, "study.seed": int, "study.episodes": int, "study.distribution": str,
+    "study.perception": str, "env.scenario.desired_distance": (int, float), "env.scenario.dt": (int, float),
+    "controllers": dict}
 
 
 def load_study(folder: Path) -> tuple[dict[str, Any], list[EpisodeResult]]:
@@ -29,9 +34,14 @@ def load_study(folder: Path) -> tuple[dict[str, Any], list[EpisodeResult]]:
     for name in ("config.yaml", "episodes.csv"):
         if not (folder / name).is_file():
             raise ConfigError(f"{folder} is not a study folder: {name} is missing")
-    config = load_yaml(folder / "config.yaml")
+    path = folder / "config.yaml"
+    config = load_yaml(path)
     if not isinstance(config, dict) or not {"study", "env", "controllers"} <= set(config):
-        raise ConfigError(f"{folder}/config.yaml is not a study's config: it needs study, env and controllers")
+        raise ResultsFileError(f"{path} is not a study's config: it needs study, env and controllers")
+    for dotted, kind in READ_KEYS.items():
+        typed(key(config, path, *dotted.split(".")), kind, path, dotted)
+    if not all(isinstance(c, str) for c in config["study"]["controllers"]):
+        raise ResultsFileError(f"{path}: study.controllers is {config['study']['controllers']!r}, not a list of names")
     episodes = read_episodes(folder / "episodes.csv")
     controllers = list(config["study"]["controllers"])
     unknown = sorted({r.controller for r in episodes} - set(controllers))
@@ -107,5 +117,6 @@ def study_flew(study: Path, path: Path) -> bool:
     if not fingerprint.is_file():
         raise ConfigError(f"{study} has no {FINGERPRINT}: allowed only a study folder that case_study.py wrote")
     digest = sha256_file(path)
-    return any(Path(f).name == path.name and sha == digest
-               for f, sha in json.loads(fingerprint.read_text())["files"].items())
+    files = typed(key(read_json_file(fingerprint, "study fingerprint"), fingerprint, "files"), dict, fingerprint,
+                  "files")
+    return any(Path(f).name == path.name and sha == digest for f, sha in files.items())
