@@ -4,7 +4,7 @@ A tutorial marks the code a reader is meant to run: ``<!-- tutorial: file NAME -
 block writes that block to NAME, and ``<!-- tutorial: run -->`` before a ``python`` or ``bash`` block
 runs it. Each tutorial runs in a fresh folder outside the clone, its blocks in order, the way a reader
 with the virtual environment active would run them: shell blocks through bash with the venv's commands
-first on PATH (``chasebench``, ``python``), python blocks as ``python -`` in that folder, and no
+first on PATH (``chasebench``, ``python``), python blocks as scripts run in that folder, and no
 PYTHONPATH, so a plug-in module is found because it sits in the current folder. Blocks without a
 marker (the full-size commands, an entry-point snippet) are shown, not run.
 """
@@ -32,7 +32,8 @@ EXPECTED = {
     "study.md": ["runs/high_amp/summary.json", "runs/high_amp/box_length.png", "runs/high_amp/survival.png",
                  "runs/pid_episode/timeseries.png"],
     "tune-pid.md": ["runs/tune_pid/best.yaml", "pid_gains.yaml", "runs/tuned/summary.json"],
-    "ppo.md": ["runs/ppo/policy.pt", "runs/ppo/policy.json", "runs/ppo_study/episodes.csv"],
+    "ppo.md": ["runs/my_recipe_s0/policy.pt", "runs/shipped/policy.pt", "runs/shipped/policy.json",
+               "runs/ppo_study/episodes.csv"],
     "ray.md": ["runs/on_ray/episodes.csv", "runs/local/episodes.csv"],
 }
 
@@ -69,14 +70,19 @@ def reader_env(folder: Path) -> dict[str, str]:
     return env
 
 
-def run_block(block: Block, folder: Path, env: dict[str, str]) -> None:
+def run_block(block: Block, index: int, folder: Path, env: dict[str, str]) -> None:
+    """A python block runs as a script of its own (a study's spawned workers import the main module
+    again, so a reader's script guards its study with ``if __name__ == "__main__":``, and so must the
+    tutorial); a shell block through bash, stopping at the first failing command."""
     if block.language == "python":
-        argv = [sys.executable, "-"]
+        script = folder.parent / f"block_{index}.py"
+        script.write_text(block.code)
+        argv, stdin = [sys.executable, str(script)], None
     elif block.language in ("bash", "sh", "shell"):
-        argv = ["bash", "-euo", "pipefail", "-s"]
+        argv, stdin = ["bash", "-euo", "pipefail", "-s"], block.code
     else:
         raise AssertionError(f"a run block must be python or bash, not {block.language}")
-    proc = subprocess.run(argv, input=block.code, cwd=folder, env=env, capture_output=True, text=True,
+    proc = subprocess.run(argv, input=stdin, cwd=folder, env=env, capture_output=True, text=True,
                           timeout=TIMEOUT_S)
     assert proc.returncode == 0, f"block failed ({proc.returncode}):\n{block.code}\n--- stderr\n{proc.stderr[-3000:]}"
 
@@ -93,9 +99,9 @@ def test_tutorial_runs_as_written(page, tmp_path):
     folder = tmp_path / "reader"
     folder.mkdir()
     env = reader_env(tmp_path)
-    for block in found:
+    for index, block in enumerate(found):
         if block.action == "run":
-            run_block(block, folder, env)
+            run_block(block, index, folder, env)
         else:
             name = block.action.split(" ", 1)[1]
             (folder / name).parent.mkdir(parents=True, exist_ok=True)
