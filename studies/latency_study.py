@@ -83,6 +83,7 @@ def parser() -> OneLineParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
+    from studies.harness.exit_status import study_exit_status
     from studies.harness.run import run_study
     from studies.harness.spec import StudySpec
 
@@ -98,8 +99,10 @@ def main(argv: list[str] | None = None) -> int:
              for fe, hw in pairs}  # every spec is checked before the first episode runs
     base = output_folder(args.out) / args.dist
     table: dict[str, Any] = {}
+    episodes = []
     for key, spec in specs.items():
         res = run_study(spec, base / key, progress=not args.quiet)
+        episodes += res.episodes
         table[key] = {"cells": {c: {m: cell(res.summary, c, m) for m in CELL_METRICS} for c in controllers},
                       "lengths": {c: [r.metrics["length"] for r in res.of(c) if not r.failed] for c in controllers},
                       "tracked": {c: sum(r.termination == "max_steps" for r in res.of(c)) for c in controllers}}
@@ -122,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
                   f"{args.dist}: episode length by front-end and hardware profile")
     print(report)
     print(f"wrote {base / 'latency_summary.md'} and {figure}")
-    return 0
+    return study_exit_status("latency_study.py", episodes)  # 4 when episodes failed
 
 
 if __name__ == "__main__":
