@@ -18,7 +18,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from studies.training.ppo_selection import SELECTION_BAR, selection_key
+from studies.training.selection_protocol import SELECTION_BAR, selection_key
 
 LEGEND_COLUMN_CHARS = 90  # at fontsize 7 two such labels fill the 18-inch figure's width
 

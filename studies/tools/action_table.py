@@ -90,7 +90,7 @@ def parser() -> OneLineParser:
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     from sim.config import EnvConfig
-    from studies.training.ppo_selection import SELECTION_MAX_STEPS, selection_seeds
+    from studies.training.selection_protocol import SELECTION_MAX_STEPS, selection_seeds
 
     if args.max_steps is None:
         args.max_steps = SELECTION_MAX_STEPS

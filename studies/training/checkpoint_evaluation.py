@@ -17,7 +17,8 @@ from pathlib import Path
 from typing import Any
 
 from controllers.typed_config import ConfigError
-from studies.training.ppo_selection import CASE_STUDY_SEEDS, SelectionScore, check_bar, selection_key
+from studies.training.ppo_selection import SelectionScore
+from studies.training.selection_protocol import CASE_STUDY_SEEDS, check_bar, selection_key
 
 
 class SeedOverlapError(ConfigError):

@@ -48,10 +48,12 @@ from sim.discrete import DiscreteActions
 from sim.env import ActiveTrackingEnv, Truth
 from sim.frontends import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS, distribution
+from studies.training.ppo_recipes import VEC_ENV_NAMES, recipe_sections
 
 ROOT = Path(__file__).resolve().parents[2]  # the folder a run's --init path is relative to
 LR_SCHEDULES = ("constant", "linear")
-VEC_ENVS: dict[str, type[DummyVecEnv] | type[SubprocVecEnv]] = {"dummy": DummyVecEnv, "subproc": SubprocVecEnv}
+VEC_ENVS: dict[str, type[DummyVecEnv] | type[SubprocVecEnv]] = dict(
+    zip(VEC_ENV_NAMES, (DummyVecEnv, SubprocVecEnv), strict=True))
 
 
 @dataclass(frozen=True)
@@ -175,23 +177,12 @@ class TrainingOptions:
         return ((distribution_name,), plane) if plane is not None else ((), None)
 
 
-_SB3_DEFAULTS = {"learning_rate": 3e-4, "n_steps": 2048, "batch_size": 64, "ent_coef": 0.0}
-RECIPES: dict[str, dict[str, dict[str, Any]]] = {
-    "paper": {"sb3": {}, "training": {}},
-    "authors": {"sb3": _SB3_DEFAULTS, "training": {}},
-    "shaped": {"sb3": _SB3_DEFAULTS,
-                   "training": {"max_steps": 1000, "shaping": 0.5, "normalize_observation": True,
-                                "normalize_reward": True}},
-}
-DEFAULT_RECIPE = "authors"
 
 
 def recipe(name: str, overrides: dict[str, Any]) -> tuple[PpoHyperparameters, TrainingOptions]:
     """The named recipe with ``{"sb3": {...}, "training": {...}}`` overrides on top (``sb3``: SB3's PPO
     hyperparameters; in a study, ``ppo.*`` is the controller's config, a different thing)."""
-    if name not in RECIPES:
-        raise ConfigError(f"--recipe {name!r} is invalid: allowed {', '.join(RECIPES)}")
-    base = RECIPES[name]
+    base = recipe_sections(name)
     sb3 = merge(PpoHyperparameters(**base["sb3"]), overrides.get("sb3", {}), "sb3")
     training = merge(TrainingOptions(**base["training"]), overrides.get("training", {}), "training")
     return sb3, training

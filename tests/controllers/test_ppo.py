@@ -17,8 +17,9 @@ from controllers.policy_file import read_state_dict, same_tensors
 from controllers.ppo import SHIPPED_POLICY, PolicyCard, PolicyError, PpoConfig, PpoPolicy, load_card
 from controllers.typed_config import ConfigError
 from sim import ActiveTrackingEnv
-from studies.train_ppo import TRAIN_SEED_BASE, checkpoint_path, parser, train
-from studies.training.ppo_selection import CASE_STUDY_SEEDS, SELECTION_BAR, SELECTION_SEED, selection_seeds
+from studies.train_ppo import parser
+from studies.training.ppo_run import TRAIN_SEED_BASE, checkpoint_path, train
+from studies.training.selection_protocol import CASE_STUDY_SEEDS, SELECTION_BAR, SELECTION_SEED, selection_seeds
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED_YAW = load_card(SHIPPED_POLICY).yaw_fraction if SHIPPED_POLICY.exists() else 0.5  # the shipped table
@@ -216,7 +217,7 @@ def test_resume_unpickles_nothing_and_continues_from_the_checkpoint_s_weights(tr
     """SB3's PPO.load would unpickle the zip's data entry; resuming must not need it."""
     from stable_baselines3 import PPO
 
-    from studies.train_ppo import _resumed
+    from studies.training.ppo_run import _resumed
     from studies.training.ppo_setup import load_setup, make_vec
 
     def refuse(*args, **kwargs):

@@ -16,11 +16,12 @@ from sim import ActiveTrackingEnv
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
 from sim.maneuvers import SineManeuver
-from studies.train_ppo import parser, train
+from studies.train_ppo import parser
 from studies.training import ppo_selection
+from studies.training.ppo_recipes import recipe_names
+from studies.training.ppo_run import train
 from studies.training.ppo_selection import evaluation_config
 from studies.training.ppo_setup import (
-    RECIPES,
     DistanceShaping,
     MixedManeuvers,
     PpoHyperparameters,
@@ -122,7 +123,7 @@ def test_recipes_differ_only_in_how_they_optimise():
     authors, training = recipe("authors", {})
     assert (authors.learning_rate, authors.batch_size, authors.ent_coef, authors.n_steps) == (3e-4, 64, 0.0, 2048)
     assert training.max_steps == 500 and training.shaping == 0
-    assert set(RECIPES) == {"paper", "authors", "shaped"}
+    assert recipe_names() == ["authors", "paper", "shaped"]  # the shipped files, found as package data
     _, tuned = recipe("shaped", {"training": {"shaping": 0.0}})
     assert tuned.shaping == 0 and tuned.max_steps == 1000
     with pytest.raises(ConfigError, match="--recipe 'fast' is invalid"):

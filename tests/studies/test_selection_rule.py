@@ -6,7 +6,8 @@ import pytest
 
 from studies.figures.learning_curves import selected
 from studies.reporting.experiments import experiment_path, read_experiment
-from studies.training.ppo_selection import SELECTION_BAR, SelectionBarError, SelectionScore, selection_key
+from studies.training.ppo_selection import SelectionScore
+from studies.training.selection_protocol import SELECTION_BAR, SelectionBarError, selection_key
 
 ROOT = Path(__file__).resolve().parents[2]
 

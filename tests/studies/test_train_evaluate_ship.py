@@ -12,8 +12,8 @@ from controllers.ppo import SHIPPED_POLICY, load_card
 from controllers.typed_config import ConfigError
 from studies import evaluate_ppo, ship_policy
 from studies.train_ppo import parser as train_parser
-from studies.train_ppo import train
 from studies.training.checkpoint_evaluation import SeedOverlapError
+from studies.training.ppo_run import train
 from studies.training.ppo_setup import checkpoint_path
 
 
