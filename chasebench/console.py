@@ -5,15 +5,15 @@ under one name.
 does: the command's module runs as ``__main__`` with the remaining arguments, its help, errors and
 exit status unchanged but for its name (``chasebench case-study``). Modules load by name only when
 their command runs, so ``chasebench --help`` imports none of them and a missing one fails only its
-own command. The current folder comes first on the import path, as with ``python -m``, so a
-``module:Class`` plug-in beside you is found (spawned workers inherit the path).
+own command. A ``module:Class`` plug-in in the current folder is found as the scripts find it: the
+plug-in resolver makes the folder importable after the installed packages, so a file there cannot
+shadow them, and spawned workers inherit that path.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib.util
-import os
 import runpy
 import sys
 from collections.abc import Sequence
@@ -96,11 +96,6 @@ def parser() -> OneLineParser:
     return p
 
 
-def import_path_with_cwd(path: Sequence[str], cwd: str) -> list[str]:
-    """``path`` with ``cwd`` first, as ``python -m`` has it (once: an entry for it already there moves)."""
-    return [cwd, *(p for p in path if p not in (cwd, ""))]
-
-
 def run(name: str, argv: Sequence[str]) -> None:
     """Run command ``name`` as its script would run with ``argv``; ends with its SystemExit."""
     command = COMMANDS[name]
@@ -122,6 +117,5 @@ def main(argv: Sequence[str] | None = None) -> int:
         p.error("give a COMMAND: 'chasebench --help' lists them")
     if name not in COMMANDS:
         p.error(f"unknown command {name!r}: known are {', '.join(COMMANDS)}")
-    sys.path[:] = import_path_with_cwd(sys.path, os.getcwd())
     run(name, args[split + 1:])
     return 0
