@@ -67,7 +67,7 @@ def of_kind(root: Path, kind: str) -> dict[str, Any]:
 
 def experiments_table(root: Path) -> str:
     """One row per experiment file: its name, kind, purpose and result in a few words."""
-    rows = [[e["name"], e["kind"], e["purpose"], str(e["result"]["headline"]).replace("|", "\\|")]
+    rows = [[e["name"], e["kind"], e["purpose"], str(e["result"]["headline"])]
             for e in experiments(root)]
     return table(["experiment", "kind", "purpose", "result"], rows)
 
