@@ -149,14 +149,15 @@ def test_the_shipped_policy_loads_and_acts_within_the_action_table():
 
 
 def test_missing_policy_file_names_the_path(tmp_path):
-    with pytest.raises(PolicyError, match="model card .*nope.json does not exist"):
+    with pytest.raises(PolicyError, match="policy .*nope.pt does not exist"):  # the policy, not its card
         PpoPolicy(PpoConfig(policy=str(tmp_path / "nope.pt")))
 
 
 def test_corrupt_policy_file_is_a_clear_error(trained, tmp_path):
     shutil.copy(trained / "policy.json", tmp_path / "bad.json")
     (tmp_path / "bad.zip").write_bytes(b"not a zip at all")
-    with pytest.raises(PolicyError, match="holds no readable weights"):
+    # the card records the trained policy's sha256: these bytes are refused as not that file
+    with pytest.raises(PolicyError, match="bad.zip is corrupt or not the one its model card describes"):
         PpoPolicy(PpoConfig(policy=str(tmp_path / "bad.zip")))
 
 
