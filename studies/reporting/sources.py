@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import csv
-import json
 from pathlib import Path
 from typing import Any
+
+from studies.harness.results_files import read_json_file
 
 
 class SourceError(ValueError):
@@ -15,7 +16,7 @@ class SourceError(ValueError):
 def read_json(path: Path) -> Any:
     if not path.is_file():
         raise SourceError(f"{path} is missing")
-    return json.loads(path.read_text())
+    return read_json_file(path)  # a damaged file names itself and the position
 
 
 def study_summary(folder: Path) -> dict[str, Any]:

@@ -140,3 +140,14 @@ def test_the_experiment_that_made_the_shipped_weights_is_the_card_s_run():
     seed = e["result"]["shipped_policy"]["seed"]
     assert f"--out runs/{e['name']}_s{seed} " in command_line
     assert e["result"]["shipped_policy"]["path"] == "controllers.ppo.SHIPPED_POLICY"
+
+
+def test_a_cut_short_results_file_is_named_with_its_position(tmp_path):
+    from studies.harness.results_files import ResultsFileError
+    from studies.reporting.sources import read_json
+
+    path = tmp_path / "summary.json"
+    path.write_text('{"pid": {"kept": ')
+    with pytest.raises(ResultsFileError, match=r"summary\.json is not valid JSON at line 1, column 18 \(the file is "
+                                               r"cut short\)"):
+        read_json(path)
