@@ -30,6 +30,7 @@ from sim.camera import FpvCamera, Frame, Rect
 from sim.compute import ComputeModel
 from sim.compute import profile as compute_profile
 from sim.config import EnvConfig
+from sim.flight_step import ControlStep, loop_flags
 from sim.frontends import make_front_end
 from sim.lazy_frame import LazyFrame
 from sim.maneuvers import Maneuver, distribution
@@ -38,12 +39,16 @@ from sim.render_scene import RenderScene
 from sim.reward import RewardTerms, reward_terms
 from sim.sensing import TargetProjector, TargetView
 from sim.wind import Wind
-from sim.world import World
+from sim.world import GROUND_Z, World
 
 # how far below its centre a drone may reach within one control step: its size plus this speed
 # times dt, far beyond any speed the autopilot reaches; the scenery's collision mesh exists by then
 DRONE_SIZE_M = 0.5
 REACH_SPEED_M_S = 25.0
+# a control step flies through sim.flight_step when at every tick both drones' centres are this much
+# beyond their size from the ground, the scenery's top and each other: Bullet makes contact points
+# within centimetres (its contact threshold and margins), so there its step is the free body's
+CLEARANCE_M = 0.5
 
 TARGET_COLOR = (0.10, 0.10, 0.12, 1.0)
 CHASER_COLOR = (0.75, 0.2, 0.15, 1.0)
@@ -114,6 +119,7 @@ class ActiveTrackingEnv(gym.Env):
         self._scene = RenderScene(lambda cid: create_body(cid, airframe, (0.0, 0.0, -50.0), 0.0, TARGET_COLOR))
         self.maneuver: Maneuver | None = None
         self._frame: LazyFrame | None = None
+        self._control_step: ControlStep | None = None  # built at the first step it flies
 
     # ------------------------------------------------------------------ episode
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -161,16 +167,17 @@ class ActiveTrackingEnv(gym.Env):
         self.chaser.wind = self.target.wind = wind
         world, chaser, target, maneuver = self.world, self.chaser, self.target, self.maneuver
         world.ensure_collision(self._lowest_z - DRONE_SIZE_M - REACH_SPEED_M_S * sc.dt)
-        substeps, dt_phys = sc.substeps, 1.0 / sc.physics_hz
-        for i in range(substeps):
-            if i % chaser.velocity_loop_every == 0:
-                vx, vy, vz = maneuver.velocity(self.t + i * dt_phys)
-                yaw = target.yaw()
-                c, s = math.cos(yaw), math.sin(yaw)
-                target.set_command(VelocityCommand(c * vx + s * vy, -s * vx + c * vy, vz, 0.0))
-            chaser.substep()
-            target.substep()
-            world.step()
+        if not self._fly_compiled(cmd, wind, maneuver):
+            substeps, dt_phys = sc.substeps, 1.0 / sc.physics_hz
+            for i in range(substeps):
+                if i % chaser.velocity_loop_every == 0:
+                    vx, vy, vz = maneuver.velocity(self.t + i * dt_phys)
+                    yaw = target.yaw()
+                    c, s = math.cos(yaw), math.sin(yaw)
+                    target.set_command(VelocityCommand(c * vx + s * vy, -s * vx + c * vy, vz, 0.0))
+                chaser.substep()
+                target.substep()
+                world.step()
         self.t += sc.dt
         self.steps += 1
         self.wind.advance(sc.dt)
@@ -192,6 +199,28 @@ class ActiveTrackingEnv(gym.Env):
                 "termination": reason, "apce": self._apce(),
                 "frames": {"processed": self._compute.processed, "dropped": self._compute.dropped}}
         return obs, float(terms.total), terminated, truncated, info
+
+    def _fly_compiled(self, cmd: VelocityCommand, wind: tuple[float, float, float], maneuver: Maneuver) -> bool:
+        """Fly this control step's physics ticks through ``sim.flight_step`` and set both bodies'
+        poses and velocities, if both drones stay clear of the ground, the scenery and each other at
+        every tick (and PyBullet has integrated each once since its creation); False, with nothing
+        changed, otherwise: then the caller steps PyBullet, which makes the contacts."""
+        chaser, target, sc = self.chaser, self.target, self.config.scenario
+        if not (chaser.ticked and target.ticked):
+            return False
+        substeps, dt_phys, every = sc.substeps, 1.0 / sc.physics_hz, chaser.velocity_loop_every
+        velocities = [c for i in range(0, substeps, every) for c in maneuver.velocity(self.t + i * dt_phys)]
+        if self._control_step is None:
+            self._control_step = ControlStep(self.model, sc.physics_hz, substeps)
+        xc, xt, lowest, gap = self._control_step(chaser.flight_state(), target.flight_state(), cmd.as_array(),
+                                                 velocities, wind, loop_flags(chaser.loop_phase, substeps, every))
+        floor = max(GROUND_Z, self.world.scenery_top) + DRONE_SIZE_M + CLEARANCE_M
+        if min(float(lowest[0]), float(lowest[1])) <= floor or gap <= 2.0 * (DRONE_SIZE_M + CLEARANCE_M):
+            return False
+        chaser.set_flight_state(xc, substeps)
+        target.set_flight_state(xt, substeps)
+        self.world.bodies_moved()
+        return True
 
     def _apce(self) -> float | None:
         """The APCE behind the measurement the controller gets (under a hardware profile, the delivered

@@ -10,8 +10,11 @@ Measured step response of the default airframe (``tests/sim/test_quadrotor.py`` 
 a 0 -> 2 m/s forward step reaches 90% in 0.73 s with 6% overshoot; a 0 -> 60 deg/s yaw-rate
 step reaches 90% in 0.11 s. These are the figures quoted in the README.
 
-The substep loop is scalar Python on purpose: for 4-vectors and 3x3 matrices, float arithmetic
-is several times faster than numpy calls, and the loop runs 24 times per control step per drone.
+``Quadrotor.substep`` is the reference model, one physics tick in PyBullet. The env flies whole
+control steps of both drones through ``sim.flight_step`` (the same autopilot and Bullet's
+rigid-body step as one compiled CasADi Function) whenever they stay clear of everything, and then
+sets the bodies' poses and velocities (``set_flight_state``); near the ground, the scenery or each
+other it steps PyBullet with ``substep`` as here, so contacts are Bullet's.
 """
 
 from __future__ import annotations
@@ -205,11 +208,57 @@ class Quadrotor:
         self._c = af.torque_coeff / af.thrust_coeff
         self._t_min = af.thrust_coeff * af.motor_speed_min**2
         self._t_max = af.thrust_coeff * af.motor_speed_max**2
+        # Bullet computes a body's inverse inertia in the world frame at the end of each tick it
+        # integrates, and a pose reset leaves it as it was: the first tick after creation uses the
+        # collision box's inertia (kept: the reference does so), and the first PyBullet tick after
+        # ``set_flight_state`` would use the orientation of the last tick PyBullet integrated, so
+        # that tick's torque is mapped through it (``_through_stale_inertia``).
+        self._ticked = False
+        self._stale_orn: tuple[float, float, float, float] | None = None
+        self._exact_orn: tuple[float, float, float, float] | None = None
 
     @property
     def velocity_loop_every(self) -> int:
         """Physics steps per velocity-loop update (the rate at which a new set-point matters)."""
         return self._vel_every
+
+    @property
+    def loop_phase(self) -> int:
+        """Physics ticks since the last velocity-loop update, modulo its period (0: it runs next tick)."""
+        return self._counter % self._vel_every
+
+    @property
+    def ticked(self) -> bool:
+        """Whether PyBullet has integrated this body since its creation (``sim.flight_step`` models
+        Bullet's ticks from then on)."""
+        return self._ticked
+
+    def flight_state(self) -> np.ndarray:
+        """The state vector ``sim.flight_step.STATE``: pose and velocities as PyBullet holds them
+        (the quaternion the last ``set_flight_state`` stored, which PyBullet reads back rounded),
+        rotor speeds and the autopilot's memory."""
+        pos, orn = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
+        lin, ang = p.getBaseVelocity(self.body, physicsClientId=self.client)
+        if self._exact_orn is not None:
+            orn = self._exact_orn
+        ax, ay, az = self._acc
+        return np.array((*pos, *orn, *lin, *ang, *self._w, self._ix, self._iy, self._iz, ax, ay, az, self._yaw_sp),
+                        dtype=np.float64)
+
+    def set_flight_state(self, x: np.ndarray, ticks: int) -> None:
+        """Take the state ``x`` (``sim.flight_step.STATE``) reached after ``ticks`` physics ticks:
+        the body's pose and velocities go to PyBullet, the rest to the autopilot and rotors."""
+        v = [float(c) for c in x]
+        if self._stale_orn is None:
+            self._stale_orn = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)[1]
+        self._exact_orn = (v[3], v[4], v[5], v[6])
+        p.resetBasePositionAndOrientation(self.body, v[0:3], self._exact_orn, physicsClientId=self.client)
+        p.resetBaseVelocity(self.body, v[7:10], v[10:13], physicsClientId=self.client)
+        self._w = v[13:17]
+        self._ix, self._iy, self._iz = v[17:20]
+        self._acc = (v[20], v[21], v[22])
+        self._yaw_sp = v[23]
+        self._counter += ticks
 
     def hide_from_cameras(self) -> None:
         """Stop drawing the body. The chaser hides from its own camera: its near-plane-clipped
@@ -340,5 +389,27 @@ class Quadrotor:
             r10 * mx + r11 * my + r12 * mz,
             r20 * mx + r21 * my + r22 * mz,
         )
+        if self._stale_orn is not None:
+            torque = _through_stale_inertia(torque, (qx, qy, qz, qw), self._stale_orn, af.inertia)
+        self._ticked, self._stale_orn, self._exact_orn = True, None, None
         p.applyExternalForce(body, -1, force, pos, p.WORLD_FRAME, physicsClientId=cid)
         p.applyExternalTorque(body, -1, torque, p.WORLD_FRAME, physicsClientId=cid)
+
+
+def _rotation(q: tuple[float, float, float, float]) -> np.ndarray:
+    x, y, z, w = q
+    return np.array([[1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
+                     [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
+                     [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)]])
+
+
+def _through_stale_inertia(torque: tuple[float, float, float], orn: tuple[float, float, float, float],
+                           stale: tuple[float, float, float, float],
+                           inertia: tuple[float, float, float]) -> tuple[float, float, float]:
+    """The torque that Bullet, holding the inverse inertia of orientation ``stale``, turns into the
+    angular impulse ``torque`` gives at orientation ``orn``: I_stale I_orn^-1 torque (world)."""
+    r, rs = _rotation(orn), _rotation(stale)
+    j = np.asarray(inertia, dtype=np.float64)
+    impulse = r @ ((r.T @ np.asarray(torque)) / j)
+    out = rs @ ((rs.T @ impulse) * j)
+    return (float(out[0]), float(out[1]), float(out[2]))

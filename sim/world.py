@@ -42,6 +42,7 @@ class World:
             raise SimulationError("could not open a PyBullet DIRECT client")
         self.physics_hz = physics_hz
         self._closed = False
+        self._contacts_current = True
 
     def reset(self, scenery: SceneryConfig, rng: np.random.Generator) -> SceneBodies:
         """Clear everything and lay down ground and a fresh seeded scenery."""
@@ -56,6 +57,7 @@ class World:
         self.scenery_top = GROUND_Z if plan.empty else float(plan.top)
         self.scenery_body: int | None = None
         self.bodies = SceneBodies(ground)
+        self._contacts_current = True
         return self.bodies
 
     def ensure_collision(self, lowest_z: float) -> None:
@@ -84,10 +86,19 @@ class World:
 
     def step(self) -> None:
         p.stepSimulation(physicsClientId=self.client)
+        self._contacts_current = True
+
+    def bodies_moved(self) -> None:
+        """The dynamic bodies were given new poses, every one clear of all other bodies, without a
+        physics step (``sim.flight_step``): the last step's contact points are stale, and
+        ``contacts`` reports none until the next step."""
+        self._contacts_current = False
 
     def contacts(self, body: int) -> list[tuple]:
         """Contacts of ``body`` from the last physics step (call ``ensure_collision`` before stepping
-        a body that may reach the scenery)."""
+        a body that may reach the scenery); none after ``bodies_moved``."""
+        if not self._contacts_current:
+            return []
         return p.getContactPoints(bodyA=body, physicsClientId=self.client)
 
     def first_hits(self, starts: np.ndarray, ends: np.ndarray) -> list[int]:
