@@ -200,6 +200,6 @@ class FpvCamera:
             shadow=0, renderer=self._renderer(client), physicsClientId=client, **extra,
         )
         rgb = cv2.cvtColor(np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4), cv2.COLOR_RGBA2RGB)  # 60x a slice copy
-        segm = np.array(np.reshape(seg, (h, w)), dtype=np.int32)
+        segm = np.asarray(seg, dtype=np.int32).reshape(h, w)  # PyBullet's own new array: no copy
         backdrop.paint(rgb, segm, cam_pos, r_wc, self._xn, self._yn, (x0, y0))
         return Frame(rgb, segm)

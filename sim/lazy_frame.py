@@ -5,6 +5,10 @@ rectangle alone (``FpvCamera.render(rect=...)``, scenery tiles outside its view 
 renders the full frame once, for a whole-frame search, a video or a data set. Without ``roi`` the
 first ``need`` renders the whole frame, as before regions existed. ``render_s`` is the wall time
 spent rendering, which a hardware profile must not bill to perception.
+
+The segmentation is kept only from a whole-frame render: ``frame()``, the one reader, renders the
+whole frame first, so the regions' segmentations would never be read (filling a frame-sized label
+buffer with -1 and copying each region's labels into it cost about 20 us a step).
 """
 
 from __future__ import annotations
@@ -33,7 +37,6 @@ class LazyFrame:
     def rgb(self) -> np.ndarray:
         if self._rgb is None:
             self._rgb = np.zeros((self.height, self.width, 3), dtype=np.uint8)
-            self._seg = np.full((self.height, self.width), -1, dtype=np.int32)
         return self._rgb
 
     def need(self, x0: float, y0: float, x1: float, y1: float) -> None:
@@ -64,11 +67,11 @@ class LazyFrame:
         part = self._render(rect)
         self.render_s += time.perf_counter() - t0
         x0, y0, x1, y1 = rect or (0, 0, self.width, self.height)
+        if rect is None:
+            self._seg = part.segmentation
         if rect is None and self._rgb is None:
-            self._rgb, self._seg = part.rgb, part.segmentation
-        else:
+            self._rgb = part.rgb
+        else:  # into the buffer that callers may hold
             self.rgb[y0:y1, x0:x1] = part.rgb
-            assert self._seg is not None
-            self._seg[y0:y1, x0:x1] = part.segmentation
         self._done.append((x0, y0, x1, y1))
         self.renders.append((x0, y0, x1, y1))
