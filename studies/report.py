@@ -67,12 +67,13 @@ def main(argv: list[str] | None = None) -> int:
     from controllers.atomic_files import write_text_atomic
     from studies.reporting.page_blocks import check_coverage, read_pages
     from studies.reporting.readme_blocks import replace_blocks
-    from studies.reporting.sections import SECTIONS
+    from studies.reporting.sections import sections
 
     pages = read_pages(page_files(args.pages))
-    check_coverage(pages, SECTIONS)
+    known = sections(args.root)
+    check_coverage(pages, known)
     names = list(dict.fromkeys(n for blocks in pages.values() for n in blocks[1]))
-    fresh = {name: SECTIONS[name](args.root) for name in names}
+    fresh = {name: known[name](args.root) for name in names}
     if args.check:
         for path, (_, current) in pages.items():
             for name, content in current.items():

@@ -28,3 +28,14 @@ result:
 regenerate:
   train:
   - none
+report:
+  block: camera_motion_heldout
+  table: ablation
+  label: before camera motion
+  pairs:
+    nominal:
+      variant: results/ablations/camera_motion_heldout/previous/nominal
+      default: results/ablations/camera_motion_heldout/default/nominal
+    high_amp:
+      variant: results/ablations/camera_motion_heldout/previous/high_amp
+      default: results/ablations/camera_motion_heldout/default/high_amp

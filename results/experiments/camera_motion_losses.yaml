@@ -24,3 +24,7 @@ result:
 regenerate:
   train:
   - none
+report:
+  block: camera_motion_losses
+  table: loss_summary
+  source: results/ablations/camera_motion_losses/why_lost.json

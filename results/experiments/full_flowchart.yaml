@@ -28,3 +28,11 @@ result:
 regenerate:
   train:
   - none
+report:
+  block: flowchart
+  table: ablation
+  label: paper's flowchart
+  pairs:
+    nominal:
+      variant: results/ablations/full_flowchart/nominal
+      default: results/full/nominal

@@ -65,3 +65,17 @@ result:
 regenerate:
   train:
   - none
+report:
+  block: before_camera_motion
+  table: ablation
+  label: before camera motion
+  pairs:
+    nominal:
+      variant: results/ablations/full_previous/nominal
+      default: results/full/nominal
+    low_amp:
+      variant: results/ablations/full_previous/low_amp
+      default: results/full/low_amp
+    high_amp:
+      variant: results/ablations/full_previous/high_amp
+      default: results/full/high_amp

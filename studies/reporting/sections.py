@@ -20,25 +20,22 @@ from studies.reporting.analysis_tables import (
 )
 from studies.reporting.bar_tables import BAR_KIND, bar_table, heldout_bar_table
 from studies.reporting.case_tables import (
-    ablation_table,
-    ablations_table,
     case_table,
     comparison_table,
     headline_table,
     plane_table,
     power_table,
 )
+from studies.reporting.experiment_blocks import experiment_blocks
 from studies.reporting.experiments import experiments_table, of_kind
-from studies.reporting.loss_tables import summary_table_from
 from studies.reporting.perception_tables import detector_table, perception_table
+from studies.reporting.sources import SourceError
 
 DISTRIBUTIONS = ("nominal", "low_amp", "high_amp")
 FULL = Path("results/full")
 PROJECTED = Path("results/projected")
 CONTROL = Path("results/control_analysis/summary.json")
 LATENCY = Path("results/latency")
-ABLATIONS = Path("results/ablations")
-HELDOUT = ABLATIONS / "camera_motion_heldout"  # both pipelines on the confirmation seeds
 
 
 def per_dist(root: Path, base: Path) -> dict[str, Path]:
@@ -52,23 +49,13 @@ def _bar_heldout(root: Path) -> str:
     return heldout_bar_table(root, SHIPPED_POLICY, bar["heldout_sets"], bar["bar"]["median_avg_distance_m"]["nominal"])
 
 
-SECTIONS: dict[str, Callable[[Path], str]] = {
+BUILT_IN: dict[str, Callable[[Path], str]] = {
     "sim_speed": lambda root: benchmark_table(root / "results/benchmarks/sim_speed.txt"),
     "controller_latency": lambda root: benchmark_table(root / "results/benchmarks/controller_latency.txt"),
     "kcf_speed": lambda root: benchmark_table(root / "results/benchmarks/kcf_speed.txt"),
     "detector_speed": lambda root: benchmark_table(root / "results/benchmarks/detector_speed.txt"),
     "case_full": lambda root: case_table(per_dist(root, FULL)),
     "case_projected": lambda root: case_table(per_dist(root, PROJECTED)),
-    "flowchart": lambda root: ablation_table(root / "results/ablations/full_flowchart/nominal", root / FULL / "nominal",
-                                             "paper's flowchart"),
-    "before_camera_motion": lambda root: ablations_table(
-        {d: (root / "results/ablations/full_previous" / d, f) for d, f in per_dist(root, FULL).items()},
-        "before camera motion"),
-    "camera_motion_heldout": lambda root: ablations_table(
-        {"nominal": (root / HELDOUT / "previous/nominal", root / HELDOUT / "default/nominal"),
-         "high_amp": (root / HELDOUT / "previous/high_amp", root / HELDOUT / "default/high_amp")},
-        "before camera motion"),
-    "camera_motion_losses": lambda root: summary_table_from(root / ABLATIONS / "camera_motion_losses/why_lost.json"),
     "planes": lambda root: plane_table({**{f"full {d}": f for d, f in per_dist(root, FULL).items()},
                                         **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
     "compare_full": lambda root: comparison_table(per_dist(root, FULL)),
@@ -90,6 +77,15 @@ SECTIONS: dict[str, Callable[[Path], str]] = {
     "detector": lambda root: detector_table(root / "results/detector/detector_eval.json"),
     "perception": lambda root: perception_table(root / "results/perception"),
 }
+
+
+def sections(root: Path) -> dict[str, Callable[[Path], str]]:
+    """Every block the report fills: the built-in ones and those the experiment files declare."""
+    declared = experiment_blocks(root)
+    clash = sorted(set(declared) & set(BUILT_IN))
+    if clash:
+        raise SourceError(f"an experiment file declares block {clash[0]!r}, which the report already fills")
+    return {**BUILT_IN, **declared}
 
 
 def figure_studies(root: Path) -> list[Path]:

@@ -10,7 +10,9 @@ from cli_scripts import ROOT, command
 
 from studies.reporting.experiments import experiments
 from studies.reporting.readme_blocks import BlockError, block_text, replace_blocks
-from studies.reporting.sections import SECTIONS
+from studies.reporting.sections import sections
+
+SECTIONS = sections(ROOT)
 
 
 def _check(*args: str) -> subprocess.CompletedProcess:
