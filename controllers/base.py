@@ -13,7 +13,7 @@ from typing import Any, ClassVar, Generic, TypeVar
 
 import numpy as np
 
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 from perception.box import BoundingBox
 from perception.camera_model import CameraIntrinsics
 
@@ -55,6 +55,7 @@ class Limits:
     yaw_rate_deg: float = 60.0
 
     def __post_init__(self) -> None:
+        check_floats(self)
         for name in ("vx", "vy", "vz", "yaw_rate_deg"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):

@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass, field
 
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 from perception.estimator import EstimatorConfig, TargetEstimator
 
 
@@ -42,6 +42,7 @@ class EkfIbvsConfig:
     estimator: EstimatorConfig = field(default_factory=EstimatorConfig)
 
     def __post_init__(self) -> None:
+        check_floats(self)
         for name in ("k_psi", "k_y", "k_z", "k_x", "feedforward", "search_yaw_fraction"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):

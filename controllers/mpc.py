@@ -40,7 +40,7 @@ import casadi as ca
 import numpy as np
 
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 from perception.estimator import EstimatorConfig, TargetEstimator
 
 
@@ -66,6 +66,7 @@ class MpcConfig:
     estimator: EstimatorConfig = field(default_factory=EstimatorConfig)
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if self.horizon < 2:
             raise ConfigError(f"mpc.horizon={self.horizon} is invalid: allowed >= 2")
         for name in ("step", "tau_velocity", "budget_ms"):

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from controllers.base import Limits, Measurement
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 from perception.camera_model import CameraIntrinsics
 
 FEATURES = ("xmin", "ymin", "xmax", "ymax", "d", "vx", "vy", "vz", "yaw")
@@ -32,6 +32,7 @@ class ObservationConfig:
     range_scale: float = 50.0
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if self.history < 1:
             raise ConfigError(f"observation.history={self.history} is invalid: allowed >= 1")
         if not self.range_scale > 0:

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
 from controllers.pid_terms import PidTerm
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 
 
 @dataclass(frozen=True)
@@ -51,6 +51,7 @@ class PidConfig:
     target_width: float = 0.57
 
     def __post_init__(self) -> None:
+        check_floats(self)
         for name, value in self.__dict__.items():
             if isinstance(value, float) and not (math.isfinite(value) and value >= 0):
                 raise ConfigError(f"pid.{name}={value} is invalid: allowed a finite value >= 0")

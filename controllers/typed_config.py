@@ -4,9 +4,10 @@ Every config in chasebench is a dataclass with defaults. This module turns mappi
 or ``--set a.b=1`` overrides) into those dataclasses, refusing unknown keys and wrong types with a
 message that names the key and what is allowed.
 
-One rule for every float: a value must be finite (NaN and infinities are refused with the field's
-dotted name), except in a field declared with ``inf_means_off(default)``, whose documentation says
-that infinity turns its feature off: it takes ``+inf`` too (never NaN, never ``-inf``).
+One rule for every float: a value must be finite. ``from_dict`` refuses NaN and infinities with the
+field's dotted name; every config dataclass also calls ``check_floats`` first in its ``__post_init__``
+(``perception.finite_floats``), so a direct construction or ``dataclasses.replace`` refuses them too,
+naming the class and field.
 """
 
 from __future__ import annotations
@@ -23,6 +24,9 @@ from typing import Any, TypeVar
 
 import yaml
 
+from perception import finite_floats
+from perception.finite_floats import invalid_float
+
 T = TypeVar("T")
 # YAML 1.1 (PyYAML) reads 1e-3 and 1E5 as strings: a float field takes them as the numbers they are
 _FLOAT_TEXT = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
@@ -32,26 +36,17 @@ class ConfigError(ValueError):
     """A configuration value, key or file is invalid; the message names it and what is allowed."""
 
 
-INF_MEANS_OFF = "chasebench.inf_means_off"  # field metadata: +inf is a documented setting ("off")
-
-
-def inf_means_off(default: float) -> Any:
-    """A float field that takes ``+inf`` to mean "off" (say so in the class's docstring); NaN and
-    ``-inf`` are still refused. Use as ``limit: float = inf_means_off(math.inf)``."""
-    return dataclasses.field(default=default, metadata={INF_MEANS_OFF: True})
-
-
-def allows_infinity(field: dataclasses.Field[Any]) -> bool:
-    """Whether the float field was declared with ``inf_means_off``."""
-    return bool(field.metadata.get(INF_MEANS_OFF, False))
-
-
-def checked_float(number: float, where: str, infinity_ok: bool = False) -> float:
-    """``number`` if finite (or ``+inf`` where ``infinity_ok``), else ``ConfigError`` naming ``where``."""
-    if math.isfinite(number) or (infinity_ok and number == math.inf):
+def checked_float(number: float, where: str) -> float:
+    """``number`` if finite, else ``ConfigError`` naming ``where``."""
+    if math.isfinite(number):
         return number
-    allowed = "a finite number or .inf (off)" if infinity_ok else "a finite number"
-    raise ConfigError(f"{where}={number!r} is invalid: allowed {allowed}")
+    raise ConfigError(invalid_float(where, number))
+
+
+def check_floats(config: Any) -> None:
+    """``ConfigError`` naming ``Class.field`` at a NaN or an infinity in dataclass ``config``: every
+    config dataclass outside perception calls this first in its ``__post_init__``."""
+    finite_floats.check_floats(config, ConfigError)
 
 
 def error_line(exc: BaseException) -> str:
@@ -69,7 +64,7 @@ def _field_types(cls: type) -> dict[str, Any]:
     return typing.get_type_hints(cls)
 
 
-def _coerce(value: Any, tp: Any, where: str, infinity_ok: bool = False) -> Any:
+def _coerce(value: Any, tp: Any, where: str) -> Any:
     origin = typing.get_origin(tp)
     args = typing.get_args(tp)
     if tp is Any:
@@ -82,7 +77,7 @@ def _coerce(value: Any, tp: Any, where: str, infinity_ok: bool = False) -> Any:
             if arg is type(None):
                 continue
             try:
-                return _coerce(value, arg, where, infinity_ok)
+                return _coerce(value, arg, where)
             except ConfigError as exc:
                 errors.append(str(exc))
         raise ConfigError(errors[0] if errors else f"{where}: invalid value {value!r}")
@@ -102,10 +97,9 @@ def _coerce(value: Any, tp: Any, where: str, infinity_ok: bool = False) -> Any:
         if origin is tuple and args and args[-1] is not Ellipsis:
             if len(value) != len(args):
                 raise ConfigError(f"{where}: expected {len(args)} items, got {len(value)}")
-            return tuple(_coerce(v, a, f"{where}[{i}]", infinity_ok)
-                         for i, (v, a) in enumerate(zip(value, args, strict=False)))
+            return tuple(_coerce(v, a, f"{where}[{i}]") for i, (v, a) in enumerate(zip(value, args, strict=False)))
         item = args[0] if args else Any
-        seq = [_coerce(v, item, f"{where}[{i}]", infinity_ok) for i, v in enumerate(value)]
+        seq = [_coerce(v, item, f"{where}[{i}]") for i, v in enumerate(value)]
         return tuple(seq) if origin is tuple or tp is tuple else seq
     if origin is dict or tp is dict:
         if not isinstance(value, Mapping):
@@ -121,13 +115,13 @@ def _coerce(value: Any, tp: Any, where: str, infinity_ok: bool = False) -> Any:
         return value
     if tp is float:
         if isinstance(value, str) and _FLOAT_TEXT.match(value.strip()):
-            return checked_float(float(value), where, infinity_ok)
+            return checked_float(float(value), where)
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ConfigError(f"{where}={value!r} is invalid: expected a number")
         try:
-            return checked_float(float(value), where, infinity_ok)
+            return checked_float(float(value), where)
         except OverflowError:  # an int beyond float's range
-            raise ConfigError(f"{where}={value!r} is invalid: allowed a finite number") from None
+            raise ConfigError(invalid_float(where, value)) from None
     if tp is str:
         if not isinstance(value, str):
             raise ConfigError(f"{where}={value!r} is invalid: expected a string")
@@ -145,10 +139,7 @@ def from_dict(cls: type[T], data: Mapping[str, Any], where: str = "") -> T:
             f"unknown config key {prefix}{unknown[0]}: allowed keys are {', '.join(sorted(names))}"
         )
     hints = _field_types(cls)
-    fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]  # T is a dataclass
-    kwargs = {}
-    for key, value in data.items():
-        kwargs[key] = _coerce(value, hints[key], f"{where}.{key}" if where else key, allows_infinity(fields[key]))
+    kwargs = {key: _coerce(value, hints[key], f"{where}.{key}" if where else key) for key, value in data.items()}
     try:
         return cls(**kwargs)
     except (TypeError, ValueError) as exc:

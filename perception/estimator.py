@@ -39,6 +39,7 @@ from scipy.stats import chi2
 
 from perception.box import BoundingBox
 from perception.camera_model import CameraIntrinsics
+from perception.finite_floats import check_floats
 
 _R_BODY_FROM_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
 
@@ -59,6 +60,7 @@ class EstimatorConfig:
     latency: Literal["retrodiction", "as_current"] = "retrodiction"
 
     def __post_init__(self) -> None:
+        check_floats(self)
         for name in ("accel_std", "pixel_std", "range_std_frac", "box_range_std_frac", "target_width",
                      "init_velocity_std", "max_position_var"):
             if not getattr(self, name) > 0:

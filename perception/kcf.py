@@ -47,6 +47,7 @@ import numpy as np
 
 from perception.box import BoundingBox
 from perception.confidence import apce
+from perception.finite_floats import check_floats
 
 _INVERSE = cv2.DFT_REAL_OUTPUT | cv2.DFT_SCALE  # cv2.idft of a packed spectrum, scaled like numpy's
 
@@ -64,6 +65,7 @@ class KcfConfig:
     scale_weight: float = 0.95
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if not (self.scale_step >= 1 and 0 < self.scale_weight <= 1):
             raise ValueError(f"kcf.scale_step={self.scale_step}, scale_weight={self.scale_weight}: allowed "
                              "scale_step >= 1 (1: no scale search) and 0 < scale_weight <= 1")

@@ -43,6 +43,7 @@ from perception.box import BoundingBox, Detection
 from perception.camera_motion import CameraMotion
 from perception.confidence import Template, box_patch, patch_rect
 from perception.detector import DETECTION_THRESHOLD, Detector
+from perception.finite_floats import check_floats
 from perception.kcf import Kcf, KcfConfig, KcfResult
 from perception.pixels import Pixels, WholeFrame
 from perception.tracking import Tracker
@@ -93,6 +94,7 @@ class PipelineConfig:
     lost_search_every: int = 2
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if not 0 < self.threshold < 1:
             raise ValueError(f"pipeline.threshold={self.threshold} is invalid: allowed (0, 1)")
         if self.physics_px <= 0 or self.apce_ratio <= 0 or self.apce_min < 0:

@@ -24,6 +24,7 @@ from torch import nn
 
 from perception.box import BoundingBox, Detection
 from perception.detector import CorruptDetectorWeightsError, Detector, WeightsError
+from perception.finite_floats import check_floats
 from perception.weights_file import CARD_KEY, sha256_file, verify_weights
 
 STRIDES = (8, 16)
@@ -34,6 +35,9 @@ class YoloConfig:
     widths: tuple[int, ...] = (8, 16, 32, 64)
     neck: int = 32
     max_log_size: float = 3.5  # box side at most stride * e^3.5 (265 px at stride 8)
+
+    def __post_init__(self) -> None:
+        check_floats(self)
 
 
 def _block(c_in: int, c_out: int, stride: int) -> nn.Sequential:

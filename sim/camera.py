@@ -27,7 +27,7 @@ from typing import Literal
 import cv2
 import numpy as np
 
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 from perception.camera_model import CameraIntrinsics
 from sim.backdrop import Backdrop
 from sim.bullet import pybullet as p
@@ -54,6 +54,7 @@ class CameraConfig:
     roi: bool = True
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if not 0.0 < self.hfov_deg < 180.0:
             raise ConfigError(f"camera.hfov_deg={self.hfov_deg} is invalid: allowed 0 < hfov_deg < 180")
         if not (0 < self.width <= MAX_SIDE_PX and 0 < self.height <= MAX_SIDE_PX):
@@ -76,6 +77,9 @@ class Lighting:
     ambient: float = 0.6
     diffuse: float = 0.35
     specular: float = 0.05
+
+    def __post_init__(self) -> None:
+        check_floats(self)
 
     def kwargs(self) -> dict:
         return {"lightDirection": self.direction, "lightColor": self.color, "lightAmbientCoeff": self.ambient,

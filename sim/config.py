@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 from controllers.base import Limits
 from controllers.observation import ObservationConfig
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 from perception.detector import DETECTION_THRESHOLD
 from perception.pipeline import PipelineConfig
 from perception.plugins import UnknownPluginError
@@ -43,6 +43,7 @@ class ScenarioConfig:
     limits: Limits = field(default_factory=Limits)
 
     def __post_init__(self) -> None:
+        check_floats(self)
         distribution(self.distribution)
         if not (math.isfinite(self.dt) and self.dt > 0):
             raise ConfigError(f"scenario.dt={self.dt} is invalid: allowed a finite value > 0")
@@ -90,6 +91,7 @@ class EnvConfig:
     hardware: str = "none"  # perception compute profile (sim.compute): none = no latency, as the paper
 
     def __post_init__(self) -> None:
+        check_floats(self)
         compute_profile(self.hardware)
         if self.perception not in FRONT_ENDS:
             try:

@@ -36,7 +36,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from controllers.atomic_files import write_text_atomic
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 from perception.box import BoundingBox
 from sim.backdrop import Backdrop
 from sim.bullet import pybullet as p
@@ -62,6 +62,7 @@ class TrainSetConfig:
     seed: int = 1
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if self.frames < 1 or self.scenes < 1:
             raise ConfigError(f"frames={self.frames}, scenes={self.scenes}: allowed >= 1")
         if not 0 <= self.empty_fraction <= 1:
@@ -84,6 +85,7 @@ class EvalSetConfig:
     seed: int = 900_000
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if self.sequences_per_case < 1 or self.frames_per_sequence < 1:
             raise ConfigError("sequences_per_case and frames_per_sequence must be >= 1")
         if not self.dt > 0 or not self.operator_lag > 0:

@@ -18,7 +18,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 from perception.box import Detection
 from perception.camera_model import CameraIntrinsics
 from perception.camera_motion import CameraMotion
@@ -47,6 +47,7 @@ class DetectorConfig:
     options: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if not 0 < self.threshold < 1:
             raise ConfigError(f"detector.threshold={self.threshold} is invalid: allowed (0, 1)")
         if self.threads < 1:

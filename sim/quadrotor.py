@@ -26,7 +26,7 @@ from importlib import resources
 import numpy as np
 
 from controllers.base import VelocityCommand
-from controllers.typed_config import ConfigError, from_dict, load_yaml
+from controllers.typed_config import ConfigError, check_floats, from_dict, load_yaml
 from sim.bullet import pybullet as p
 
 GRAVITY = 9.81
@@ -50,6 +50,7 @@ class AirframeParams:
     body_half_extents: tuple[float, float, float] = (0.07, 0.07, 0.04)
 
     def __post_init__(self) -> None:
+        check_floats(self)
         for name in ("mass", "diagonal", "thrust_coeff", "torque_coeff", "motor_speed_max",
                      "motor_time_constant", "rotor_radius"):
             if not getattr(self, name) > 0:
@@ -80,6 +81,9 @@ class AutopilotGains:
     rate_p_yaw: float = 15.0
     rate_max_rp_deg: float = 220.0
     rate_max_yaw_deg: float = 120.0
+
+    def __post_init__(self) -> None:
+        check_floats(self)
 
 
 @dataclass(frozen=True)

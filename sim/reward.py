@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 from perception.box import BoundingBox
 from perception.camera_model import CameraIntrinsics
 
@@ -26,6 +26,7 @@ class RewardConfig:
     alignment_norm: Literal["half_diagonal", "diagonal"] = "half_diagonal"
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if self.alpha_1 < 0 or self.alpha_2 < 0:
             raise ConfigError(f"reward alphas ({self.alpha_1}, {self.alpha_2}) are invalid: allowed >= 0")
 

@@ -18,7 +18,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 
 ATLAS_CELLS = 4  # the atlas is a 4 x 4 grid of colour swatches
 _SWATCHES = (
@@ -46,6 +46,7 @@ class SceneryConfig:
     sky_zenith: tuple[int, int, int] = (96, 142, 206)
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if self.trees < 0 or self.bushes < 0:
             raise ConfigError(f"scenery counts trees={self.trees}, bushes={self.bushes}: allowed >= 0")
         if not self.radius > 0:

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 from perception.box import BoundingBox, Detection
 from perception.detector import DETECTION_THRESHOLD
 from sim.camera import FpvCamera
@@ -111,6 +111,7 @@ class DetectorErrorModel:
     confidence_threshold: float = DETECTION_THRESHOLD
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if not 0.0 <= self.p_max <= 1.0:
             raise ConfigError(f"sensing.p_max={self.p_max} is invalid: allowed 0 <= p_max <= 1")
         if not 0.0 <= self.false_positive_rate <= 1.0:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, check_floats
 
 
 @dataclass(frozen=True)
@@ -27,6 +27,7 @@ class WindConfig:
     tau: float = 3.0
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if self.sigma_xy < 0 or self.sigma_z < 0:
             raise ConfigError(f"wind sigma ({self.sigma_xy}, {self.sigma_z}) is invalid: allowed >= 0")
         if not self.tau > 0:

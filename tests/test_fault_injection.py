@@ -194,20 +194,35 @@ def test_nan_is_refused_in_every_float_field_of_every_config_by_its_dotted_name(
     assert checked > 60  # the env's, the controllers', the study's and the trainers' float fields
 
 
-def test_infinity_is_refused_unless_the_field_says_it_means_off():
-    from controllers.typed_config import inf_means_off
+VALUES = {"VelocityCommand", "RewardTerms"}  # a step's command and reward, not configs: the env checks them
 
-    @dataclasses.dataclass(frozen=True)
-    class Limits:
-        """``ceiling``: metres; ``.inf`` turns the ceiling off."""
 
-        gain: float = 1.0
-        ceiling: float = inf_means_off(math.inf)
+def _non_finite(cls: type, bad: float) -> dict[str, object]:
+    """Each top-level float field of ``cls`` -> ``bad`` in that field's shape (every item of a list)."""
+    out: dict[str, object] = {}
+    for path, nan in _float_paths(cls):
+        if len(path) == 1:
+            out[path[0]] = [bad] * len(nan) if isinstance(nan, list) else bad
+    return out
 
-    for bad in ({"gain": math.inf}, {"gain": "1e999"}, {"ceiling": math.nan}, {"ceiling": -math.inf}):
-        with pytest.raises(ConfigError, match=r"limits\.(gain|ceiling)=.* is invalid: allowed a finite number"):
-            from_dict(Limits, bad, "limits")
-    assert from_dict(Limits, {"ceiling": math.inf}, "limits").ceiling == math.inf
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_every_config_refuses_non_finite_floats_however_it_is_built(bad):
+    classes = [c for c in _config_classes() if c.__name__ not in VALUES]
+    checked = 0
+    for cls in classes:
+        default = cls()
+        for name, value in _non_finite(cls, bad).items():
+            shown = rf"({cls.__name__}\.)?{name}(\[0\])?={bad!r}"  # StudySpec's budget: its own check
+            built = tuple(value) if isinstance(getattr(default, name), tuple) else value
+            with pytest.raises(ValueError, match=rf"^{shown} is invalid: allowed"):
+                dataclasses.replace(default, **{name: built})
+            with pytest.raises(ValueError, match=rf"^{shown} is invalid"):
+                cls(**{name: built})
+            with pytest.raises(ConfigError, match=rf"^cfg\.{name}(\[0\])?={bad!r} is invalid"):
+                from_dict(cls, {name: value}, "cfg")
+            checked += 1
+    assert checked > 150  # the env's, the controllers', the perception's, the study's and the trainers'
 
 
 @pytest.mark.parametrize("key, value", [("wind.sigma_xy", math.nan), ("scenario.desired_distance", math.inf),
@@ -216,6 +231,12 @@ def test_non_finite_env_values_are_refused_by_the_study(key, value):
     section, name = key.split(".")
     with pytest.raises(ConfigError, match=rf"^env\.{key}=(nan|inf) is invalid"):
         StudySpec(env={section: {name: value}})
+
+
+@pytest.mark.parametrize("budget", [True, False, math.inf, math.nan, 0, -1.0, "1"])
+def test_a_step_budget_is_a_finite_number_of_seconds_above_0_not_a_bool(budget):
+    with pytest.raises(ConfigError, match=rf"^step_budget_s={budget!r} is invalid: allowed > 0 seconds"):
+        StudySpec(step_budget_s=budget)
 
 
 # ---------------------------------------------------------------------------------- command lines

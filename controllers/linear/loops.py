@@ -34,6 +34,7 @@ from controllers.base import Limits
 from controllers.ekf_ibvs import EkfIbvsConfig
 from controllers.linear.autopilot import AutopilotModel
 from controllers.pid import PidConfig
+from controllers.typed_config import check_floats
 
 Axis = Literal["horizontal", "vertical"]
 Latency = Literal["retrodiction", "as_current"]
@@ -102,6 +103,9 @@ class LoopSetup:
     dt: float = 0.1
     delay_steps: int = 0
     limits: Limits = field(default_factory=Limits)
+
+    def __post_init__(self) -> None:
+        check_floats(self)
 
 
 @dataclass

@@ -7,7 +7,7 @@ import os
 from dataclasses import dataclass, field
 from typing import Any
 
-from controllers.typed_config import ConfigError, merge, to_dict
+from controllers.typed_config import ConfigError, check_floats, merge, to_dict
 from sim.config import EnvConfig
 from sim.maneuvers import distribution
 from studies.harness.episode_log import SAVE_CHOICES
@@ -56,6 +56,7 @@ class StudySpec:
             raise ConfigError(f"seed={self.seed} is invalid: allowed >= 0")
         distribution(self.distribution)
         check_step_budget(self.step_budget_s)
+        check_floats(self)  # after the budget's own check, whose message names --step-budget
         if self.executor not in EXECUTORS:
             raise ConfigError(f"executor={self.executor!r} is invalid: allowed {', '.join(EXECUTORS)}")
         if self.ray_address and self.executor != "ray":

@@ -17,8 +17,8 @@ from controllers.typed_config import ConfigError
 
 def check_step_budget(seconds: float) -> None:
     """The hang guard is always on: a budget is a finite number of seconds above 0 (infinity or NaN
-    would turn it off unnoticed)."""
-    if not (isinstance(seconds, int | float) and math.isfinite(seconds) and seconds > 0):
+    would turn it off unnoticed; ``True`` is no number of seconds, though Python counts it as 1)."""
+    if isinstance(seconds, bool) or not (isinstance(seconds, int | float) and math.isfinite(seconds) and seconds > 0):
         raise ConfigError(f"step_budget_s={seconds!r} is invalid: allowed > 0 seconds, finite (--step-budget)")
 
 
@@ -28,11 +28,12 @@ class StepBudgetError(TimeoutError):
 
 @contextmanager
 def step_budget(seconds: float) -> Iterator[None]:
-    """Interrupt the block after ``seconds`` (SIGALRM; main thread of a POSIX process only). Where
+    """Interrupt the block after ``seconds``, a budget ``check_step_budget`` accepted (SIGALRM; main
+    thread of a POSIX process only). Where
     signals are not available, or the controller is stuck in C code that does not return to Python,
     the caller still checks the elapsed time afterwards."""
     usable = hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
-    if not usable or not math.isfinite(seconds):
+    if not usable:
         yield
         return
 

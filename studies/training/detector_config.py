@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from controllers.typed_config import check_floats
+
 
 @dataclass(frozen=True)
 class TrainConfig:
@@ -19,3 +21,6 @@ class TrainConfig:
     scale: tuple[float, float] = (0.6, 1.6)
     swap_prob: float = 0.3
     seed: int = 0
+
+    def __post_init__(self) -> None:
+        check_floats(self)

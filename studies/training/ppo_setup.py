@@ -42,7 +42,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 from controllers.actions import PAPER_YAW_FRACTION
 from controllers.policy_file import read_state_dict
 from controllers.ppo import ObservationNormalization, PolicyCard, read_card
-from controllers.typed_config import ConfigError, from_dict, load_yaml, merge
+from controllers.typed_config import ConfigError, check_floats, from_dict, load_yaml, merge
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
 from sim.env import ActiveTrackingEnv, Truth
@@ -71,6 +71,7 @@ class PpoHyperparameters:
     lr_schedule: str = "constant"  # "linear": from learning_rate down to 0 at the run's last step
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if self.lr_schedule not in LR_SCHEDULES:
             raise ConfigError(f"sb3.lr_schedule={self.lr_schedule!r} is invalid: allowed {', '.join(LR_SCHEDULES)}")
         for name in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
@@ -142,6 +143,7 @@ class TrainingOptions:
     desired_distance: float = 0.0
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if not (math.isfinite(self.desired_distance) and self.desired_distance >= 0):
             raise ConfigError(f"training.desired_distance={self.desired_distance} is invalid: allowed a number "
                               f"> 0 (metres), or 0 for the task's d*")
@@ -216,6 +218,7 @@ class TrainingSetup:
     init_sha256: str = ""  # of that file, so the run names exactly what it started from
 
     def __post_init__(self) -> None:
+        check_floats(self)
         if bool(self.init) != bool(self.init_sha256):
             raise ConfigError("init and init_sha256 go together: give --init PATH and the trainer records its hash")
         if self.init and self.training.normalize_observation:
