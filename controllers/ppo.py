@@ -30,7 +30,7 @@ from controllers.base import Controller, ControllerContext, Measurement, Velocit
 from controllers.observation import ObservationBuilder, ObservationConfig
 from controllers.policy_file import CorruptPolicyError, PolicyError, build_policy, infer_network, read_state_dict
 from controllers.typed_config import ConfigError, read_text_file
-from perception.weights_file import CARD_KEY, verify_weights
+from perception.weights_file import CARD_KEY, card_digest, check_sha256
 
 __all__ = ["CARD_FORMAT", "SHIPPED_POLICY", "CorruptPolicyError", "ObservationNormalization", "PolicyCard",
            "PolicyError", "PpoConfig", "PpoPolicy", "load_card", "load_policy", "read_card"]
@@ -112,10 +112,7 @@ class PolicyCard:
                 raise PolicyError(f"{where}: normalization has {len(normalization.mean)} entries; "
                                   f"the observation has {observation.history * 9}")
             network = data.get("network") or {}
-            digest = data.get(CARD_KEY)
-            if digest is not None and not (isinstance(digest, str) and len(digest) == 64
-                                           and all(c in "0123456789abcdef" for c in digest.lower())):
-                raise PolicyError(f"{where}: {CARD_KEY}={digest!r} is invalid: allowed 64 hex digits")
+            digest = card_digest(data, where, PolicyError)
             return cls(observation, float(actions["linear_fraction"]), float(actions["yaw_fraction"]),
                        dict(data.get("training", {})), normalization, str(network.get("activation", "tanh")),
                        {k: [int(w) for w in network[k]] for k in ("pi", "vf") if k in network} or None,
@@ -150,8 +147,9 @@ def read_card(path: Path) -> PolicyCard:
 def load_policy(path: Path, card: PolicyCard) -> Any:
     """SB3's actor-critic network with the weights in ``path`` (tensors only), its input size checked
     against the card's observation and its output against the 13 actions. The file must have the
-    sha256 its card records (where the card records one) and intact archive CRCs."""
-    verify_weights(path, card.weights_sha256, "policy", card_path(path), CorruptPolicyError)
+    sha256 its card records (where the card records one) and intact archive CRCs (which
+    ``read_state_dict`` checks)."""
+    check_sha256(path, card.weights_sha256, "policy", card_path(path), CorruptPolicyError)
     state = read_state_dict(path)
     spec = infer_network(state, card.activation)
     n_obs = card.observation.history * 9

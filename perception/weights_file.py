@@ -25,6 +25,11 @@ class CorruptWeightsError(ValueError):
         super().__init__(message)
         self.path = path
 
+    def __reduce__(self) -> tuple[type[CorruptWeightsError], tuple[str, Path]]:
+        """Rebuilt from ``__init__``'s arguments (not ``args``, which lack the path), so that it
+        unpickles where a worker process sends it."""
+        return type(self), (self.args[0], self.path)
+
 
 def sha256_file(path: Path) -> str:
     """The hex sha256 of a file's bytes."""
@@ -51,14 +56,31 @@ def check_archive(path: Path, what: str, error: type[CorruptWeightsError] = Corr
                     f"(bytes changed since it was written)", path)
 
 
+def card_digest(card: object, where: str, error: type[Exception]) -> str | None:
+    """The ``weights_sha256`` that the model card's JSON object ``card`` records, None where it records
+    none; anything but 64 hex digits raises ``error`` naming ``where``, the card."""
+    digest = card.get(CARD_KEY) if isinstance(card, dict) else None
+    if digest is not None and not (isinstance(digest, str) and len(digest) == 64
+                                   and all(c in "0123456789abcdef" for c in digest.lower())):
+        raise error(f"{where}: {CARD_KEY}={digest!r} is invalid: allowed 64 hex digits")
+    return digest
+
+
+def check_sha256(path: Path, expected_sha256: str | None, what: str, card: Path | None = None,
+                 error: type[CorruptWeightsError] = CorruptWeightsError) -> None:
+    """Refuse ``path`` unless its sha256 is ``expected_sha256`` (the card's record; None: no check)."""
+    if expected_sha256 is None:
+        return
+    actual = sha256_file(path)
+    if actual != expected_sha256.lower():
+        where = f" in {card}" if card is not None else ""
+        raise error(f"{what} {path} is corrupt or not the one its model card describes: sha256 "
+                    f"{actual[:16]}..., the card{where} records {expected_sha256[:16]}...", path)
+
+
 def verify_weights(path: Path, expected_sha256: str | None, what: str, card: Path | None = None,
                    error: type[CorruptWeightsError] = CorruptWeightsError) -> None:
     """Refuse ``path`` unless its archive's CRCs hold and, when ``expected_sha256`` is given (the
     card's record), its sha256 is that one. ``what`` names the kind of file in the message."""
-    if expected_sha256 is not None:
-        actual = sha256_file(path)
-        if actual != expected_sha256.lower():
-            where = f" in {card}" if card is not None else ""
-            raise error(f"{what} {path} is corrupt or not the one its model card describes: sha256 "
-                        f"{actual[:16]}..., the card{where} records {expected_sha256[:16]}...", path)
+    check_sha256(path, expected_sha256, what, card, error)
     check_archive(path, what, error)

@@ -25,7 +25,7 @@ from torch import nn
 from perception.box import BoundingBox, Detection
 from perception.detector import CorruptDetectorWeightsError, Detector, WeightsError
 from perception.finite_floats import check_floats
-from perception.weights_file import CARD_KEY, sha256_file, verify_weights
+from perception.weights_file import card_digest, verify_weights
 
 STRIDES = (8, 16)
 
@@ -129,10 +129,7 @@ def card_sha256(weights: Path) -> str | None:
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise WeightsError(f"model card {card} of detector weights {weights} is unreadable "
                            f"({type(exc).__name__}: {exc})") from None
-    digest = data.get(CARD_KEY) if isinstance(data, dict) else None
-    if digest is not None and not isinstance(digest, str):
-        raise WeightsError(f"model card {card}: {CARD_KEY}={digest!r} is invalid: allowed 64 hex digits")
-    return digest
+    return card_digest(data, f"model card {card}", WeightsError)
 
 
 def load_model(path: str | Path) -> tuple[YoloTiny, dict]:
@@ -315,13 +312,3 @@ def export_onnx(model: YoloTiny, path: str | Path, height: int = 304, width: int
         warnings.simplefilter("ignore", DeprecationWarning)
         torch.onnx.export(model, (dummy,), str(path), input_names=["image"], output_names=["p8", "p16"],
                           dynamic_axes={"image": {2: "h", 3: "w"}}, opset_version=17, dynamo=False)
-
-
-def write_model_card(path: str | Path, meta: dict, weights: str | Path | None = None) -> None:
-    """The card ``path`` (JSON): ``meta`` and the sha256 of ``weights`` (default: the ``.pt`` of the
-    card's name), which ``load_model`` checks; written whole or not at all."""
-    path = Path(path)
-    weights = Path(weights) if weights is not None else path.with_suffix(".pt")
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps({**meta, CARD_KEY: sha256_file(weights)}, indent=2) + "\n")
-    tmp.replace(path)

@@ -24,6 +24,7 @@ import sys
 import time
 from dataclasses import asdict
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from tqdm import tqdm
@@ -31,9 +32,12 @@ from tqdm import tqdm
 from studies.harness.cli import OneLineParser, fail, run_cli
 from studies.training.detector_config import TrainConfig
 
+PROG = "train_detector.py"
+CHECKPOINT_KEYS = ("model", "opt", "sched", "epoch", "best", "history")  # what last.pt holds
+
 
 def parser() -> OneLineParser:
-    p = OneLineParser(prog="train_detector.py", description=__doc__.split("\n\n")[0])
+    p = OneLineParser(prog=PROG, description=__doc__.split("\n\n")[0])
     p.add_argument("--train", type=Path, default=Path("data/detector/train"))
     p.add_argument("--val", type=Path, default=Path("data/detector/val"))
     p.add_argument("--epochs", type=int, default=TrainConfig.epochs)
@@ -48,23 +52,64 @@ def parser() -> OneLineParser:
     return p
 
 
+def resume(last: Path, model: Any, opt: Any, sched: Any) -> tuple[int, float, list[dict[str, Any]]]:
+    """The epoch, best validation AP50 and history in ``last``, whose states are loaded into ``model``,
+    ``opt`` and ``sched``. Its archive's CRCs are checked first (``torch.load`` does not), so a missing,
+    corrupt or foreign checkpoint is one line and exit status 2, never a traceback."""
+    import torch
+
+    from perception.weights_file import CorruptWeightsError, verify_weights
+
+    if not last.is_file():
+        fail(PROG, f"--resume: {last} does not exist")
+    try:
+        verify_weights(last, None, "--resume: checkpoint")
+    except CorruptWeightsError as exc:
+        fail(PROG, str(exc))
+    try:  # tensors and plain containers only: a checkpoint cannot run code when it is read
+        ckpt = torch.load(last, map_location="cpu", weights_only=True)
+    except (pickle.UnpicklingError, RuntimeError, EOFError, OSError) as exc:
+        fail(PROG, f"--resume: {last} is not a readable checkpoint ({type(exc).__name__})")
+    missing = [k for k in CHECKPOINT_KEYS if k not in ckpt] if isinstance(ckpt, dict) else list(CHECKPOINT_KEYS)
+    if missing:
+        fail(PROG, f"--resume: {last} is not a train_detector.py checkpoint: it lacks {', '.join(missing)} "
+             f"(allowed the last.pt this command writes, with {', '.join(CHECKPOINT_KEYS)})")
+    epoch, best, history = ckpt["epoch"], ckpt["best"], ckpt["history"]
+    if not (isinstance(epoch, int) and epoch >= 0 and isinstance(best, (int, float)) and isinstance(history, list)):
+        fail(PROG, f"--resume: {last} holds epoch {epoch!r}, best {best!r}: allowed an epoch >= 0, a number and "
+             "a list of epochs")
+    try:
+        model.load_state_dict(ckpt["model"])
+        opt.load_state_dict(ckpt["opt"])
+        sched.load_state_dict(ckpt["sched"])
+    except (RuntimeError, ValueError, KeyError, TypeError, AttributeError, IndexError) as exc:
+        detail = next((line.strip() for line in str(exc).splitlines() if line.strip()), "no message")
+        fail(PROG, f"--resume: {last} does not fit this detector and optimiser ({type(exc).__name__}: "
+             f"{detail[:120]})")
+    return epoch, float(best), history
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     if args.epochs < 1 or args.batch < 1 or not args.lr > 0 or args.samples_per_epoch < args.batch:
-        fail("train_detector.py", f"--epochs={args.epochs}, --batch={args.batch}, --lr={args.lr}, --samples-per-epoch="
+        fail(PROG, f"--epochs={args.epochs}, --batch={args.batch}, --lr={args.lr}, --samples-per-epoch="
              f"{args.samples_per_epoch}: need epochs >= 1, batch >= 1, lr > 0, samples >= batch")
     import torch
 
-    from perception.yolo import YoloConfig, YoloTiny, save_model, write_model_card
-    from studies.training.detector_training import Sampler, detection_loss, prefetch, read_set, validate
+    from perception.yolo import YoloConfig, YoloTiny, save_model
+    from studies.training.detector_training import (
+        Sampler,
+        detection_loss,
+        prefetch,
+        read_set,
+        validate,
+        write_model_card,
+    )
 
     config = TrainConfig(epochs=args.epochs, batch=args.batch, lr=args.lr, seed=args.seed,
                          samples_per_epoch=args.samples_per_epoch)
     torch.manual_seed(config.seed)
     torch.set_num_threads(args.threads)
-    images, masks, boxes = read_set(args.train)
-    val_images, _, val_boxes = read_set(args.val)
-    sampler = Sampler(images, masks, boxes, config)
     model = YoloTiny(YoloConfig()).to(memory_format=torch.channels_last)  # type: ignore[call-overload]
     steps_per_epoch = config.samples_per_epoch // config.batch
     opt = torch.optim.AdamW(model.parameters(), lr=config.lr, weight_decay=config.weight_decay)
@@ -72,19 +117,14 @@ def main(argv: list[str] | None = None) -> int:
     warmup = max(1, total // 20)
     sched = torch.optim.lr_scheduler.LambdaLR(
         opt, lambda k: min(1.0, (k + 1) / warmup) * 0.5 * (1.0 + math.cos(math.pi * min(k, total) / total)))
-    start, best, history = 0, -1.0, []
+    start, best = 0, -1.0
+    history: list[dict[str, Any]] = []
     last = args.out / "last.pt"
-    if args.resume:
-        if not last.is_file():
-            fail("train_detector.py", f"--resume: {last} does not exist")
-        try:  # tensors and plain containers only: a checkpoint cannot run code when it is read
-            ckpt = torch.load(last, map_location="cpu", weights_only=True)
-        except (pickle.UnpicklingError, RuntimeError, EOFError, OSError) as exc:
-            fail("train_detector.py", f"--resume: {last} is not a readable checkpoint ({type(exc).__name__})")
-        model.load_state_dict(ckpt["model"])
-        opt.load_state_dict(ckpt["opt"])
-        sched.load_state_dict(ckpt["sched"])
-        start, best, history = ckpt["epoch"], ckpt["best"], ckpt["history"]
+    if args.resume:  # before the datasets are read: a wrong checkpoint is refused at once
+        start, best, history = resume(last, model, opt, sched)
+    images, masks, boxes = read_set(args.train)
+    val_images, _, val_boxes = read_set(args.val)
+    sampler = Sampler(images, masks, boxes, config)
     args.out.mkdir(parents=True, exist_ok=True)
     model.train()
     for epoch in range(start, config.epochs):
@@ -129,4 +169,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    run_cli("train_detector.py", main)
+    run_cli(PROG, main)

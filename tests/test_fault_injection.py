@@ -19,6 +19,7 @@ import shutil
 import sys
 import types
 import typing
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -29,6 +30,7 @@ from controllers.policy_file import PolicyError
 from controllers.ppo import SHIPPED_POLICY, PpoConfig, PpoPolicy
 from controllers.typed_config import ConfigError, from_dict
 from perception.detector import WeightsError
+from perception.weights_file import sha256_file
 from perception.yolo import DEFAULT_WEIGHTS, load_model
 from studies import StudySpec, run_study
 
@@ -134,6 +136,45 @@ def test_the_shipped_cards_record_their_weights_sha256():
     for weights in (SHIPPED_POLICY, DEFAULT_WEIGHTS):
         card = json.loads(weights.with_suffix(".json").read_text())
         assert card["weights_sha256"] == hashlib.sha256(weights.read_bytes()).hexdigest(), weights
+
+
+@pytest.mark.parametrize("digest", ["abc", 12, "g" * 64])
+def test_a_card_whose_sha256_is_not_64_hex_digits_is_refused_for_policies_and_detectors(tmp_path, digest):
+    for source, error, load in ((SHIPPED_POLICY, PolicyError, lambda p: PpoPolicy(PpoConfig(policy=str(p)))),
+                                (DEFAULT_WEIGHTS, WeightsError, load_model)):
+        weights = tmp_path / source.name
+        shutil.copy(source, weights)
+        card = json.loads(source.with_suffix(".json").read_text())
+        weights.with_suffix(".json").write_text(json.dumps({**card, "weights_sha256": digest}))
+        with pytest.raises(error, match=rf"weights_sha256={digest!r} is invalid: allowed 64 hex digits"):
+            load(weights)
+
+
+def test_a_policy_load_reads_the_archive_crcs_once(monkeypatch):
+    tested = []
+    testzip = zipfile.ZipFile.testzip
+    monkeypatch.setattr(zipfile.ZipFile, "testzip", lambda self: tested.append(self.filename) or testzip(self))
+    PpoPolicy(PpoConfig(policy=str(SHIPPED_POLICY)))
+    assert tested == [str(SHIPPED_POLICY)]
+
+
+def test_a_detector_card_is_written_whole_or_not_at_all(tmp_path, monkeypatch):
+    from studies.training.detector_training import write_model_card
+
+    weights = tmp_path / "yolo.pt"
+    shutil.copy(DEFAULT_WEIGHTS, weights)
+    write_model_card(weights.with_suffix(".json"), {"seed": 1})
+    assert json.loads(weights.with_suffix(".json").read_text())["weights_sha256"] == sha256_file(weights)
+    load_model(weights)
+
+    def interrupted(*args: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(os, "replace", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        write_model_card(weights.with_suffix(".json"), {"seed": 2})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["yolo.json", "yolo.pt"]  # no temporary file left
+    assert json.loads(weights.with_suffix(".json").read_text())["seed"] == 1
 
 
 # -------------------------------------------------------------------------------- float configs

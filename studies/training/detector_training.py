@@ -9,16 +9,20 @@ above, on its cell and the two nearest neighbours. The command line is ``chasebe
 
 from __future__ import annotations
 
+import json
 import queue
 import threading
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
 import torch
 
+from controllers.atomic_files import write_text_atomic
 from perception.box import BoundingBox, Detection
 from perception.evaluation import evaluate
+from perception.weights_file import CARD_KEY, sha256_file
 from perception.yolo import STRIDES, YoloTiny, detections, raw_boxes
 from studies.training.detector_config import TrainConfig
 from studies.training.detector_data import load_rgb, read_labels
@@ -191,3 +195,10 @@ def validate(model: YoloTiny, images, boxes) -> dict[str, float]:
     model.train()
     return {"ap50": report.ap50, "ap50_12px": big.ap50, "precision": report.precision, "recall": report.recall,
             "fp_per_100_empty": report.false_positives_per_100_empty}
+
+
+def write_model_card(path: Path, meta: dict[str, Any], weights: Path | None = None) -> None:
+    """The card ``path`` (JSON): ``meta`` and the sha256 of ``weights`` (default: the ``.pt`` of the
+    card's name), which ``perception.yolo.load_model`` checks; written whole or not at all."""
+    weights = weights if weights is not None else path.with_suffix(".pt")
+    write_text_atomic(path, json.dumps({**meta, CARD_KEY: sha256_file(weights)}, indent=2) + "\n")
