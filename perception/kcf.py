@@ -23,8 +23,8 @@ Defaults and why:
 - Window sizes come from ``cv2.getOptimalDFTSize``. Spectra are OpenCV's packed real DFT (CCS) in
   float32, multiplied by ``cv2.mulSpectrums`` as OpenCV's own KCF does (``cv2.dft`` took half the
   time of ``scipy.fft.rfft2``/``irfft2`` at 100 x 100 here); the regression's one division is in
-  float64 (``_solve`` says why). Detect + update is 1.7-2.3x faster than the previous release's
-  scipy version, measured interleaved (``benchmarks/kcf_speed.py`` prints today's costs).
+  float64 (``_solve`` says why). Detect + update is 1.7-2.3x faster than the same steps on
+  ``scipy.fft``, measured interleaved (``benchmarks/kcf_speed.py`` prints the costs).
 
 Frames are RGB uint8 or grayscale (0-255). An RGB frame is cut to the search window before its
 conversion to gray, which saves converting the whole 400 x 300 frame (50 us) every frame.

@@ -70,8 +70,9 @@ class PipelineConfig:
     All three are on by default, as chosen on the development sequences and checked in the closed
     loop (``docs/concepts/perception.md``).
     ``PipelineConfig.paper()`` is the published flowchart: no appearance check, whole-frame
-    re-detection, no camera motion, no verification; ``PipelineConfig.previous()`` the default of
-    the release before camera motion (the checks and the region, neither addition).
+    re-detection, no camera motion, no verification; ``PipelineConfig.previous()`` adds the
+    appearance check and region re-detection to it, still without camera motion, verification or
+    the lost-target search budget.
     """
 
     threshold: float = DETECTION_THRESHOLD
@@ -124,7 +125,8 @@ class PipelineConfig:
 
     @classmethod
     def previous(cls, **overrides: Any) -> PipelineConfig:
-        """The default before camera motion: appearance check and region re-detection only."""
+        """The appearance check and region re-detection, without camera motion, verification or the
+        lost-target search budget."""
         return replace(cls(ego_motion=False, verify_every=0, lost_search_every=1), **overrides)
 
 

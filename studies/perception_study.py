@@ -70,7 +70,7 @@ def camera_motions(items: Sequence, intrinsics: CameraIntrinsics) -> list[Camera
     """The camera's motion into each frame from the one before (None for the first)."""
     poses = [pose for _, _, pose in items]
     if any(p is None for p in poses):
-        raise ValueError("the evaluation set has no camera poses (rendered by an older release): remove it and "
+        raise ValueError("the evaluation set has no camera poses (its labels record none): remove it and "
                          "rerun to render it again, or leave yolo_kcf_ego out of --trackers")
     out: list[CameraMotion | None] = [None]
     for a, b in itertools.pairwise(poses):
@@ -81,10 +81,10 @@ def camera_motions(items: Sequence, intrinsics: CameraIntrinsics) -> list[Camera
 
 def make_tracker(name: str, detector: YoloDetector, ego: PipelineConfig | None = None,
                  ego_kcf: KcfConfig | None = None) -> Tracker:
-    """``yolo_kcf_paper`` is the published flowchart (``PipelineConfig.paper()``), ``yolo_kcf`` the
-    previous release's default (appearance check and region re-detection, no camera motion:
-    ``PipelineConfig.previous()``), ``yolo_kcf_ego`` today's default, given the camera's motion
-    between frames (``ego``, ``ego_kcf``: its pipeline and KCF settings)."""
+    """``yolo_kcf_paper`` is the published flowchart (``PipelineConfig.paper()``), ``yolo_kcf`` adds
+    the appearance check and region re-detection, without camera motion (``PipelineConfig.previous()``),
+    and ``yolo_kcf_ego`` is the default pipeline, given the camera's motion between frames (``ego``,
+    ``ego_kcf``: its pipeline and KCF settings)."""
     if name == "yolo_kcf_paper":
         return YoloKcfTracker(detector, PipelineConfig.paper())
     if name == "yolo_kcf":

@@ -4,8 +4,8 @@
     python studies/summarize_study.py runs/all --merge runs/cs/nominal --merge runs/ppo/nominal
     python studies/summarize_study.py results/projected/nominal --drop ppo --merge runs/ppo_new/nominal
 
-The summary is a function of the episodes alone, so a folder written by an older release gains its
-intervals and paired tests without flying a step. ``--merge`` joins studies flown on the same episodes
+The summary is a function of the episodes alone, so a folder whose summary lacks the intervals and
+paired tests gains them without flying a step. ``--merge`` joins studies flown on the same episodes
 with different controllers (``studies.harness.study_folder``) into FOLDER, then summarizes it;
 ``--drop NAME`` first removes a controller from FOLDER's own study (one flown again, to replace it).
 """

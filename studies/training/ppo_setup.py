@@ -18,7 +18,7 @@ reward ``R_a + R_t + R_c`` (the evaluation reward). A recipe says how to optimis
 
 Any recipe takes ``sb3.lr_schedule=linear``: the learning rate falls linearly to 0 at the run's
 last step (``--steps``), a training-only change tried because the held-out evaluations swing
-between checkpoints under a constant rate; it did not steady them (README, ``dw6lin``).
+between checkpoints under a constant rate; it did not steady them (README).
 """
 
 from __future__ import annotations
