@@ -8,6 +8,12 @@ perception. The objective rewards tracking time first, then range keeping and ce
 
     cost = -mean(length / max_steps) + 0.1 * mean(|d - d*|) / d* + 0.1 * mean(centring px) / half-diagonal
 
+A flown evaluation costs about -1 to 1. One in which any episode failed (the controller raised, hung
+or returned a non-finite command, or its worker died: no metrics to score) costs ``FAILED_COST``
+(1000), the worst value, so Nelder-Mead moves away from those gains and never compares a NaN; where
+the target was in view in no episode, the centring term is its worst, 0.1 (a centre in view is at
+most a half-diagonal from the image centre).
+
 The seeds (1000...) are apart from the case studies' (0...). The best gains are printed and
 written to --out as YAML; the defaults in ``controllers/pid.py`` come from the command above.
 """
@@ -16,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -28,11 +35,28 @@ from studies.harness.cli import OneLineParser, fail, run_cli
 
 if TYPE_CHECKING:  # the episode code: loaded by main() once the arguments are read
     from studies.harness.executors import WorkerPool
+    from studies.harness.rollout import EpisodeResult
     from studies.harness.spec import StudySpec
 
 TUNED = ("k_psi", "kd_psi", "k_y", "k_z", "kd_z", "k_x", "kd_x")
 # hand-set starting point (not the current defaults, so the command reproduces them)
 INITIAL = {"k_psi": 1.6, "kd_psi": 0.05, "k_y": 0.6, "k_z": 1.0, "kd_z": 0.1, "k_x": 0.8, "kd_x": 0.2}
+FAILED_COST = 1000.0  # an evaluation with a failed episode: far above any flown one's cost
+
+
+def evaluation_cost(results: Sequence[EpisodeResult], max_steps: int, dstar: float,
+                    half_diag: float) -> tuple[float, float]:
+    """(cost, fraction of steps tracked) of one evaluation's episodes, in the module's formula; a
+    failed episode (or one with no steps to score) makes the cost ``FAILED_COST``, the worst value."""
+    m = [r.metrics for r in results]
+    length = float(np.mean([x["length"] for x in m])) / max_steps
+    if any(r.failed or not x["length"] > 0 for r, x in zip(results, m, strict=True)):
+        return FAILED_COST, length
+    range_err = float(np.mean([x["mean_range_error"] for x in m])) / dstar
+    seen = [x["mean_centering_error_px"] for x in m if math.isfinite(x["mean_centering_error_px"])]
+    centring = float(np.mean(seen)) / half_diag if seen else 1.0  # never in view: the worst centring
+    cost = -length + 0.1 * range_err + 0.1 * centring
+    return (cost, length) if math.isfinite(cost) else (FAILED_COST, length)
 
 
 def objective_factory(spec: StudySpec, pool: WorkerPool):
@@ -46,11 +70,7 @@ def objective_factory(spec: StudySpec, pool: WorkerPool):
         gains = {k: float(math.exp(v)) for k, v in zip(TUNED, log_gains, strict=True)}
         todo = tasks(dataclasses.replace(spec, controller_config={"pid": gains}))
         results = sorted(pool.run(todo), key=lambda r: r.episode)  # sums in one order: the same cost
-        m = [r.metrics for r in results]
-        length = np.mean([x["length"] for x in m]) / spec.max_steps
-        range_err = np.mean([x["mean_range_error"] for x in m]) / dstar
-        centring = np.nanmean([x["mean_centering_error_px"] for x in m]) / half_diag
-        cost = float(-length + 0.1 * range_err + 0.1 * centring)
+        cost, length = evaluation_cost(results, spec.max_steps, dstar, half_diag)
         history.append((cost, gains))
         print(f"eval {len(history):3d}  cost {cost:+.4f}  length {length:.3f}  "
               + " ".join(f"{k}={v:.3g}" for k, v in gains.items()), flush=True)
