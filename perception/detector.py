@@ -25,6 +25,8 @@ class CorruptDetectorWeightsError(WeightsError, CorruptWeightsError):
     def __str__(self) -> str:
         return str(self.args[0])
 
+    __reduce__ = CorruptWeightsError.__reduce__  # ahead of OSError's, which passes ``args`` alone
+
 
 DETECTION_THRESHOLD = 0.75  # the paper's detector confidence threshold: the one default of every user
 

@@ -3,7 +3,7 @@
 A failed episode is not a lost target but a fault: its controller raised or hung, or its process
 died (``os._exit``, a crash in an extension, the OOM killer). The study still finishes and writes
 its results; the status, and one line on stderr, tell a script that checks it that they hold
-failures. The other statuses: 2 bad input, 3 a study stopped before it finished (a worker stopped),
+failures. The other statuses: 2 bad input, 3 a study stopped before it finished (a Ray node lost),
 130 / 143 Ctrl-C / SIGTERM (``studies.harness.cli``).
 """
 

@@ -60,16 +60,18 @@ class EpisodeResult:
 
 
 WORKER_DIED = "WorkerDied"  # the error's prefix (its failure reason) for an episode whose process died
+UNREADABLE_RESULT = "UnreadableResult"  # the prefix for one whose result did not unpickle in the study
 
 
-def died(task: EpisodeTask, how: str) -> EpisodeResult:
+def died(task: EpisodeTask, how: str, reason: str = WORKER_DIED) -> EpisodeResult:
     """The failed result of an episode whose process ended without one (``os._exit`` in plugin code,
-    a crash in an extension, the OOM killer): no step of it is known, so its metrics are NaN but its
-    length, 0 recorded steps; its maneuver is left unknown."""
+    a crash in an extension, the OOM killer) or whose result could not be read back (``reason`` says
+    which): no step of it is known, so its metrics are NaN but its length, 0 recorded steps; its
+    maneuver is left unknown."""
     metrics = {name: math.nan for name in METRICS}
     metrics["length"] = 0.0
     return EpisodeResult(task.controller, task.episode, task.seed, {}, metrics, "failed", failed=True,
-                         error=f"{WORKER_DIED}: {how}"[:300])
+                         error=f"{reason}: {how}"[:300])
 
 
 _ENV_CACHE: dict[EnvConfig, ActiveTrackingEnv] = {}

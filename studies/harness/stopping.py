@@ -27,6 +27,10 @@ class StudyStopped(BaseException):
         super().__init__(signal.Signals(signum).name)
         self.signum = signum
 
+    def __reduce__(self) -> tuple[type[StudyStopped], tuple[int]]:
+        """Rebuilt from the signal number (``args`` holds its name), so that it unpickles."""
+        return type(self), (self.signum,)
+
     @property
     def exit_code(self) -> int:
         return 128 + self.signum

@@ -3,11 +3,12 @@ its own episode.
 
 Each worker is a spawned process fed one task at a time over a pipe, so the parent always knows which
 episode a worker is running. A worker that ends without sending its result (``os._exit`` in plugin
-code, a segfault in an extension, the OOM killer's SIGKILL) fails that episode with the reason
-(``rollout.died``), a fresh worker takes its place, and the study goes on. A worker stopped by
-SIGINT, SIGTERM or SIGHUP was stopped, not crashed: the study stops with ``StudyInterruptedError`` and
-its episode is left to a resume. An error that ``run_episode`` raises (not a controller's fault: a
-file changed under the study, say) is raised again in the parent.
+code, a segfault in an extension, the OOM killer's SIGKILL, a ``kill`` of that worker alone) fails
+that episode with the reason (``rollout.died``), a fresh worker takes its place, and the study goes
+on; so does a result that cannot be read back. Only a signal that the study itself got (Ctrl-C, or
+a SIGTERM or SIGHUP sent to its whole process group) stops it, with the episode left to a resume.
+An error that ``run_episode`` raises (not a controller's fault: a file changed under the study,
+say) is raised again in the parent.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import contextlib
 import multiprocessing
 import os
 import signal
+import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
@@ -26,14 +28,15 @@ from studies.harness.stopping import init_worker
 if TYPE_CHECKING:  # the episode code (the simulator) loads in the workers, and where a worker dies
     from studies.harness.rollout import EpisodeResult, EpisodeTask
 
-STOPPED_BY = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)  # a worker stopped on purpose, not crashed
+STOPPED_BY = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)  # what a stop of the whole study sends each process
+STOP_GRACE_S = 0.2  # for the parent's own copy of a signal that killed a worker to be handled
 _HINTS: dict[int, str] = {signal.SIGKILL: " (the OOM killer, or kill -9)",
                           signal.SIGSEGV: " (a crash in compiled code)", signal.SIGBUS: " (a crash in compiled code)",
                           signal.SIGABRT: " (an abort in compiled code)"}
 
 
 class StudyInterruptedError(RuntimeError):
-    """The study stopped before every episode ran (a worker was stopped); what finished is kept."""
+    """The study stopped before every episode ran (a Ray node was lost); what finished is kept."""
 
 
 def _serve(conn: Connection, parent: int) -> None:
@@ -108,10 +111,7 @@ class WorkerPool:
         try:
             while queue or self._busy:
                 while queue and len(self._busy) < self.workers:
-                    worker = self._idle.pop() if self._idle else self._start()
-                    worker.task = queue.pop()
-                    worker.conn.send(worker.task)
-                    self._busy.append(worker)
+                    self._busy.append(self._hand(queue.pop()))
                 ready = wait([w.conn for w in self._busy] + [w.process.sentinel for w in self._busy])
                 for worker in [w for w in self._busy if w.conn in ready or w.process.sentinel in ready]:
                     yield self._collect(worker)
@@ -120,9 +120,34 @@ class WorkerPool:
             if not finished:
                 self.close(terminate=True)
 
+    def _hand(self, task: EpisodeTask) -> _Worker:
+        """A worker sent ``task``: an idle one if it is still alive (one that died between episodes
+        would fail the send), else a fresh one; a send that finds it dead anyway goes to a fresh one."""
+        worker = self._idle.pop() if self._idle else self._start()
+        if not worker.process.is_alive():
+            self._discard(worker)
+            worker = self._start()
+        try:
+            worker.conn.send(task)
+        except (BrokenPipeError, ConnectionResetError, EOFError):  # it died after the check
+            self._discard(worker)
+            worker = self._start()
+            worker.conn.send(task)
+        worker.task = task
+        return worker
+
+    @staticmethod
+    def _discard(worker: _Worker) -> None:
+        """End ``worker`` (dead already, or no longer trusted with an episode) and free its pipe."""
+        if worker.process.is_alive():
+            worker.process.kill()
+        worker.process.join(timeout=5)
+        worker.conn.close()
+
     def _collect(self, worker: _Worker) -> EpisodeResult:
-        """The result of ``worker``'s task, or the failed result of a worker that died running it."""
-        from studies.harness.rollout import died
+        """The result of ``worker``'s task, or the failed result of a worker that died running it or
+        sent a result that cannot be read back."""
+        from studies.harness.rollout import UNREADABLE_RESULT, died
 
         task = worker.task
         assert task is not None
@@ -134,13 +159,16 @@ class WorkerPool:
                 reply = worker.conn.recv()
         except (EOFError, OSError):
             reply = None  # it died mid-send
+        except Exception as exc:  # it does not unpickle (an error whose __init__ its args do not fit, say)
+            self._discard(worker)  # its pipe may be mid-message: a fresh worker takes the next episode
+            return died(task, f"its result could not be read back from its worker process "
+                              f"({type(exc).__name__}: {exc})", UNREADABLE_RESULT)
         if reply is None:
             worker.process.join(timeout=5)
             worker.conn.close()
             code = worker.process.exitcode
             if code is not None and -code in STOPPED_BY:
-                raise StudyInterruptedError(f"a worker process was stopped ({signal.Signals(-code).name}); "
-                                            f"finished episodes are kept: rerun with the same --out to resume")
+                time.sleep(STOP_GRACE_S)  # a stop of the whole study raises StudyStopped in here
             return died(task, how_it_ended(code))
         self._idle.append(worker)
         kind, value = reply
