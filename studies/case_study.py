@@ -13,11 +13,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from controllers.registry import BUILTINS, resolve
+from controllers.registry import BUILTINS
 from sim.compute import PROFILES
 from sim.front_end_names import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
-from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
+from studies.harness.cli import OneLineParser, add_override_args, output_folder, run_cli, study_selection
 from studies.harness.episode_log import SAVE_CHOICES
 from studies.harness.executor_names import EXECUTORS
 from studies.harness.exit_status import study_exit_status
@@ -68,11 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     from studies.harness.run import run_study
     from studies.harness.spec import StudySpec
 
-    controllers = tuple(c.strip() for c in args.controllers.split(",") if c.strip())
-    for name in controllers:
-        resolve(name)
-    overrides = collect_overrides(args.config, args.overrides)
-    env_overrides = overrides.pop("env", {})
+    controllers, env_overrides, overrides = study_selection(args.controllers, args.config, args.overrides)
     spec = StudySpec(
         controllers=controllers, distribution=args.dist, episodes=args.episodes, max_steps=args.max_steps,
         perception=args.perception, hardware=args.hardware, seed=args.seed, workers=args.workers, env=env_overrides,

@@ -11,7 +11,7 @@ from contextvars import ContextVar
 from pathlib import Path
 from typing import Any, NoReturn
 
-from controllers.registry import UnknownControllerError
+from controllers.registry import UnknownControllerError, resolve
 from controllers.typed_config import ConfigError, deep_merge, error_line, load_yaml, parse_overrides
 from sim.maneuvers import UnknownDistributionError
 from studies.harness.stopping import StudyStopped, stop_on_signals
@@ -115,3 +115,15 @@ def collect_overrides(config_file: str | None, items: Sequence[str]) -> dict[str
         if not isinstance(value, dict):
             raise ConfigError(f"override section {key!r} must be a mapping, e.g. {key}.some_key=value")
     return merged
+
+
+def study_selection(controllers: str, config_file: str | None,
+                    items: Sequence[str]) -> tuple[tuple[str, ...], dict[str, Any], dict[str, Any]]:
+    """The comma-separated ``--controllers`` (each name resolved now, so a wrong one fails before any
+    episode), the env's overrides and the controllers' ones, from ``--config`` and ``--set``."""
+    names = tuple(c.strip() for c in controllers.split(",") if c.strip())
+    for name in names:
+        resolve(name)
+    overrides = collect_overrides(config_file, items)
+    env = overrides.pop("env", {})
+    return names, env, overrides

@@ -15,9 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from controllers.registry import resolve
 from studies.harness import episode_log
-from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, run_cli
+from studies.harness.cli import OneLineParser, add_override_args, run_cli, study_selection
 
 
 def parser() -> OneLineParser:
@@ -36,11 +35,7 @@ def main(argv: list[str] | None = None) -> int:
     from studies.harness.run import run_study
     from studies.harness.spec import StudySpec
 
-    controllers = tuple(c.strip() for c in args.controllers.split(",") if c.strip())
-    for name in controllers:
-        resolve(name)
-    overrides = collect_overrides(args.config, args.overrides)
-    env = overrides.pop("env", {})
+    controllers, env, overrides = study_selection(args.controllers, args.config, args.overrides)
     spec = StudySpec(controllers=controllers, episodes=args.episodes, max_steps=args.max_steps, seed=args.seed,
                      workers=args.workers, env=env, controller_config=overrides, save_episodes="all")
     with tempfile.TemporaryDirectory() as tmp:
