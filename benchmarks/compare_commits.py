@@ -1,10 +1,11 @@
 """This tree against a git commit, timed interleaved in one run: steps/s, the MPC's in-study act(), a job's wall time.
 
-    python benchmarks/compare_commits.py [--base fa9a085] [--worktree DIR] [--rounds 3]
+    python benchmarks/compare_commits.py BASE [--worktree DIR] [--rounds 3]
         [--measure projected,full,mpc,job] [--projected-steps 2000] [--full-steps 600]
         [--mpc-episodes 3] [--mpc-max-steps 400] [--episodes 4] [--job-max-steps 1000] [--workers 0]
 
-The base commit is checked out as a git worktree (``--worktree DIR``: reused when it already is a
+``BASE`` (required: a commit, tag or branch; name the one a change is measured against) is
+checked out as a git worktree (``--worktree DIR``: reused when it already is a
 clean worktree of that commit, created when absent; without it, a temporary one, removed at the
 end). Both trees run with this Python (the same virtual environment), each measurement in a fresh
 subprocess whose ``PYTHONPATH`` and working folder are that tree, so each imports its own code. The
@@ -36,10 +37,11 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import NoReturn
+
+from studies.harness.cli import OneLineParser, fail
 
 HERE = Path(__file__).resolve().parents[1]
-DEFAULT_BASE = "fa9a085"
+PROG = "compare_commits.py"
 
 # Env steps/s with the PID flying; the same code runs in both trees, so it uses only the API they share.
 STEPS_PROBE = """
@@ -91,16 +93,9 @@ MEASURES: dict[str, Measure] = {m.name: m for m in (
 )}
 
 
-class OneLineParser(argparse.ArgumentParser):
-    """argparse whose errors are one line on stderr and exit status 2."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"{self.prog}: error: {message}\n")
-
-
 def parser() -> OneLineParser:
-    p = OneLineParser(prog="compare_commits.py", description=__doc__.split("\n\n")[0])
-    p.add_argument("--base", default=DEFAULT_BASE, help=f"the commit to compare with (default: {DEFAULT_BASE})")
+    p = OneLineParser(prog=PROG, description=__doc__.split("\n\n")[0])
+    p.add_argument("base", help="the commit (or tag, branch) to time this tree against")
     p.add_argument("--worktree", type=Path, default=None,
                    help="where the base commit's worktree is or goes (default: a temporary one, removed after)")
     p.add_argument("--tree", type=Path, default=HERE, help="the tree to time against the base (default: this one)")
@@ -171,23 +166,23 @@ def resolve_commit(ref: str) -> str:
     try:
         return git("rev-parse", "--verify", f"{ref}^{{commit}}")
     except subprocess.CalledProcessError:
-        raise SystemExit(f"compare_commits.py: error: --base {ref} is not a commit of {HERE}") from None
+        fail(PROG, f"base {ref} is not a commit of {HERE}")
 
 
 def worktree_of(commit: str, path: Path) -> bool:
     """True when ``path`` is a clean worktree of this repository at ``commit``; False when it does not
-    exist; exits with one line when it is something else (we neither reuse nor overwrite it)."""
+    exist; exits with one line and status 2 when it is something else (we neither reuse nor overwrite it)."""
     if not path.exists():
         return False
     listed = {Path(line.split(" ", 1)[1]).resolve() for line in git("worktree", "list", "--porcelain").splitlines()
               if line.startswith("worktree ")}
     if path.resolve() not in listed:
-        raise SystemExit(f"compare_commits.py: error: --worktree {path} exists and is not a worktree of {HERE}")
+        fail(PROG, f"--worktree {path} exists and is not a worktree of {HERE}")
     head = git("rev-parse", "HEAD", cwd=path)
     if head != commit:
-        raise SystemExit(f"compare_commits.py: error: --worktree {path} is at {head[:9]}, not {commit[:9]}")
+        fail(PROG, f"--worktree {path} is at {head[:9]}, not {commit[:9]}")
     if git("status", "--porcelain", "--untracked-files=no", cwd=path):
-        raise SystemExit(f"compare_commits.py: error: --worktree {path} has uncommitted changes")
+        fail(PROG, f"--worktree {path} has uncommitted changes")
     return True
 
 
@@ -264,7 +259,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parse_args(argv)
     commit = resolve_commit(args.base)
     if not (args.tree / "sim").is_dir():
-        raise SystemExit(f"compare_commits.py: error: --tree {args.tree} holds no sim/ package")
+        fail(PROG, f"--tree {args.tree} holds no sim/ package")
     scratch = None
     worktree = args.worktree
     if worktree is None:

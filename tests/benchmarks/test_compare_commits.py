@@ -1,5 +1,5 @@
-"""The pure parts of benchmarks/compare_commits.py: its argument checks and its speed-up table, on fake numbers
-(no timing)."""
+"""The pure parts of benchmarks/compare_commits.py: its argument checks (bad input is one line and exit status
+2) and its speed-up table, on fake numbers (no timing)."""
 
 import importlib.util
 import sys
@@ -16,13 +16,14 @@ spec.loader.exec_module(cc)
 
 
 @pytest.mark.parametrize("argv, words", [
-    (["--measure", "projected,warp"], "unknown warp"),
-    (["--measure", ","], "(none given)"),
-    (["--rounds", "0"], "--rounds must be at least 1"),
-    (["--full-steps", "-5"], "--full-steps must be at least 1"),
-    (["--episodes", "0"], "--episodes must be at least 1"),
-    (["--workers", "-1"], "--workers must be 0 or more"),
-    (["--rounds", "two"], "invalid int value"),
+    ([], "the following arguments are required: base"),
+    (["HEAD", "--measure", "projected,warp"], "unknown warp"),
+    (["HEAD", "--measure", ","], "(none given)"),
+    (["HEAD", "--rounds", "0"], "--rounds must be at least 1"),
+    (["HEAD", "--full-steps", "-5"], "--full-steps must be at least 1"),
+    (["HEAD", "--episodes", "0"], "--episodes must be at least 1"),
+    (["HEAD", "--workers", "-1"], "--workers must be 0 or more"),
+    (["HEAD", "--rounds", "two"], "invalid int value"),
 ])
 def test_bad_arguments_are_one_line_and_status_2(argv, words, capsys):
     with pytest.raises(SystemExit) as stop:
@@ -32,10 +33,25 @@ def test_bad_arguments_are_one_line_and_status_2(argv, words, capsys):
     assert words in err and err.count("\n") == 1, err
 
 
+def _one_line_status_2(capsys, call, *args) -> str:
+    with pytest.raises(SystemExit) as stop:
+        call(*args)
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and err.count("\n") == 1 and err.startswith("compare_commits.py: error: "), err
+    return err
+
+
+def test_a_base_that_is_no_commit_and_a_folder_that_is_no_worktree_are_one_line_and_status_2(capsys, tmp_path):
+    assert "base no-such-ref is not a commit" in _one_line_status_2(capsys, cc.resolve_commit, "no-such-ref")
+    head = cc.resolve_commit("HEAD")
+    assert "is not a worktree of" in _one_line_status_2(capsys, cc.worktree_of, head, tmp_path)
+    assert cc.worktree_of(head, tmp_path / "absent") is False
+
+
 def test_measurements_are_deduplicated_in_the_order_given():
-    args = cc.parse_args(["--measure", "job, full,job"])
-    assert args.measure == ["job", "full"]
-    assert cc.parse_args([]).measure == list(cc.MEASURES)
+    args = cc.parse_args(["HEAD", "--measure", "job, full,job"])
+    assert args.measure == ["job", "full"] and args.base == "HEAD"
+    assert cc.parse_args(["HEAD"]).measure == list(cc.MEASURES)
 
 
 def test_speedup_is_above_one_when_the_new_tree_is_faster_for_rates_and_times():
