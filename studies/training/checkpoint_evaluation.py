@@ -10,14 +10,13 @@ with the case-study seeds, and the held-out seeds none with the selection seeds.
 
 from __future__ import annotations
 
-import csv
 from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from controllers.typed_config import ConfigError
-from studies.training.ppo_selection import SelectionScore
+from studies.training.ppo_selection import SelectionScore, read_scores
 from studies.training.selection_protocol import CASE_STUDY_SEEDS, check_bar, selection_key
 
 
@@ -60,15 +59,12 @@ def check_apart(selection: Collection[int], case_study: Collection[int] = CASE_S
 
 
 def training_scores(run: Path) -> list[SelectionScore]:
-    """The run's own evaluations (``evaluations.csv``), in step order."""
+    """The run's own evaluations (``evaluations.csv``), in step order; a damaged file is a
+    ResultsFileError naming it and the line."""
     path = run / "evaluations.csv"
     if not path.is_file():
         raise ConfigError(f"{run} is not a training run folder: its evaluations.csv is missing")
-    with path.open(newline="") as f:
-        rows = list(csv.DictReader(f))
-    return [SelectionScore(int(float(r["timesteps"])), int(r["episodes"]), int(r["kept"]),
-                           float(r["mean_abs_error"]), float(r["mean_length"]), float(r["mean_return"]))
-            for r in rows]
+    return read_scores(path)
 
 
 def candidates(run: Path, k: int, bar: float) -> list[Candidate]:

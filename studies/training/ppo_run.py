@@ -20,7 +20,7 @@ from controllers.typed_config import ConfigError, to_dict
 from studies.harness.cli import collect_overrides, output_folder
 from studies.harness.content_hash import CheckpointLedger, sha256_file
 from studies.training.policy_export import export_policy
-from studies.training.ppo_selection import SCORE_HEADER, SelectionScore, evaluate, evaluation_config
+from studies.training.ppo_selection import SCORE_HEADER, SelectionScore, evaluate, evaluation_config, read_scores
 from studies.training.ppo_setup import (
     TrainingSetup,
     checkpoint_normalization,
@@ -129,11 +129,7 @@ class _Logs:
             csv.writer(f).writerow(row)
 
     def scores(self) -> list[SelectionScore]:
-        with self.evaluations.open() as f:
-            rows = list(csv.DictReader(f))
-        return [SelectionScore(int(float(r["timesteps"])), int(r["episodes"]), int(r["kept"]),
-                               float(r["mean_abs_error"]), float(r["mean_length"]), float(r["mean_return"]))
-                for r in rows]
+        return read_scores(self.evaluations)
 
 
 class _Run:

@@ -14,16 +14,22 @@ the bar. Below the bar, more kept wins. A bar of 1 is the earlier rule, most kep
 
 from __future__ import annotations
 
+import csv
 import dataclasses
+import io
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from controllers.actions import PAPER_YAW_FRACTION
+from controllers.typed_config import read_text_file
 from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
 from sim.env import ActiveTrackingEnv
+from studies.harness.results_files import ResultsFileError
 from studies.training.selection_protocol import (
     SELECTION_BAR,
     SELECTION_MAX_STEPS,
@@ -50,6 +56,43 @@ class SelectionScore:
 
 
 SCORE_HEADER = ("timesteps", "kept", "episodes", "mean_abs_error", "mean_length", "mean_return")
+
+
+def _score(row: dict[str, str], path: Path, line: int) -> SelectionScore:
+    values: dict[str, float] = {}
+    for name in SCORE_HEADER:
+        try:
+            values[name] = float(row[name])
+        except ValueError:
+            raise ResultsFileError(f"{path} line {line}: {name} is {row[name]!r}, not a number") from None
+        if not math.isfinite(values[name]):
+            raise ResultsFileError(f"{path} line {line}: {name} is {row[name]!r}: allowed a finite number")
+    kept, episodes = values["kept"], values["episodes"]
+    if not (episodes >= 1 and 0 <= kept <= episodes and kept.is_integer() and episodes.is_integer()):
+        raise ResultsFileError(f"{path} line {line}: kept {row['kept']} of episodes {row['episodes']}: allowed "
+                               "whole numbers with 0 <= kept <= episodes and episodes >= 1")
+    return SelectionScore(int(values["timesteps"]), int(episodes), int(kept), values["mean_abs_error"],
+                          values["mean_length"], values["mean_return"])
+
+
+def read_scores(path: Path) -> list[SelectionScore]:
+    """A run's ``evaluations.csv``, in its rows' order; a missing file, another header, or a row cut
+    short or not numbers is a ResultsFileError naming the file and the line."""
+    rows = csv.reader(io.StringIO(read_text_file(Path(path), "evaluations file", ResultsFileError), newline=""))
+    header = next(rows, [])
+    absent = [name for name in SCORE_HEADER if name not in header]
+    if absent:
+        raise ResultsFileError(f"{path} has no column {', '.join(absent)}: allowed a header with "
+                               f"{', '.join(SCORE_HEADER)} (an evaluations.csv that train_ppo.py wrote)")
+    scores = []
+    for fields in rows:
+        if not fields:  # a blank line, as csv.DictReader skips it
+            continue
+        if len(fields) != len(header):
+            raise ResultsFileError(f"{path} line {rows.line_num} has {len(fields)} fields, the header {len(header)}: "
+                                   "the file is cut short or damaged")
+        scores.append(_score(dict(zip(header, fields, strict=True)), path, rows.line_num))
+    return scores
 
 
 def evaluation_config(config: EnvConfig, max_steps: int = SELECTION_MAX_STEPS) -> EnvConfig:

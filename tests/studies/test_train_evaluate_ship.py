@@ -11,8 +11,10 @@ from controllers.policy_file import same_tensors
 from controllers.ppo import SHIPPED_POLICY, load_card
 from controllers.typed_config import ConfigError
 from studies import evaluate_ppo, ship_policy
+from studies.harness.cli import run_cli
+from studies.harness.results_files import ResultsFileError
 from studies.train_ppo import parser as train_parser
-from studies.training.checkpoint_evaluation import SeedOverlapError
+from studies.training.checkpoint_evaluation import SeedOverlapError, training_scores
 from studies.training.ppo_run import train
 from studies.training.ppo_setup import checkpoint_path
 
@@ -94,3 +96,32 @@ def test_shipping_to_the_shipped_path_moves_the_claim_to_this_experiment(run, tm
     assert (tmp_path / "data" / "ppo_policy.json").is_file()
     assert yaml.safe_load(path.read_text())["result"]["shipped_policy"]["path"] == "controllers.ppo.SHIPPED_POLICY"
     assert "shipped_policy" not in yaml.safe_load(before.read_text())["result"]
+
+
+HEADER = "timesteps,kept,episodes,mean_abs_error,mean_length,mean_return\n"
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    (HEADER + "0,1,2,3.5,30.0,-1.0\n512,1,2", "evaluations.csv line 3 has 3 fields, the header 6: the file is cut"),
+    (HEADER + "0,1,2,abc,30.0,-1.0\n", "evaluations.csv line 2: mean_abs_error is 'abc', not a number"),
+    (HEADER + "0,3,2,1.0,30.0,-1.0\n", "evaluations.csv line 2: kept 3 of episodes 2: allowed whole numbers"),
+    (HEADER + "0,1,2,1.0,30.0,nan\n", "evaluations.csv line 2: mean_return is 'nan': allowed a finite number"),
+    ("timesteps,kept\n0,1\n", "evaluations.csv has no column episodes, mean_abs_error, mean_length, mean_return"),
+    ("", "evaluations.csv has no column timesteps"),
+], ids=["cut-short", "not-a-number", "kept-above-episodes", "nan", "other-header", "empty"])
+def test_a_damaged_evaluations_file_names_the_file_and_the_line(tmp_path, text, message):
+    (tmp_path / "evaluations.csv").write_text(text)
+    with pytest.raises(ResultsFileError, match=message):
+        training_scores(tmp_path)
+
+
+def test_evaluate_refuses_a_damaged_evaluations_file_in_one_line(tmp_path, capsys):
+    _experiment(tmp_path)
+    folder = tmp_path / "cut"
+    folder.mkdir()
+    (folder / "evaluations.csv").write_text(HEADER + "0,1,")
+    with pytest.raises(SystemExit) as stop:
+        run_cli("evaluate_ppo.py", lambda: evaluate_ppo.main(["tiny", str(folder), "--root", str(tmp_path)]))
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and err.count("\n") == 1, err
+    assert f"{folder / 'evaluations.csv'} line 2 has 3 fields" in err
