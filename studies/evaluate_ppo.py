@@ -49,21 +49,25 @@ def _selection(doc: dict[str, Any], where: Path) -> dict[str, Any]:
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     from controllers.typed_config import ConfigError
+    from studies.reporting.experiment_fields import seed_range
     from studies.reporting.experiments import read_experiment, resolve, write_experiment
-    from studies.training.checkpoint_evaluation import candidates, check_apart, chosen, fly, score_record, seeds_of
+    from studies.training.checkpoint_evaluation import candidates, check_apart, chosen, fly, score_record
 
     path = resolve(args.experiment, args.root)
     doc = read_experiment(path)
     rule = _selection(doc, path)
     bar, max_steps = float(rule["bar"]), int(args.max_steps or rule.get("max_steps", 1000))
-    selection = seeds_of(doc["seeds"]["selection"])
+    selection = seed_range(doc["seeds"]["selection"], f"{path}: seeds.selection")
+    if not selection:
+        raise ConfigError(f"{path} has no selection seeds: allowed seeds.selection [first, last] to fly candidates on")
     evaluation = doc["seeds"]["evaluation"] or {}
     if args.heldout is not None and args.heldout not in evaluation:
         raise ConfigError(f"--heldout {args.heldout!r} is invalid: allowed {', '.join(evaluation) or 'none'} "
                           f"(seeds.evaluation of {path})")
-    heldout = seeds_of(evaluation[args.heldout]) if args.heldout else []
+    heldout = seed_range(evaluation[args.heldout], f"{path}: seeds.evaluation.{args.heldout}") if args.heldout else []
     if "case_study" in evaluation:
-        check_apart(selection, seeds_of(evaluation["case_study"]), heldout=heldout)
+        check_apart(selection, seed_range(evaluation["case_study"], f"{path}: seeds.evaluation.case_study"),
+                    heldout=heldout)
     else:
         check_apart(selection, heldout=heldout)
     if args.episodes is not None:

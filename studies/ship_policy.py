@@ -32,11 +32,12 @@ def parser() -> OneLineParser:
 
 
 def chosen_checkpoint(doc: dict[str, Any], where: Path) -> tuple[Path, int]:
-    """The run folder and step ``evaluate_ppo.py`` chose, as the experiment file records them."""
+    """The run folder and step ``evaluate_ppo.py`` chose, as the experiment file records them
+    (``read_experiment`` has checked their types)."""
     from controllers.typed_config import ConfigError
 
     choice = (doc["result"].get("evaluation") or {}).get("chosen")
-    if not isinstance(choice, dict) or "run" not in choice or "step" not in choice:
+    if choice is None:
         raise ConfigError(f"{where} records no chosen checkpoint: run studies/evaluate_ppo.py on it first")
     return Path(choice["run"]), int(choice["step"])
 

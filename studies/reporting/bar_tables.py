@@ -16,17 +16,12 @@ from studies.harness.intervals import wilson
 from studies.harness.paired_tests import mcnemar_exact
 from studies.harness.results import read_episodes
 from studies.harness.rollout import EpisodeResult
+from studies.reporting.experiment_fields import seed_range
 from studies.reporting.formats import num, pvalue, table
 from studies.reporting.sources import SourceError, study_summary
 
 BAR_KIND = "shipped_policy_bar"
 CSV_ROUNDING_M = 1e-4  # episodes.csv keeps distances to about 1e-6 m, the summary at full precision
-
-
-def seed_range(pair: list[int]) -> range:
-    """An experiment file's ``[first, last]`` seeds as a range."""
-    first, last = pair
-    return range(first, last + 1)
 
 
 def on_seeds(episodes: list[EpisodeResult], controller: str, seeds: Collection[int], source: Path
@@ -63,7 +58,7 @@ def bar_table(fronts: dict[str, dict[str, Path]], bar: dict[str, Any]) -> str:
                       _bold(f"{num(median)} m", not ok_distance) + f" (bar {limit:g})"]
         rows.append([label, *cells, "yes" if met else "no"])
     head = [h for d in limits for h in (f"{d} kept (PID)", f"{d} median avg distance")]
-    return table([f"shipped policy, seeds {seeds.start}-{seeds.stop - 1}", *head, "meets"], rows)
+    return table([f"shipped policy, seeds {seeds[0]}-{seeds[-1]}", *head, "meets"], rows)
 
 
 def heldout_bar_table(root: Path, shipped: Path, sets: list[dict[str, Any]], limit: float) -> str:
@@ -73,10 +68,10 @@ def heldout_bar_table(root: Path, shipped: Path, sets: list[dict[str, Any]], lim
     digest = sha256_file(shipped)
     rows = []
     for s in sets:
+        seeds = seed_range(s["seeds"])
         if s["policy_sha256"] != digest:
             raise SourceError(f"held-out set {s['label']!r} flew a policy with sha256 {s['policy_sha256'][:12]}..., "
-                              f"not the shipped {shipped}: fly it again on seeds {s['seeds'][0]}-{s['seeds'][1]}")
-        seeds = seed_range(s["seeds"])
+                              f"not the shipped {shipped}: fly it again on seeds {seeds[0]}-{seeds[-1]}")
         ppo_folder, pid_folder = root / s["ppo"], root / s["pid"]
         ppo = sorted(on_seeds(read_episodes(ppo_folder / "episodes.csv"), "ppo", seeds, ppo_folder),
                      key=lambda r: r.seed)
@@ -89,7 +84,7 @@ def heldout_bar_table(root: Path, shipped: Path, sets: list[dict[str, Any]], lim
         if m["n"] != len(ppo) or abs(m["median"] - median) > CSV_ROUNDING_M:
             raise SourceError(f"{ppo_folder}/summary.json is not of its episodes.csv: run studies/summarize_study.py")
         low, high = m["median_ci"]  # the study's own seeded bootstrap
-        rows.append([s["label"], f"{seeds.start}-{seeds.stop - 1}", _kept(kept_ppo), _kept(kept_pid),
+        rows.append([s["label"], f"{seeds[0]}-{seeds[-1]}", _kept(kept_ppo), _kept(kept_pid),
                      f"{test['b_only']} / {test['a_only']} ({pvalue(test['p'])})",
                      f"{num(median)} m ({num(low)}-{num(high)})", "yes" if median <= limit else "no"])
     return table(["held-out nominal set, full pipeline", "seeds", "shipped policy kept (95 % CI)", "PID kept",

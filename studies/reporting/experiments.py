@@ -10,32 +10,27 @@ from typing import Any
 
 import yaml
 
+from studies.reporting.experiment_fields import ExperimentFileError, check_fields
 from studies.reporting.formats import table
 from studies.reporting.sources import SourceError
 
 EXPERIMENTS = Path("results/experiments")
 REQUIRED = ("name", "kind", "purpose", "command", "overrides", "seeds", "selection_rule", "result", "regenerate")
-SEED_ROLES = ("training", "selection", "evaluation")
 
 
 def read_experiment(path: Path) -> dict[str, Any]:
-    """One experiment file, checked for the fields every experiment has (a SourceError names the gap)."""
+    """One experiment file, checked for the fields every experiment has and the values its readers use
+    (an ExperimentFileError names the file, the key and what is allowed)."""
     try:
         doc = yaml.safe_load(path.read_text())
     except (OSError, yaml.YAMLError) as e:
         raise SourceError(f"{path} is unreadable: {e}") from e
     if not isinstance(doc, dict):
-        raise SourceError(f"{path} is not a mapping of fields")
+        raise ExperimentFileError(f"{path} is not a mapping of fields")
     missing = [k for k in REQUIRED if k not in doc]
     if missing:
-        raise SourceError(f"{path} lacks {', '.join(missing)}: allowed only files with {', '.join(REQUIRED)}")
-    if doc["name"] != path.stem:
-        raise SourceError(f"{path} names itself {doc['name']!r}: the name must be the file's stem")
-    seeds = doc["seeds"]
-    if not isinstance(seeds, dict) or any(k not in seeds for k in SEED_ROLES):
-        raise SourceError(f"{path}: seeds must name {', '.join(SEED_ROLES)}")
-    if not isinstance(doc["result"], dict) or "headline" not in doc["result"]:
-        raise SourceError(f"{path}: result needs a headline (the experiments table's cell)")
+        raise ExperimentFileError(f"{path} lacks {', '.join(missing)}: allowed only files with {', '.join(REQUIRED)}")
+    check_fields(doc, path)
     return doc
 
 

@@ -37,13 +37,6 @@ class Candidate:
         return f"{self.run.name}@{self.step}"
 
 
-def seeds_of(pair: Sequence[int]) -> list[int]:
-    """An experiment file's ``[first, last]`` seeds as the list they stand for."""
-    if len(pair) != 2 or pair[1] < pair[0]:
-        raise ConfigError(f"seeds {list(pair)} are invalid: allowed [first, last] with first <= last")
-    return list(range(int(pair[0]), int(pair[1]) + 1))
-
-
 def check_apart(selection: Collection[int], case_study: Collection[int] = CASE_STUDY_SEEDS,
                 heldout: Collection[int] = ()) -> None:
     """Refuse selection seeds that touch the case-study seeds (selecting on them would be peeking) or

@@ -125,3 +125,9 @@ def test_evaluate_refuses_a_damaged_evaluations_file_in_one_line(tmp_path, capsy
     err = capsys.readouterr().err
     assert stop.value.code == 2 and err.count("\n") == 1, err
     assert f"{folder / 'evaluations.csv'} line 2 has 3 fields" in err
+
+
+def test_an_experiment_without_selection_seeds_flies_nothing(tmp_path):
+    _experiment(tmp_path, seeds={"training": [0], "selection": [], "evaluation": {}})
+    with pytest.raises(ConfigError, match="tiny.yaml has no selection seeds"):
+        evaluate_ppo.main(["tiny", str(tmp_path / "no_run"), "--root", str(tmp_path)])
