@@ -8,8 +8,8 @@ The experiment file (``results/experiments/<name>.yaml``) gives the selection se
 lowest mean |d - d*|; the earliest step wins ties) and the episode length (``selection.max_steps``).
 Each run's ``--candidates`` best checkpoints by its own training score, and a fine-tune's start, are
 flown again; the chosen one, with ``--heldout SET``, is also flown on ``seeds.evaluation.SET``. The
-flights, the choice and a one-line headline are written into the file's ``result.evaluation``;
-``studies/ship_policy.py`` ships the choice.
+flights, the choice and a one-line headline are written into the file's ``result.evaluation``, each
+run folder relative to ``--root`` (absolute when outside it); ``studies/ship_policy.py`` ships the choice.
 """
 
 from __future__ import annotations
@@ -51,7 +51,14 @@ def main(argv: list[str] | None = None) -> int:
     from controllers.typed_config import ConfigError
     from studies.reporting.experiment_fields import seed_range
     from studies.reporting.experiments import read_experiment, resolve, write_experiment
-    from studies.training.checkpoint_evaluation import candidates, check_apart, chosen, fly, score_record
+    from studies.training.checkpoint_evaluation import (
+        candidates,
+        check_apart,
+        chosen,
+        fly,
+        recorded_path,
+        score_record,
+    )
 
     path = resolve(args.experiment, args.root)
     doc = read_experiment(path)
@@ -82,14 +89,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{c.label}: kept {score.kept}/{score.episodes}, mean |d - d*| {score.mean_abs_error:.2f} m", flush=True)
     best, best_score = chosen(scored, bar)
     record: dict[str, Any] = {
-        "runs": [str(r) for r in args.runs], "selection_seeds": [selection[0], selection[-1]],
-        "max_steps": max_steps, "bar": bar, "candidates": [score_record(c, s) for c, s in scored],
-        "chosen": score_record(best, best_score)}
+        "runs": [recorded_path(r, args.root) for r in args.runs], "selection_seeds": [selection[0], selection[-1]],
+        "max_steps": max_steps, "bar": bar, "candidates": [score_record(c, s, args.root) for c, s in scored],
+        "chosen": score_record(best, best_score, args.root)}
     headline = (f"chose {best.label}: kept {best_score.kept}/{best_score.episodes}, mean |d - d*| "
                 f"{best_score.mean_abs_error:.2f} m on the selection seeds")
     if heldout:
         held = fly(best, heldout, max_steps)
-        record["heldout"] = {"set": args.heldout, "seeds": [heldout[0], heldout[-1]], **score_record(best, held)}
+        record["heldout"] = {"set": args.heldout, "seeds": [heldout[0], heldout[-1]],
+                             **score_record(best, held, args.root)}
         headline += f"; {args.heldout} {held.kept}/{held.episodes} ({held.mean_abs_error:.2f} m)"
     doc["result"] = {**doc["result"], "evaluation": record, "headline": headline}
     write_experiment(path, doc)

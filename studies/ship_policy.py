@@ -4,11 +4,12 @@
     python studies/ship_policy.py ppo_ftdw12 --dest /tmp/p.pt   # anywhere else (a trial, a test)
 
 The one way a policy ships. ``studies/evaluate_ppo.py`` records the experiment's choice (a run and a
-step) in ``result.evaluation.chosen``; this reads that checkpoint as tensors only (a ``.pt`` state dict
-or an SB3 ``.zip``'s ``policy.pth``, never unpickled), checks it against the run's checkpoint ledger,
-and writes a ``.pt`` and its ``.json`` card through the one card writer
-(``studies.training.policy_export``). The card records the experiment it came from. Shipped to the
-default path, the experiment file records ``result.shipped_policy`` and no other file keeps one.
+step) in ``result.evaluation.chosen``, the run relative to ``--root`` (where its experiment file is);
+this reads that checkpoint as tensors only (a ``.pt`` state dict or an SB3 ``.zip``'s ``policy.pth``,
+never unpickled), checks it against the run's checkpoint ledger, and writes a ``.pt`` and its
+``.json`` card through the one card writer (``studies.training.policy_export``). The card records
+the experiment it came from. Shipped to the default path, the experiment file records
+``result.shipped_policy`` and no other file keeps one.
 """
 
 from __future__ import annotations
@@ -31,15 +32,16 @@ def parser() -> OneLineParser:
     return p
 
 
-def chosen_checkpoint(doc: dict[str, Any], where: Path) -> tuple[Path, int]:
-    """The run folder and step ``evaluate_ppo.py`` chose, as the experiment file records them
-    (``read_experiment`` has checked their types)."""
+def chosen_checkpoint(doc: dict[str, Any], where: Path, root: Path) -> tuple[Path, int]:
+    """The run folder and step ``evaluate_ppo.py`` chose, as the experiment file under ``root``
+    records them (``read_experiment`` has checked their types); the run resolved against ``root``."""
     from controllers.typed_config import ConfigError
+    from studies.training.checkpoint_evaluation import recorded_run
 
     choice = (doc["result"].get("evaluation") or {}).get("chosen")
     if choice is None:
         raise ConfigError(f"{where} records no chosen checkpoint: run studies/evaluate_ppo.py on it first")
-    return Path(choice["run"]), int(choice["step"])
+    return recorded_run(choice["run"], root), int(choice["step"])
 
 
 def shipped_card_training(doc: dict[str, Any], run: Path, step: int) -> dict[str, Any]:
@@ -66,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
 
     path = resolve(args.experiment, args.root)
     doc = read_experiment(path)
-    run, step = chosen_checkpoint(doc, path)
+    run, step = chosen_checkpoint(doc, path, args.root)
     source = checkpoint_path(run, step)
     if source.suffix not in TENSOR_FILES or not source.is_file():
         raise ConfigError(f"checkpoint {source} is invalid: allowed an existing {' or '.join(TENSOR_FILES)} file "

@@ -109,7 +109,19 @@ def chosen(scored: Sequence[tuple[Candidate, SelectionScore]], bar: float) -> tu
                                        -cs[0].step, -order[id(cs[0])]))
 
 
-def score_record(candidate: Candidate, score: SelectionScore) -> dict[str, Any]:
-    """A flown candidate as an experiment file records it."""
-    return {"run": str(candidate.run), "step": candidate.step, "kept": f"{score.kept}/{score.episodes}",
+def recorded_path(run: Path, root: Path) -> str:
+    """``run`` as an experiment file under ``root`` records it: relative to ``root`` when inside it,
+    else absolute, so a reader resolving it against ``root`` finds it from any current folder."""
+    absolute, base = Path(run).resolve(), Path(root).resolve()
+    return (absolute.relative_to(base) if absolute.is_relative_to(base) else absolute).as_posix()
+
+
+def recorded_run(text: str, root: Path) -> Path:
+    """A run folder an experiment file under ``root`` records (``recorded_path``), as a path to it."""
+    return Path(root).resolve() / text
+
+
+def score_record(candidate: Candidate, score: SelectionScore, root: Path) -> dict[str, Any]:
+    """A flown candidate as an experiment file under ``root`` records it."""
+    return {"run": recorded_path(candidate.run, root), "step": candidate.step, "kept": f"{score.kept}/{score.episodes}",
             "mean_abs_error_m": round(score.mean_abs_error, 4), "mean_length": round(score.mean_length, 1)}

@@ -2,6 +2,7 @@
 seeds by its rule -> ship the choice, with the experiment file recording each step."""
 
 import json
+import shutil
 from pathlib import Path
 
 import pytest
@@ -96,6 +97,27 @@ def test_shipping_to_the_shipped_path_moves_the_claim_to_this_experiment(run, tm
     assert (tmp_path / "data" / "ppo_policy.json").is_file()
     assert yaml.safe_load(path.read_text())["result"]["shipped_policy"]["path"] == "controllers.ppo.SHIPPED_POLICY"
     assert "shipped_policy" not in yaml.safe_load(before.read_text())["result"]
+
+
+def test_runs_are_recorded_from_the_root_so_ship_finds_them_from_any_folder(run, tmp_path, monkeypatch):
+    root, elsewhere = tmp_path / "repo", tmp_path / "elsewhere"
+    path = _experiment(root)
+    shutil.copytree(run, root / "runs" / run.name)
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)  # the run named from this folder, the root from here too
+    assert evaluate_ppo.main(["tiny", f"../repo/runs/{run.name}", "--episodes", "1", "--root", "../repo"]) == 0
+    evaluation = yaml.safe_load(path.read_text())["result"]["evaluation"]
+    assert evaluation["runs"] == [f"runs/{run.name}"] and evaluation["chosen"]["run"] == f"runs/{run.name}"
+    monkeypatch.chdir(root / "runs")  # another folder again: ship resolves the run against --root
+    dest = tmp_path / "shipped" / "policy.pt"
+    assert ship_policy.main(["tiny", "--dest", str(dest), "--root", str(root)]) == 0
+    assert same_tensors(dest, checkpoint_path(root / "runs" / run.name, evaluation["chosen"]["step"]))
+
+
+def test_a_run_outside_the_root_is_recorded_absolute(run, tmp_path):
+    path = _experiment(tmp_path)
+    assert evaluate_ppo.main(["tiny", str(run), "--episodes", "1", "--root", str(tmp_path)]) == 0
+    assert yaml.safe_load(path.read_text())["result"]["evaluation"]["chosen"]["run"] == run.resolve().as_posix()
 
 
 HEADER = "timesteps,kept,episodes,mean_abs_error,mean_length,mean_return\n"
