@@ -20,6 +20,7 @@ from typing import Any
 from studies.harness.cli import OneLineParser, run_cli
 
 ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_MAX_STEPS = 1000  # the case studies' episode length, for a file whose rule names none
 
 
 def parser() -> OneLineParser:
@@ -31,7 +32,8 @@ def parser() -> OneLineParser:
                         "start is always one)")
     p.add_argument("--heldout", metavar="SET", help="also fly the chosen one on seeds.evaluation.SET")
     p.add_argument("--episodes", type=int, help="fly only the first N selection (and held-out) seeds: a smoke test")
-    p.add_argument("--max-steps", type=int, help="episode length (default: the file's selection.max_steps)")
+    p.add_argument("--max-steps", type=int, help="episode length, >= 1 (default: the file's selection.max_steps, "
+                                                  "else 1000)")
     p.add_argument("--root", type=Path, default=ROOT, help="where results/experiments is (default: this repository)")
     return p
 
@@ -60,10 +62,14 @@ def main(argv: list[str] | None = None) -> int:
         score_record,
     )
 
+    for flag, value in (("--max-steps", args.max_steps), ("--episodes", args.episodes)):
+        if value is not None and value < 1:
+            raise ConfigError(f"{flag} {value} is invalid: allowed 1 or more")
     path = resolve(args.experiment, args.root)
     doc = read_experiment(path)
     rule = _selection(doc, path)
-    bar, max_steps = float(rule["bar"]), int(args.max_steps or rule.get("max_steps", 1000))
+    bar = float(rule["bar"])
+    max_steps = args.max_steps if args.max_steps is not None else int(rule.get("max_steps", DEFAULT_MAX_STEPS))
     selection = seed_range(doc["seeds"]["selection"], f"{path}: seeds.selection")
     if not selection:
         raise ConfigError(f"{path} has no selection seeds: allowed seeds.selection [first, last] to fly candidates on")
@@ -78,8 +84,6 @@ def main(argv: list[str] | None = None) -> int:
     else:
         check_apart(selection, heldout=heldout)
     if args.episodes is not None:
-        if args.episodes < 1:
-            raise ConfigError(f"--episodes {args.episodes} is invalid: allowed 1 or more")
         selection, heldout = selection[: args.episodes], heldout[: args.episodes]
     pool = [c for run in args.runs for c in candidates(run, args.candidates, bar)]
     scored = []

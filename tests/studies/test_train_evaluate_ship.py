@@ -149,6 +149,14 @@ def test_evaluate_refuses_a_damaged_evaluations_file_in_one_line(tmp_path, capsy
     assert f"{folder / 'evaluations.csv'} line 2 has 3 fields" in err
 
 
+@pytest.mark.parametrize("flag", ["--max-steps", "--episodes"])
+@pytest.mark.parametrize("value", ["0", "-3"])
+def test_a_non_positive_episode_length_or_count_is_refused_not_replaced(tmp_path, flag, value):
+    _experiment(tmp_path)  # 0 has no meaning of its own: the file's selection.max_steps is the default
+    with pytest.raises(ConfigError, match=f"^{flag} {value} is invalid: allowed 1 or more$"):
+        evaluate_ppo.main(["tiny", str(tmp_path / "no_run"), flag, value, "--root", str(tmp_path)])
+
+
 def test_an_experiment_without_selection_seeds_flies_nothing(tmp_path):
     _experiment(tmp_path, seeds={"training": [0], "selection": [], "evaluation": {}})
     with pytest.raises(ConfigError, match="tiny.yaml has no selection seeds"):
