@@ -1,6 +1,6 @@
 """Fly training runs' candidate checkpoints on an experiment's selection seeds, choose one, record it in the file.
 
-    python studies/evaluate_ppo.py ppo_ftdw12 runs/ppo_ftdw12_s0 runs/ppo_ftdw12_s1 runs/ppo_ftdw12_s2
+    python studies/evaluate_ppo.py my_recipe runs/my_recipe_s0 runs/my_recipe_s1 runs/my_recipe_s2
     python studies/evaluate_ppo.py results/experiments/my_recipe.yaml runs/my_s0 --candidates 3 --heldout confirmation
 
 The experiment file (``results/experiments/<name>.yaml``) gives the selection seeds (``seeds.selection``,

@@ -1,7 +1,7 @@
 """Ship the policy an experiment chose: its checkpoint's tensors and a model card, written to the shipped path.
 
-    python studies/ship_policy.py ppo_ftdw12                    # to controllers.ppo.SHIPPED_POLICY
-    python studies/ship_policy.py ppo_ftdw12 --dest /tmp/p.pt   # anywhere else (a trial, a test)
+    python studies/ship_policy.py my_recipe                    # to controllers.ppo.SHIPPED_POLICY
+    python studies/ship_policy.py my_recipe --dest /tmp/p.pt   # anywhere else (a trial, a test)
 
 The one way a policy ships. ``studies/evaluate_ppo.py`` records the experiment's choice (a run and a
 step) in ``result.evaluation.chosen``, the run relative to ``--root`` (where its experiment file is);
