@@ -109,8 +109,9 @@ class TurnToTarget(Controller):
 
 
 def test_a_plug_in_beside_the_user_is_found_by_the_console_and_its_workers(tmp_path):
-    """From a folder outside the clone holding my_controllers.py, with no PYTHONPATH: the current
-    folder is importable (as with python -m), for the two spawned workers too."""
+    """From a folder outside the clone holding my_controllers.py, with no PYTHONPATH: the plug-in
+    resolver finds the module in the current folder (searched after the installed packages, so it
+    cannot shadow them; the console leaves sys.path as it is), in the two spawned workers too."""
     assert ROOT not in tmp_path.parents
     (tmp_path / "my_controllers.py").write_text(PLUGIN)
     proc = _console("case-study", "--controllers", "pid,my_controllers:TurnToTarget", "--episodes", "2",

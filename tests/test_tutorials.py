@@ -70,12 +70,13 @@ def reader_env(folder: Path) -> dict[str, str]:
     return env
 
 
-def run_block(block: Block, index: int, folder: Path, env: dict[str, str]) -> None:
-    """A python block runs as a script of its own (a study's spawned workers import the main module
+def run_block(block: Block, index: int, folder: Path, scripts: Path, env: dict[str, str]) -> None:
+    """A python block runs in ``folder`` as a script of its own, kept in ``scripts`` (so the reader's
+    folder holds only what the tutorial writes; a study's spawned workers import the main module
     again, so a reader's script guards its study with ``if __name__ == "__main__":``, and so must the
     tutorial); a shell block through bash, stopping at the first failing command."""
     if block.language == "python":
-        script = folder.parent / f"block_{index}.py"
+        script = scripts / f"block_{index}.py"
         script.write_text(block.code)
         argv, stdin = [sys.executable, str(script)], None
     elif block.language in ("bash", "sh", "shell"):
@@ -96,12 +97,13 @@ def test_every_tutorial_is_checked_here():
 def test_tutorial_runs_as_written(page, tmp_path):
     found = blocks(page)
     assert any(b.action == "run" for b in found), f"{page.name} marks no block to run"
-    folder = tmp_path / "reader"
+    folder, scripts = tmp_path / "reader", tmp_path / "blocks"
     folder.mkdir()
+    scripts.mkdir()
     env = reader_env(tmp_path)
     for index, block in enumerate(found):
         if block.action == "run":
-            run_block(block, index, folder, env)
+            run_block(block, index, folder, scripts, env)
         else:
             name = block.action.split(" ", 1)[1]
             (folder / name).parent.mkdir(parents=True, exist_ok=True)
