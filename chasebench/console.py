@@ -50,8 +50,8 @@ COMMANDS: dict[str, Command] = {
                               "training and shipping"),
     "train-ppo": Command("studies.train_ppo", "train the PPO neuro-controller with the paper's 13 discrete actions",
                          "training and shipping"),
-    "evaluate-ppo": Command("studies.evaluate_ppo", "fly trained PPO policies on held-out episodes against the "
-                            "shipped one", "training and shipping"),
+    "evaluate-ppo": Command("studies.evaluate_ppo", "fly training runs' candidate PPO checkpoints on an "
+                            "experiment's selection seeds and choose one", "training and shipping"),
     "ship": Command("studies.ship_policy", "ship an evaluated PPO policy as the package's policy, with its card",
                     "training and shipping"),
     "summarize": Command("studies.summarize_study", "rewrite a study folder's summary and figures, or merge "
