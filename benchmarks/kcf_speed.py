@@ -58,12 +58,12 @@ def opencv_kcf_us(rgb: np.ndarray, window: int, repeats: int) -> tuple[float, st
     h, w = rgb.shape[:2]
     rect = ((w - side) // 2, (h - side) // 2, side, side)
     for mode, gray in (("gray", True), ("gray + colour names (its default)", False)):
-        params = cv2.TrackerKCF_Params()
+        params = cv2.TrackerKCF_Params()  # type: ignore[attr-defined]  # contrib only, checked above
         params.resize = False
         params.max_patch_size = window * window
         if gray:
-            params.desc_npca, params.desc_pca, params.compress_feature = cv2.TrackerKCF_GRAY, 0, False
-        tracker = cv2.TrackerKCF_create(params)
+            params.desc_npca, params.desc_pca, params.compress_feature = cv2.TrackerKCF_GRAY, 0, False  # type: ignore[attr-defined]
+        tracker = cv2.TrackerKCF_create(params)  # type: ignore[attr-defined]
         try:
             tracker.init(rgb, rect)
             for _ in range(3):  # the gray-only failure shows on a later frame, not the first

@@ -24,8 +24,8 @@ from studies.training.ppo_setup import TrainingSetup, make_vec
 
 def measure(setup: TrainingSetup, steps: int) -> float:
     env = make_vec(setup, setup.seed)
-    model = PPO("MlpPolicy", env, seed=setup.seed, device="cpu", verbose=0, **setup.ppo.sb3_kwargs())
-    warmup = setup.ppo.n_steps * setup.n_envs
+    model = PPO("MlpPolicy", env, seed=setup.seed, device="cpu", verbose=0, **setup.sb3.sb3_kwargs())
+    warmup = setup.sb3.n_steps * setup.n_envs
     model.learn(warmup)
     t0 = time.perf_counter()
     model.learn(steps, reset_num_timesteps=False)
