@@ -81,9 +81,10 @@ def ablation_table(variant: Path, default: Path, label: str) -> str:
     return ablations_table({"": (variant, default)}, label)
 
 
-def ablations_table(pairs: dict[str, tuple[Path, Path]], label: str) -> str:
+def ablations_table(pairs: dict[str, tuple[Path, Path]], label: str, baseline: str = "default") -> str:
     """``ablation_table`` over several distributions (``pairs``: distribution -> (variant, default)
-    studies), Holm over every controller and distribution; one unnamed distribution has no column."""
+    studies), Holm over every controller and distribution; one unnamed distribution has no column.
+    ``baseline`` names the default's column."""
     rows, tests = [], []
     for dist, (variant, default) in pairs.items():
         mine, found = _ablation_rows(variant, default)
@@ -91,7 +92,7 @@ def ablations_table(pairs: dict[str, tuple[Path, Path]], label: str) -> str:
         tests += found
     for row, p in zip(rows, holm([t["p"] for t in tests]), strict=True):
         row.append(pvalue(p))
-    head = ["controller", f"kept, {label}", "kept, default", "kept by only one: variant / default",
+    head = ["controller", f"kept, {label}", f"kept, {baseline}", f"kept by only one: {label} / {baseline}",
             "McNemar p (Holm)"]
     return table(["distribution", *head] if any(pairs) else head, rows)
 

@@ -5,6 +5,7 @@ live in the code: an ablation says which block shows it, what kind of table, and
       block: flowchart                  # the <!-- report:NAME --> block it fills
       table: ablation                   # paired kept-to-end of variant against default studies
       label: paper's flowchart
+      baseline: default                 # the default's column name (optional)
       pairs:                            # distribution -> the two study folders, from the results root
         nominal: {variant: results/ablations/full_flowchart/nominal, default: results/full/nominal}
 
@@ -34,13 +35,14 @@ def _field(spec: dict[str, Any], key: str, where: str) -> Any:
 def _ablation(spec: dict[str, Any], where: str) -> Callable[[Path], str]:
     pairs = _field(spec, "pairs", where)
     label = str(_field(spec, "label", where))
+    baseline = str(spec.get("baseline", "default"))
     if not isinstance(pairs, dict) or not pairs:
         raise SourceError(f"{where}: report.pairs must map distributions to {{variant, default}} study folders")
     for dist, pair in pairs.items():
         if not isinstance(pair, dict) or set(pair) != {"variant", "default"}:
             raise SourceError(f"{where}: report.pairs.{dist} must hold exactly variant and default")
     return lambda root: ablations_table(
-        {d: (root / p["variant"], root / p["default"]) for d, p in pairs.items()}, label)
+        {d: (root / p["variant"], root / p["default"]) for d, p in pairs.items()}, label, baseline)
 
 
 def _loss_summary(spec: dict[str, Any], where: str) -> Callable[[Path], str]:

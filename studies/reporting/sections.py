@@ -20,6 +20,7 @@ from studies.reporting.analysis_tables import (
 )
 from studies.reporting.bar_tables import BAR_KIND, bar_table, heldout_bar_table
 from studies.reporting.case_tables import (
+    ablations_table,
     case_table,
     comparison_table,
     headline_table,
@@ -58,6 +59,9 @@ BUILT_IN: dict[str, Callable[[Path], str]] = {
     "case_projected": lambda root: case_table(per_dist(root, PROJECTED)),
     "planes": lambda root: plane_table({**{f"full {d}": f for d, f in per_dist(root, FULL).items()},
                                         **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
+    "transfer_gap": lambda root: ablations_table(
+        {d: (f, per_dist(root, PROJECTED)[d]) for d, f in per_dist(root, FULL).items()},
+        "full pipeline", "projected"),
     "compare_full": lambda root: comparison_table(per_dist(root, FULL)),
     "compare_projected": lambda root: comparison_table(per_dist(root, PROJECTED)),
     "power": lambda root: power_table({**{f"full {d}": f for d, f in per_dist(root, FULL).items()},
