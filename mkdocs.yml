@@ -110,6 +110,7 @@ nav:
       - reference/index.md
       - controllers.base: reference/controllers-base.md
       - controllers.registry: reference/controllers-registry.md
+      - controllers.privileged: reference/controllers-privileged.md
       - sim.config: reference/sim-config.md
       - sim.env: reference/sim-env.md
       - perception.registry: reference/perception-registry.md

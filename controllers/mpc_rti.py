@@ -24,13 +24,16 @@ _REGULARISATION = 1e-8  # keeps the slack's (otherwise zero) Hessian block posit
 class RtiProblem:
     """The QP of one episode context, built once; ``solve`` returns the plan."""
 
-    def __init__(self, model: Model, cold_iterations: int) -> None:
+    def __init__(self, model: Model, cold_iterations: int, stage_velocities: bool = False) -> None:
+        """``stage_velocities``: the target's velocity is given per stage (3 x horizon, column by
+        column), as a reference that knows the target's future commands predicts it; otherwise
+        one velocity, held over the horizon."""
         self.model, self.cold_iterations = model, cold_iterations
         n, lim = model.horizon, model.limits
         commands, slacks = ca.SX.sym("u", N_COMMAND, n), ca.SX.sym("s", n)
-        x0, v_target = ca.SX.sym("x0", N_STATE), ca.SX.sym("vt", 3)
+        x0, v_target = ca.SX.sym("x0", N_STATE), ca.SX.sym("vt", 3, n if stage_velocities else 1)
         w = ca.vertcat(ca.vec(commands), slacks)
-        params = ca.vertcat(x0, v_target)
+        params = ca.vertcat(x0, ca.vec(v_target))
         view, linear, fov = [], [], []
         x = x0
         for k in range(n):
@@ -39,7 +42,7 @@ class RtiProblem:
                 view.append(model.view_residuals(x))
                 fov.append(model.fov_constraints(x, slacks[k]))
             linear.append(model.command_residuals(x, u))
-            x = model.next_state(x, u, v_target)
+            x = model.next_state(x, u, v_target[:, k] if stage_velocities else v_target)
         view.append(model.view_residuals(x))
         r_view, r_lin, h = ca.vertcat(*view), ca.vertcat(*linear), ca.vertcat(*fov)
         j_lin = ca.jacobian(r_lin, w)
@@ -90,9 +93,10 @@ class RtiProblem:
         return np.clip(w + fraction * step, self._lbw, self._ubw)
 
     def solve(self, x0: np.ndarray, v_target: np.ndarray) -> np.ndarray:
-        """(horizon, 4) commands from ``x0`` (state and previous command); raises SolverFailureError."""
+        """(horizon, 4) commands from ``x0`` (state and previous command) and the target's velocity
+        (3, or 3 x horizon with ``stage_velocities``); raises SolverFailureError."""
         n = self.model.horizon
-        params = np.concatenate((x0, v_target))
+        params = np.concatenate((x0, np.asarray(v_target).ravel(order="F")))
         if self._plan is None:
             w, iterations = np.zeros(n * (N_COMMAND + 1)), self.cold_iterations
         else:  # the previous plan, shifted by one step

@@ -20,7 +20,11 @@ BUILTINS: dict[str, str] = {
     "ekf_ibvs": "controllers.ekf_ibvs:EkfIbvs",
     "mpc": "controllers.mpc:Mpc",
     "ppo": "controllers.ppo:PpoPolicy",
+    "oracle": "controllers.oracle:Oracle",
 }
+# the benchmark's own controllers, a study's default; the oracle is a privileged reference, flown on request
+BENCHMARK = ("pid", "ekf_ibvs", "mpc", "ppo")
+REFERENCE = "oracle"  # its kept episodes are the feasible ones
 ENTRY_POINT_GROUP = "chasebench.controllers"
 
 

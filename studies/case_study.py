@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from controllers.registry import BUILTINS
+from controllers.registry import BENCHMARK, REFERENCE
 from sim.compute import PROFILES
 from sim.front_end_names import FRONT_ENDS
 from sim.maneuvers import DISTRIBUTIONS
@@ -30,9 +30,10 @@ def parser() -> OneLineParser:
     p.add_argument("--dist", default="nominal", choices=list(DISTRIBUTIONS),
                    help="maneuver distribution: nominal A~N(5,1), low_amp A~N(1,1), high_amp A~N(10,1), "
                         "f~N(0.1,0.05) in these; design A=5, f=0.1 exactly (default: nominal)")
-    p.add_argument("--controllers", default=",".join(BUILTINS),
-                   help="comma-separated controller names or module:Class paths (default: all built-ins, "
-                        f"{','.join(BUILTINS)})")
+    p.add_argument("--controllers", default=",".join(BENCHMARK),
+                   help="comma-separated controller names or module:Class paths (default: the benchmark's, "
+                        f"{','.join(BENCHMARK)}; add {REFERENCE} for the privileged reference, whose kept "
+                        "episodes label the feasible ones)")
     p.add_argument("--episodes", type=int, default=25, help="episodes per controller (default: 25, as the paper)")
     p.add_argument("--max-steps", type=int, default=1000, help="step limit of an episode (default: 1000 = 100 s)")
     p.add_argument("--perception", default="yolo_kcf", choices=list(FRONT_ENDS),

@@ -14,7 +14,9 @@ import numpy as np
 import yaml
 
 from controllers.atomic_files import write_text_atomic
+from controllers.registry import REFERENCE
 from controllers.typed_config import read_text_file, to_dict
+from studies.harness.feasibility import feasible_seeds, kept_of_feasible
 from studies.harness.intervals import median_ci, proportion
 from studies.harness.metrics import METRICS
 from studies.harness.paired_tests import compare
@@ -94,8 +96,11 @@ def _episode(row: dict[str | Any, str | Any], path: Path, line: int, width: int)
 def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str], seed: int = 0) -> dict[str, Any]:
     """``controllers``: per controller, each metric's median with a bootstrap 95 % interval (seeded by
     ``seed``), quartiles and mean over non-failed episodes, the episodes kept to the end with a Wilson
-    interval, and failures. ``comparisons``: every pair on the same seeds (``paired_tests.compare``)."""
+    interval, and failures. ``comparisons``: every pair on the same seeds (``paired_tests.compare``).
+    With the privileged reference flown, ``feasible`` lists the seeds it kept and each controller has
+    ``kept_of_feasible`` (``studies.harness.feasibility``)."""
     out: dict[str, Any] = {}
+    feasible = feasible_seeds(results) if REFERENCE in controllers else None
     for index, name in enumerate(controllers):
         mine = [r for r in results if r.controller == name]
         ok = [r for r in mine if not r.failed]
@@ -104,6 +109,8 @@ def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str], seed
         entry["failures"] = {}
         if mine:
             entry["kept_to_end"] = proportion(sum(kept_to_end(r) for r in mine), len(mine))
+        if feasible is not None:
+            entry["kept_of_feasible"] = kept_of_feasible(results, name, feasible)
         for r in mine:
             entry["terminations"][r.termination] = entry["terminations"].get(r.termination, 0) + 1
             if r.failed:
@@ -119,7 +126,10 @@ def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str], seed
             entry["metrics"][metric] = {"median": float(med), "median_ci": list(median_ci(vals, [seed, index, m])),
                                         "q1": float(q1), "q3": float(q3), "mean": float(vals.mean()), "n": len(vals)}
         out[name] = entry
-    return {"controllers": out, "comparisons": compare(results, controllers)}
+    summary: dict[str, Any] = {"controllers": out, "comparisons": compare(results, controllers)}
+    if feasible is not None:
+        summary["feasible"] = {"reference": REFERENCE, "seeds": feasible}
+    return summary
 
 
 def write_outputs(out: Path, results: Sequence[EpisodeResult], summary: dict[str, Any],
@@ -133,9 +143,10 @@ def write_outputs(out: Path, results: Sequence[EpisodeResult], summary: dict[str
     return paths
 
 
-def kept_cell(entry: dict[str, Any]) -> str:
-    """``14/25 (0.37-0.73)``: the count kept to the end and its Wilson 95 % interval."""
-    k = entry.get("kept_to_end")
+def kept_cell(entry: dict[str, Any], key: str = "kept_to_end") -> str:
+    """``14/25 (0.37-0.73)``: the count kept to the end (or ``key``: kept of feasible) and its Wilson
+    95 % interval."""
+    k = entry.get(key)
     if k is None:
         return "n/a"
     low, high = k["ci95"]
@@ -144,15 +155,19 @@ def kept_cell(entry: dict[str, Any]) -> str:
 
 def summary_table(summary: dict[str, Any], metrics: Sequence[str]) -> str:
     """Markdown table: median [q1, q3] per controller and metric, then kept to the end and failures."""
-    header = "| controller | " + " | ".join(metrics) + " | kept to end (95 % CI) | failed |"
-    lines = [header, "|" + " --- |" * (len(metrics) + 3)]
+    feasible = "feasible" in summary
+    header = "| controller | " + " | ".join(metrics) + " | kept to end (95 % CI) |"
+    header += " kept of feasible (95 % CI) | failed |" if feasible else " failed |"
+    lines = [header, "|" + " --- |" * (len(metrics) + 3 + feasible)]
     for name, entry in summary["controllers"].items():
         cells = []
         for m in metrics:
             s = entry["metrics"].get(m)
             cells.append("n/a" if s is None else f"{s['median']:.4g} [{s['q1']:.4g}, {s['q3']:.4g}]")
         failed = f"{entry['failed']}/{entry['episodes']}"
-        lines.append(f"| {name} | " + " | ".join(cells) + f" | {kept_cell(entry)} | {failed} |")
+        of_feasible = f" {kept_cell(entry, 'kept_of_feasible')} |" if feasible else ""
+        label = f"{name} (reference)" if name == REFERENCE else name
+        lines.append(f"| {label} | " + " | ".join(cells) + f" | {kept_cell(entry)} |{of_feasible} {failed} |")
     return "\n".join(lines)
 
 

@@ -17,11 +17,13 @@ from typing import Any
 import numpy as np
 
 from controllers.base import ControllerContext, VelocityCommand
+from controllers.privileged import PrivilegedController
 from controllers.registry import make
 from sim.bullet import pybullet
 from sim.config import EnvConfig
 from sim.env import ActiveTrackingEnv
 from sim.maneuvers import Maneuver
+from sim.privileged_view import privileged_state
 from studies.harness.metrics import METRICS, episode_metrics
 from studies.harness.provenance import check_unchanged
 from studies.harness.step_budget import StepBudgetError, check_step_budget, step_budget
@@ -119,7 +121,10 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
         controller = make(task.controller, task.controller_config or None)
         controller.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits, task.seed))
         m = info["measurement"]
+        reference = controller if isinstance(controller, PrivilegedController) else None
         while True:
+            if reference is not None:  # the truth, for a reference only; given before the clock starts
+                reference.observe(privileged_state(info["truth"], env.maneuver, env.t, sc.dt, reference.lookahead))
             t0 = time.perf_counter()
             with step_budget(task.step_budget_s):
                 cmd = controller.act(m)

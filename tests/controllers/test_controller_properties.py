@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from controllers.base import ControllerContext, Limits, Measurement
-from controllers.registry import BUILTINS, make
+from controllers.registry import BENCHMARK, BUILTINS, make
 from perception.box import BoundingBox
 from perception.camera_model import CameraIntrinsics
 
@@ -31,7 +31,7 @@ def measurements(draw, t: float) -> Measurement:
                        draw(st.floats(-10, 10)), K, roll=draw(st.floats(-0.8, 0.8)), pitch=draw(st.floats(-0.8, 0.8)))
 
 
-@pytest.fixture(scope="module", params=sorted(BUILTINS))
+@pytest.fixture(scope="module", params=sorted(BENCHMARK))
 def controller(request):
     return make(request.param)
 

@@ -16,7 +16,7 @@ import json
 import sys
 from pathlib import Path
 
-from controllers.registry import BUILTINS
+from controllers.registry import BENCHMARK
 from studies import StudySpec, run_study
 
 HERE = Path(__file__).resolve().parent
@@ -42,7 +42,7 @@ def golden_metrics(controller: str, config: dict | None = None) -> list[dict]:
 
 
 def main() -> int:
-    goldens = {name: golden_metrics(name) for name in BUILTINS}
+    goldens = {name: golden_metrics(name) for name in BENCHMARK}
     GOLDEN_FILE.write_text(json.dumps({"spec": SPEC, "controllers": goldens}, indent=2) + "\n")
     print(f"wrote {GOLDEN_FILE} for {', '.join(goldens)}")
     return 0

@@ -6,7 +6,7 @@ import math
 import pytest
 from golden_study import GOLDEN_FILE, SPEC, TOLERANCES, golden_metrics
 
-from controllers.registry import BUILTINS
+from controllers.registry import BENCHMARK
 
 GOLDENS = json.loads(GOLDEN_FILE.read_text())
 
@@ -27,10 +27,10 @@ def _mismatches(got: list[dict], want: list[dict]) -> list[str]:
 
 def test_goldens_cover_every_builtin_with_the_current_spec():
     assert GOLDENS["spec"] == SPEC
-    assert set(GOLDENS["controllers"]) == set(BUILTINS)
+    assert set(GOLDENS["controllers"]) == set(BENCHMARK)
 
 
-@pytest.mark.parametrize("name", sorted(BUILTINS))
+@pytest.mark.parametrize("name", sorted(BENCHMARK))
 def test_metrics_match_goldens(name):
     problems = _mismatches(golden_metrics(name), GOLDENS["controllers"][name])
     assert not problems, "; ".join(problems) + " (refresh: python tests/goldens/golden_study.py)"
