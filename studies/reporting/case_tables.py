@@ -6,6 +6,7 @@ from __future__ import annotations
 import statistics
 from pathlib import Path
 
+from controllers.registry import REFERENCE
 from studies.harness.paired_tests import holm, mcnemar_exact
 from studies.harness.power import episodes_needed, smallest_detectable
 from studies.harness.results import kept_cell as kept
@@ -20,14 +21,20 @@ DIFFERENCE = 0.15
 
 
 def case_table(folders: dict[str, Path]) -> str:
-    """One row per distribution and controller."""
+    """One row per distribution and controller; with the privileged reference flown, each
+    controller's episodes kept of the feasible ones, and the reference marked apart."""
+    summaries = {dist: study_summary(folder) for dist, folder in folders.items()}
+    feasible = any("feasible" in s for s in summaries.values())
     rows = []
-    for dist, folder in folders.items():
-        for name, e in study_summary(folder)["controllers"].items():
+    for dist, summary in summaries.items():
+        for name, e in summary["controllers"].items():
             m = e["metrics"]
-            rows.append([dist, name, kept(e), median_iqr(m["length"]), median_ci(m["avg_distance"]),
+            label = f"{name} (reference)" if name == REFERENCE else name
+            extra = [kept(e, "kept_of_feasible")] if feasible else []
+            rows.append([dist, label, kept(e), *extra, median_iqr(m["length"]), median_ci(m["avg_distance"]),
                          median_iqr(m["in_view_fraction"]), duration_ms(m["act_median_ms"]["median"])])
-    return table(["distribution", "controller", "kept to the end (95 % CI)", "episode length, median [IQR]",
+    return table(["distribution", "controller", "kept to the end (95 % CI)",
+                  *(["kept of feasible (95 % CI)"] if feasible else []), "episode length, median [IQR]",
                   "average distance (m), median (95 % CI)", "in-view fraction, median [IQR]", "act() median"], rows)
 
 
