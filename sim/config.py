@@ -15,8 +15,8 @@ from perception.registry import tracker_class
 from sim.camera import CameraConfig
 from sim.compute import profile as compute_profile
 from sim.frontends import FRONT_ENDS, DetectorConfig
-from sim.maneuvers import distribution
 from sim.reward import RewardConfig
+from sim.scenarios import distribution
 from sim.scenery import SceneryConfig
 from sim.sensing import DetectorErrorModel
 from sim.wind import WindConfig

@@ -265,7 +265,7 @@ def _eval_maneuver(name: str, rng: np.random.Generator, duration: float) -> Mane
                             "xy" if rng.uniform() < 0.5 else "yz")
     if name == "circle":
         return CircleManeuver(float(rng.uniform(2.0, 4.0)), float(rng.uniform(6.0, 12.0)))
-    return RandomManeuver.draw(rng, duration, speed=2.5)
+    return RandomManeuver.sample(rng, duration, speed=2.5)
 
 
 def generate_evaluation_set(out: Path, config: EvalSetConfig, camera: CameraConfig | None = None,

@@ -33,11 +33,12 @@ from sim.config import EnvConfig
 from sim.flight_step import ControlStep, loop_flags
 from sim.frontends import make_front_end
 from sim.lazy_frame import LazyFrame
-from sim.maneuvers import Maneuver, distribution
 from sim.quadrotor import Quadrotor, QuadrotorModel, create_body, hull_points, ray_points
 from sim.render_scene import RenderScene
 from sim.reward import RewardTerms, reward_terms
+from sim.scenarios import distribution
 from sim.sensing import TargetProjector, TargetView
+from sim.targets.base import BodyState, Target, TargetError, Vector3, as_target
 from sim.wind import Wind
 from sim.world import GROUND_Z, World
 
@@ -117,7 +118,8 @@ class ActiveTrackingEnv(gym.Env):
         self.world = World(sc.physics_hz)
         airframe = self.model.airframe
         self._scene = RenderScene(lambda cid: create_body(cid, airframe, (0.0, 0.0, -50.0), 0.0, TARGET_COLOR))
-        self.maneuver: Maneuver | None = None
+        self.maneuver: Target | None = None
+        self._states: tuple[BodyState, BodyState] | None = None  # target's, chaser's, at the step's start
         self._frame: LazyFrame | None = None
         self._control_step: ControlStep | None = None  # built at the first step it flies
 
@@ -140,7 +142,8 @@ class ActiveTrackingEnv(gym.Env):
         self._scene.reset(self.world.scenery_plan, self.target.body)
         self._projector = TargetProjector(self.camera, self._hull, ray_points(self.model.airframe),
                                           self.target.body)
-        self.maneuver = options.get("maneuver") or self.distribution.sample(rng_maneuver)
+        given = options.get("maneuver")
+        self.maneuver = as_target(given) if given is not None else self.distribution.sample(rng_maneuver)
         self.wind = Wind(self.config.wind, rng_wind)
         self._perception.reset(rng_sense)
         self._compute.reset()
@@ -153,6 +156,7 @@ class ActiveTrackingEnv(gym.Env):
         self._frame = None
         self._obs.reset()
         meas, truth = self._sense()
+        self.maneuver.reset(*self._body_states())
         obs = self._obs.push(meas)
         return obs, {"measurement": meas, "truth": truth, "maneuver": self.maneuver, "apce": self._apce()}
 
@@ -171,7 +175,7 @@ class ActiveTrackingEnv(gym.Env):
             substeps, dt_phys = sc.substeps, 1.0 / sc.physics_hz
             for i in range(substeps):
                 if i % chaser.velocity_loop_every == 0:
-                    vx, vy, vz = maneuver.velocity(self.t + i * dt_phys)
+                    vx, vy, vz = self._target_velocity(maneuver, self.t + i * dt_phys)
                     yaw = target.yaw()
                     c, s = math.cos(yaw), math.sin(yaw)
                     target.set_command(VelocityCommand(c * vx + s * vy, -s * vx + c * vy, vz, 0.0))
@@ -200,7 +204,21 @@ class ActiveTrackingEnv(gym.Env):
                 "frames": {"processed": self._compute.processed, "dropped": self._compute.dropped}}
         return obs, float(terms.total), terminated, truncated, info
 
-    def _fly_compiled(self, cmd: VelocityCommand, wind: tuple[float, float, float], maneuver: Maneuver) -> bool:
+    def _body_states(self) -> tuple[BodyState, BodyState]:
+        assert self._states is not None
+        return self._states
+
+    def _target_velocity(self, maneuver: Target, t: float) -> Vector3:
+        """The target behaviour's world velocity command at ``t``, from both drones' states at the
+        control step's start; a non-finite one is a ``TargetError``."""
+        own, chaser = self._body_states()
+        v = maneuver.command(t, own, chaser)
+        if len(v) != 3 or not all(math.isfinite(c) for c in v):
+            raise TargetError(f"target {type(maneuver).__name__} commanded {v!r} at t={t:.3f} s: need 3 finite "
+                              f"values (m/s)")
+        return v
+
+    def _fly_compiled(self, cmd: VelocityCommand, wind: tuple[float, float, float], maneuver: Target) -> bool:
         """Fly this control step's physics ticks through ``sim.flight_step`` and set both bodies'
         poses and velocities, if both drones stay clear of the ground, the scenery and each other at
         every tick (and PyBullet has integrated each once since its creation); False, with nothing
@@ -209,7 +227,8 @@ class ActiveTrackingEnv(gym.Env):
         if not (chaser.ticked and target.ticked):
             return False
         substeps, dt_phys, every = sc.substeps, 1.0 / sc.physics_hz, chaser.velocity_loop_every
-        velocities = [c for i in range(0, substeps, every) for c in maneuver.velocity(self.t + i * dt_phys)]
+        t0 = self.t
+        velocities = [c for i in range(0, substeps, every) for c in self._target_velocity(maneuver, t0 + i * dt_phys)]
         if self._control_step is None:
             self._control_step = ControlStep(self.model, sc.physics_hz, substeps)
         xc, xt, lowest, gap = self._control_step(chaser.flight_state(), target.flight_state(), cmd.as_array(),
@@ -255,6 +274,8 @@ class ActiveTrackingEnv(gym.Env):
         v_level = (c * c_vel[0] + s * c_vel[1], -s * c_vel[0] + c * c_vel[1], float(c_vel[2]))
         meas = self._measurement(det, rng_m, age, v_level, (roll, pitch, yaw))
         truth = Truth(c_pos, t_pos, t_vel, float(np.linalg.norm(t_pos - c_pos)), view, cam_pos, r_wc)
+        t_yaw = math.atan2(t_rot[1, 0], t_rot[0, 0])
+        self._states = (BodyState.of(t_pos, t_vel, t_yaw), BodyState.of(c_pos, c_vel, yaw))
         return meas, truth
 
     def _range(self, det: Detection | None, view: TargetView) -> float | None:

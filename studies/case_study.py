@@ -16,8 +16,15 @@ from pathlib import Path
 from controllers.registry import BUILTINS
 from sim.compute import PROFILES
 from sim.front_end_names import FRONT_ENDS
-from sim.maneuvers import DISTRIBUTIONS
-from studies.harness.cli import OneLineParser, add_override_args, output_folder, run_cli, study_selection
+from sim.scenarios import label
+from studies.harness.cli import (
+    OneLineParser,
+    add_override_args,
+    output_folder,
+    run_cli,
+    study_metrics,
+    study_selection,
+)
 from studies.harness.episode_log import SAVE_CHOICES
 from studies.harness.executor_names import EXECUTORS
 from studies.harness.exit_status import study_exit_status
@@ -27,9 +34,10 @@ TABLE_METRICS = ("length", "avg_distance", "mean_range_error", "in_view_fraction
 
 def parser() -> OneLineParser:
     p = OneLineParser(prog="case_study.py", description=__doc__.split("\n\n")[0])
-    p.add_argument("--dist", default="nominal", choices=list(DISTRIBUTIONS),
-                   help="maneuver distribution: nominal A~N(5,1), low_amp A~N(1,1), high_amp A~N(10,1), "
-                        "f~N(0.1,0.05) in these; design A=5, f=0.1 exactly (default: nominal)")
+    p.add_argument("--dist", default="nominal",
+                   help="scenario distribution: a shipped name (the paper's nominal A~N(5,1), low_amp A~N(1,1), "
+                        "high_amp A~N(10,1), f~N(0.1,0.05) in these; design A=5, f=0.1 exactly; other targets: "
+                        "line, circle, helix, ...) or a path to a scenario file (.yaml) (default: nominal)")
     p.add_argument("--controllers", default=",".join(BUILTINS),
                    help="comma-separated controller names or module:Class paths (default: all built-ins, "
                         f"{','.join(BUILTINS)})")
@@ -56,6 +64,9 @@ def parser() -> OneLineParser:
     p.add_argument("--save-episodes", default="none", choices=list(SAVE_CHOICES),
                    help="keep per-step logs (episodes/*.npz, for studies/episode.py --from): the worst or best "
                         "episode of each controller, all, or none (default: none)")
+    p.add_argument("--metric", dest="metrics", action="append", default=[], metavar="MODULE:FUNCTION",
+                   help="a user metric recorded beside the built-in ones (repeatable; also a 'metrics:' list "
+                        "in --config)")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     add_override_args(p)
@@ -73,20 +84,20 @@ def main(argv: list[str] | None = None) -> int:
         controllers=controllers, distribution=args.dist, episodes=args.episodes, max_steps=args.max_steps,
         perception=args.perception, hardware=args.hardware, seed=args.seed, workers=args.workers, env=env_overrides,
         controller_config=overrides, save_episodes=args.save_episodes, step_budget_s=args.step_budget,
-        executor=args.executor, ray_address=args.ray_address,
+        executor=args.executor, ray_address=args.ray_address, metrics=study_metrics(args.config, args.metrics),
     )
-    out = output_folder(args.out or Path("runs") / "case_study" / args.dist)
+    out = output_folder(args.out or Path("runs") / "case_study" / label(args.dist))
     results = run_study(spec, out, progress=not args.quiet, retry_failed=args.retry_failed)
     if not args.no_plots:
         from studies.figures.case_figures import case_figures
 
-        title = f"{spec.distribution}, {spec.episodes} episodes, {spec.perception} perception"
+        title = f"{label(spec.distribution)}, {spec.episodes} episodes, {spec.perception} perception"
         scenario = spec.env_config().scenario
         results.paths.update(case_figures(results.episodes, spec.controllers, results.summary, title, out,
                                           scenario.desired_distance, scenario.dt))
     if results.resumed:
         print(f"resumed: {results.resumed} episodes were already in {out}")
-    print(f"\n{args.dist}: {args.episodes} episodes x {len(controllers)} controllers, "
+    print(f"\n{label(args.dist)}: {args.episodes} episodes x {len(controllers)} controllers, "
           f"{args.max_steps} max steps, {args.perception} perception (median [q1, q3])\n")
     print(summary_table(results.summary, TABLE_METRICS))
     if len(controllers) > 1:

@@ -24,7 +24,7 @@ from controllers.atomic_files import write_text_atomic
 from controllers.registry import resolve
 from sim.compute import PROFILES
 from sim.front_end_names import FRONT_ENDS
-from sim.maneuvers import DISTRIBUTIONS
+from sim.scenarios import label
 from studies.harness import episode_log
 from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
 
@@ -32,7 +32,8 @@ from studies.harness.cli import OneLineParser, add_override_args, collect_overri
 def parser() -> OneLineParser:
     p = OneLineParser(prog="episode.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--controller", default="pid", help="controller name or module:Class (default: pid)")
-    p.add_argument("--dist", default="nominal", choices=list(DISTRIBUTIONS), help="maneuver distribution")
+    p.add_argument("--dist", default="nominal",
+                   help="scenario distribution: a shipped name or a scenario file's path (default: nominal)")
     p.add_argument("--seed", type=int, default=0, help="episode seed (a study's episode i: its seed + i)")
     p.add_argument("--perception", default="yolo_kcf", choices=list(FRONT_ENDS),
                    help="perception front-end (default: yolo_kcf, as case_study.py)")
@@ -97,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError(f"--seed {args.seed} is invalid: allowed >= 0")
         if args.stills < 0:
             raise ValueError(f"--stills {args.stills} is invalid: allowed >= 0")
-        name = f"{args.controller.replace(':', '_')}_{args.dist}_{args.perception}_s{args.seed}"
+        name = f"{args.controller.replace(':', '_')}_{label(args.dist)}_{args.perception}_s{args.seed}"
         out = output_folder(args.out or Path("runs") / "episode" / name)
         overrides = collect_overrides(args.config, args.overrides)
         if args.snapshot is not None:

@@ -22,7 +22,7 @@ from controllers.atomic_files import write_text_atomic
 from controllers.registry import resolve
 from sim.compute import PROFILES
 from sim.front_end_names import FRONT_ENDS
-from sim.maneuvers import DISTRIBUTIONS
+from sim.scenarios import label
 from studies.harness.cli import OneLineParser, output_folder, run_cli
 
 CELL_METRICS = ("length", "avg_distance", "perception_age_s", "frames_dropped")
@@ -65,7 +65,8 @@ def plot(table: dict[str, Any], controllers: list[str], pairs: list[tuple[str, s
 
 def parser() -> OneLineParser:
     p = OneLineParser(prog="latency_study.py", description=__doc__.split("\n\n")[0])
-    p.add_argument("--dist", default="nominal", choices=list(DISTRIBUTIONS), help="maneuver distribution")
+    p.add_argument("--dist", default="nominal",
+                   help="scenario distribution: a shipped name or a scenario file's path (default: nominal)")
     p.add_argument("--controllers", default="pid,ekf_ibvs,mpc,ppo", help="comma-separated controllers")
     p.add_argument("--front-ends", default="yolo,kcf,yolo_kcf",
                    help="comma-separated front-ends: rendered ones, or projected (the detector error model, "
@@ -97,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
                                       max_steps=args.max_steps, perception=fe, seed=args.seed, workers=args.workers,
                                       hardware=hw)
              for fe, hw in pairs}  # every spec is checked before the first episode runs
-    base = output_folder(args.out) / args.dist
+    base = output_folder(args.out) / label(args.dist)
     table: dict[str, Any] = {}
     episodes = []
     for key, spec in specs.items():

@@ -13,7 +13,7 @@ from typing import Any, NoReturn
 
 from controllers.registry import UnknownControllerError, resolve
 from controllers.typed_config import ConfigError, deep_merge, error_line, load_yaml, parse_overrides
-from sim.maneuvers import UnknownDistributionError
+from sim.scenarios import UnknownDistributionError
 from studies.harness.stopping import StudyStopped, stop_on_signals
 
 # bad input, in files or values: one line and exit status 2 (configs raise ValueError subclasses)
@@ -107,11 +107,16 @@ def add_override_args(parser: argparse.ArgumentParser) -> None:
                         help="YAML file with 'env:' and per-controller sections (applied before --set)")
 
 
-def collect_overrides(config_file: str | None, items: Sequence[str]) -> dict[str, Any]:
-    """Merge a YAML file's sections and --set items into {section: nested overrides}."""
+def collect_overrides(config_file: str | None, items: Sequence[str], lists: Sequence[str] = ()) -> dict[str, Any]:
+    """Merge a YAML file's sections and --set items into {section: nested overrides}; the top-level keys
+    in ``lists`` hold lists instead (a study's ``metrics:``)."""
     merged: dict[str, Any] = load_yaml(config_file) if config_file else {}
     merged = deep_merge(merged, parse_overrides(items))
     for key, value in merged.items():
+        if key in lists:
+            if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
+                raise ConfigError(f"{key}: {value!r} is invalid: allowed a list of module:function names")
+            continue
         if not isinstance(value, dict):
             raise ConfigError(f"override section {key!r} must be a mapping, e.g. {key}.some_key=value")
     return merged
@@ -120,10 +125,18 @@ def collect_overrides(config_file: str | None, items: Sequence[str]) -> dict[str
 def study_selection(controllers: str, config_file: str | None,
                     items: Sequence[str]) -> tuple[tuple[str, ...], dict[str, Any], dict[str, Any]]:
     """The comma-separated ``--controllers`` (each name resolved now, so a wrong one fails before any
-    episode), the env's overrides and the controllers' ones, from ``--config`` and ``--set``."""
+    episode), the env's overrides and the controllers' ones, from ``--config`` and ``--set``
+    (the config's ``metrics:`` list is ``study_metrics``'s)."""
     names = tuple(c.strip() for c in controllers.split(",") if c.strip())
     for name in names:
         resolve(name)
-    overrides = collect_overrides(config_file, items)
+    overrides = collect_overrides(config_file, items, lists=("metrics",))
+    overrides.pop("metrics", None)
     env = overrides.pop("env", {})
     return names, env, overrides
+
+
+def study_metrics(config_file: str | None, metrics: Sequence[str]) -> tuple[str, ...]:
+    """The user metrics (``module:function``) of the config's ``metrics:`` list, then ``--metric``'s."""
+    listed = collect_overrides(config_file, (), lists=("metrics",)).get("metrics", [])
+    return tuple(dict.fromkeys([*listed, *metrics]))

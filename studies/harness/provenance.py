@@ -1,7 +1,8 @@
 """What a study's results depend on besides its configs: file contents and the code's version.
 
-A study's fingerprint (``study.json``) holds the sha256 of every file its controllers and front-end
-read (a policy and its card, detector weights) and of the installed chasebench sources and data, so
+A study's fingerprint (``study.json``) holds the sha256 of every file its controllers, front-end and
+scenario read (a policy and its card, detector weights, a user's scenario file and the trajectory it
+replays) and of the installed chasebench sources and data, so
 that resuming after a change, or swapping a file under a running study, cannot mix two versions into
 one table. Each episode checks the files again before it builds its controller.
 """
@@ -15,10 +16,11 @@ from pathlib import Path
 from controllers.base import Controller
 from controllers.typed_config import ConfigError
 from sim.config import EnvConfig
+from sim.scenarios import distribution
 from studies.harness.content_hash import sha256_file
 
 PACKAGES = ("controllers", "perception", "sim", "studies")
-SOURCE_SUFFIXES = (".py", ".yaml", ".json", ".pt", ".onnx", ".npz")
+SOURCE_SUFFIXES = (".py", ".yaml", ".json", ".pt", ".onnx", ".npz", ".csv")
 
 
 class DependencyChangedError(ConfigError):
@@ -50,6 +52,8 @@ def code_version() -> dict[str, str]:
 def dependency_files(env: EnvConfig, controllers: list[Controller]) -> dict[str, str]:
     """Resolved path -> sha256 of every file the episodes will read (beyond the code)."""
     paths = [p for ctl in controllers for p in ctl.files()]
+    shipped = (ROOT / "sim").resolve()  # the package's own scenario files count in code_version
+    paths += [p for p in distribution(env.scenario.distribution).files() if not p.resolve().is_relative_to(shipped)]
     if env.perception != "projected":
         paths.append(Path(env.detector.path))
     out = {}

@@ -24,6 +24,15 @@ from studies.harness.survival import kept_to_end
 
 MANEUVER_COLUMNS = ("amplitude", "frequency", "plane")
 CSV_COLUMNS = ("controller", "episode", "seed", *MANEUVER_COLUMNS, *METRICS, "termination", "failed", "error")
+_TAIL = ("termination", "failed", "error")
+
+
+def metric_columns(results: Sequence[EpisodeResult]) -> tuple[str, ...]:
+    """The built-in metrics, then the user metrics the results hold, in the order first met."""
+    extra: dict[str, None] = {}
+    for r in results:
+        extra |= {k: None for k in r.metrics if k not in METRICS}
+    return (*METRICS, *extra)
 
 
 def _fmt(value: Any) -> str:
@@ -35,10 +44,11 @@ def _fmt(value: Any) -> str:
 def episodes_csv(results: Sequence[EpisodeResult]) -> str:
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(CSV_COLUMNS)
+    metrics = metric_columns(results)
+    writer.writerow(("controller", "episode", "seed", *MANEUVER_COLUMNS, *metrics, *_TAIL))
     for r in results:
         row = [r.controller, r.episode, r.seed, *(r.maneuver.get(k, "") for k in MANEUVER_COLUMNS),
-               *(r.metrics[k] for k in METRICS), r.termination, int(r.failed), r.error]
+               *(r.metrics.get(k, math.nan) for k in metrics), r.termination, int(r.failed), r.error]
         writer.writerow([_fmt(v) for v in row])
     return buf.getvalue()
 
@@ -54,9 +64,10 @@ def read_episodes(path: Path) -> list[EpisodeResult]:
         missing = [c for c in CSV_COLUMNS if c not in header]
         if missing:
             raise ResultsFileError(f"{path} is not an episodes.csv: its header lacks {', '.join(missing)}")
+        metrics = (*METRICS, *header[header.index(METRICS[-1]) + 1:header.index(_TAIL[0])])
         out = []
         for row in reader:
-            out.append(_episode(row, path, reader.line_num, len(header)))
+            out.append(_episode(row, path, reader.line_num, len(header), metrics))
     except csv.Error as exc:
         raise ResultsFileError(f"{path} line {reader.line_num} is not valid CSV ({exc})") from None
     if not out:
@@ -64,7 +75,8 @@ def read_episodes(path: Path) -> list[EpisodeResult]:
     return out
 
 
-def _episode(row: dict[str | Any, str | Any], path: Path, line: int, width: int) -> EpisodeResult:
+def _episode(row: dict[str | Any, str | Any], path: Path, line: int, width: int,
+             metrics: Sequence[str] = METRICS) -> EpisodeResult:
     """One ``episodes.csv`` row; ``line`` (its line in the file) and the column name any error."""
     if None in row or any(v is None for v in row.values()):  # too many cells, or too few
         cells = width + len(row.get(None) or []) if None in row else sum(v is not None for v in row.values())
@@ -87,7 +99,7 @@ def _episode(row: dict[str | Any, str | Any], path: Path, line: int, width: int)
     maneuver = {"amplitude": number("amplitude", blank=math.nan), "frequency": number("frequency", blank=math.nan),
                 "plane": row["plane"]}
     return EpisodeResult(row["controller"], number("episode", int), number("seed", int), maneuver,
-                         {k: number(k) for k in METRICS}, row["termination"], failed=row["failed"] == "1",
+                         {k: number(k) for k in metrics}, row["termination"], failed=row["failed"] == "1",
                          error=row["error"])
 
 
@@ -109,8 +121,8 @@ def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str], seed
             if r.failed:
                 reason = r.error.split(":")[0] or "unknown"
                 entry["failures"][reason] = entry["failures"].get(reason, 0) + 1
-        for m, metric in enumerate(METRICS):
-            vals = np.array([r.metrics[metric] for r in ok], dtype=np.float64)
+        for m, metric in enumerate(metric_columns(results)):
+            vals = np.array([r.metrics.get(metric, math.nan) for r in ok], dtype=np.float64)
             vals = vals[~np.isnan(vals)]
             if len(vals) == 0:
                 entry["metrics"][metric] = None

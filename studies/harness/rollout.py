@@ -22,7 +22,7 @@ from sim.bullet import pybullet
 from sim.config import EnvConfig
 from sim.env import ActiveTrackingEnv
 from sim.maneuvers import Maneuver
-from studies.harness.metrics import METRICS, episode_metrics
+from studies.harness.metrics import MetricError, episode_metrics, metric_names
 from studies.harness.provenance import check_unchanged
 from studies.harness.step_budget import StepBudgetError, check_step_budget, step_budget
 from studies.harness.step_record import StepRecord
@@ -40,6 +40,7 @@ class EpisodeTask:
     maneuver: Maneuver | None = None  # fixed maneuver instead of a draw from the distribution
     step_budget_s: float = 1.0  # an act() running longer fails the episode ("hangs")
     files: tuple[tuple[str, str], ...] = ()  # (path, sha256) the study started with: checked per episode
+    metrics: tuple[str, ...] = ()  # user metrics, module:function, computed after the built-in ones
 
     def __post_init__(self) -> None:
         check_step_budget(self.step_budget_s)
@@ -68,7 +69,7 @@ def died(task: EpisodeTask, how: str, reason: str = WORKER_DIED) -> EpisodeResul
     a crash in an extension, the OOM killer) or whose result could not be read back (``reason`` says
     which): no step of it is known, so its metrics are NaN but its length, 0 recorded steps; its
     maneuver is left unknown."""
-    metrics = {name: math.nan for name in METRICS}
+    metrics = {name: math.nan for name in metric_names(task.metrics)}
     metrics["length"] = 0.0
     return EpisodeResult(task.controller, task.episode, task.seed, {}, metrics, "failed", failed=True,
                          error=f"{reason}: {how}"[:300])
@@ -108,8 +109,9 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
     check_unchanged(dict(task.files))
     env, info = _reset(task)
     sc = task.env_config.scenario
-    maneuver = {k: v for k, v in vars(env.maneuver).items() if isinstance(v, int | float | str)}
-    record = StepRecord(env.intrinsics, env.limits.as_array(), task.save_trajectory)
+    assert env.maneuver is not None
+    maneuver = env.maneuver.describe()
+    record = StepRecord(env.intrinsics, env.limits.as_array(), task.save_trajectory, states=bool(task.metrics))
     record.add(info, env.t)
     if observer:
         observer(env, info)
@@ -147,7 +149,12 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
         error = f"{type(exc).__name__}: {exc}".replace("\n", " ")[:300]
         if not isinstance(exc, FloatingPointError | ValueError | StepBudgetError):
             error += " @ " + traceback.extract_tb(exc.__traceback__)[-1].name
-    metrics = episode_metrics(record.log(), sc.desired_distance)
+    try:
+        metrics = episode_metrics(record.record(sc.desired_distance, sc.dt, termination), task.metrics)
+    except MetricError as exc:  # a user metric's fault fails its episode, as a controller's does
+        metrics = episode_metrics(record.record(sc.desired_distance, sc.dt, termination))
+        metrics |= {name: math.nan for name in metric_names(task.metrics) if name not in metrics}
+        termination, error = "failed", f"MetricError: {exc}".replace("\n", " ")[:300]
     return EpisodeResult(task.controller, task.episode, task.seed, maneuver, metrics, termination,
                          failed=termination == "failed", error=error, stats=stats,
                          trajectory=record.arrays() if task.save_trajectory else None)

@@ -23,7 +23,7 @@ from sim.frontends import check_front_end
 from studies.harness import episode_log
 from studies.harness.executors import execute
 from studies.harness.journal import Journal
-from studies.harness.metrics import METRICS
+from studies.harness.metrics import metric_names
 from studies.harness.provenance import check_unchanged, code_version, dependency_files
 from studies.harness.results import summarize, write_outputs
 from studies.harness.rollout import EpisodeResult, EpisodeTask
@@ -56,7 +56,8 @@ def tasks(spec: StudySpec, files: dict[str, str] | None = None) -> list[EpisodeT
     configs = {name: make(name, spec.controller_config.get(name) or None).config for name in spec.controllers}
     return [
         EpisodeTask(name, configs[name], env_config, i, spec.seed + i,
-                    spec.save_episodes != "none", step_budget_s=spec.step_budget_s, files=checked)
+                    spec.save_episodes != "none", step_budget_s=spec.step_budget_s, files=checked,
+                    metrics=spec.metrics)
         for i in range(spec.episodes) for name in spec.controllers
     ]
 
@@ -85,7 +86,8 @@ def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = T
     config = {"study": to_dict(spec), "env": to_dict(env_config), "controllers": configs}
     todo = tasks(spec, files)
     # the metric names are part of it: a journal written with other metrics cannot be mixed in
-    fingerprint = {"study": spec.fingerprint(), "env": config["env"], "controllers": configs, "metrics": list(METRICS),
+    fingerprint = {"study": spec.fingerprint(), "env": config["env"], "controllers": configs,
+                   "metrics": list(metric_names(spec.metrics)),
                    "files": files, "code": code_version()}
     journal = Journal(Path(out), fingerprint) if out is not None else _NoJournal()
     with stop_on_signals(), journal:

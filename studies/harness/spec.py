@@ -9,9 +9,10 @@ from typing import Any
 
 from controllers.typed_config import ConfigError, check_floats, merge, to_dict
 from sim.config import EnvConfig
-from sim.maneuvers import distribution
+from sim.scenarios import distribution
 from studies.harness.episode_log import SAVE_CHOICES
 from studies.harness.executors import EXECUTORS, require_ray
+from studies.harness.metrics import metric_names
 from studies.harness.step_budget import check_step_budget
 
 MAX_EPISODES = 100_000  # per controller: 1e5 x 100 s of flight is already weeks of compute
@@ -23,7 +24,8 @@ class StudySpec:
 
     ``env`` holds nested overrides of ``EnvConfig`` (e.g. ``{"wind": {"enabled": False}}``);
     ``controller_config`` maps a controller name to overrides of its config.
-    ``workers = 0`` means one per CPU core.
+    ``workers = 0`` means one per CPU core. ``metrics``: user metrics (``module:function``,
+    ``studies.harness.metrics``) recorded beside the built-in ones.
     """
 
     controllers: tuple[str, ...] = ("pid",)
@@ -40,6 +42,7 @@ class StudySpec:
     step_budget_s: float = 1.0  # an act() slower than this fails its episode (a hung controller)
     executor: str = "local"  # or "ray"
     ray_address: str | None = None  # an existing Ray cluster (executor "ray")
+    metrics: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if not self.controllers:
@@ -55,6 +58,7 @@ class StudySpec:
         if self.seed < 0:
             raise ConfigError(f"seed={self.seed} is invalid: allowed >= 0")
         distribution(self.distribution)
+        metric_names(self.metrics)
         check_step_budget(self.step_budget_s)
         check_floats(self)  # after the budget's own check, whose message names --step-budget
         if self.executor not in EXECUTORS:

@@ -14,7 +14,7 @@ import numpy as np
 
 from perception.camera_model import CameraIntrinsics
 from sim.env import Truth
-from studies.harness.metrics import StepLog
+from studies.harness.metrics import EpisodeRecord, StepLog
 
 TRAJECTORY = ("t", "chaser_position", "target_position", "distance", "box", "true_box", "source", "command",
               "reward_terms", "in_view", "centering_px", "apce", "age")
@@ -30,12 +30,15 @@ def centering_px(truth: Truth, k: CameraIntrinsics) -> float:
 
 
 class StepRecord:
-    """Appends one row per ``add``; ``log()`` is what the metrics need, ``arrays()`` the trajectory,
-    whose other columns are kept only with ``trajectory`` (they cost memory and time every step)."""
+    """Appends one row per ``add``; ``log()`` is what the built-in metrics need, ``arrays()`` the
+    trajectory, ``record()`` what every metric reads. The trajectory's other columns are kept only
+    with ``trajectory`` or ``states`` (a user metric reads them; they cost memory and time every step)."""
 
-    def __init__(self, intrinsics: CameraIntrinsics, limits: np.ndarray, trajectory: bool) -> None:
+    def __init__(self, intrinsics: CameraIntrinsics, limits: np.ndarray, trajectory: bool,
+                 states: bool = False) -> None:
         self.k, self.limits, self.trajectory = intrinsics, limits, trajectory
-        self.rows: dict[str, list[Any]] = {c: [] for c in (*TRAJECTORY, "detected", "effort")}
+        self.full = trajectory or states
+        self.rows: dict[str, list[Any]] = {c: [] for c in (*TRAJECTORY, "detected", "effort", "target_velocity")}
         self.act_ms: list[float] = []
         self.frames = (0, 0)
 
@@ -50,8 +53,9 @@ class StepRecord:
         r["detected"].append(m.box is not None)
         applied = cmd.as_array() / self.limits if cmd is not None else np.zeros(4)
         r["effort"].append(float(applied @ applied))
-        if self.trajectory:
+        if self.full:
             r["t"].append(t)
+            r["target_velocity"].append(truth.target_velocity)
             r["chaser_position"].append(truth.chaser_position)
             r["target_position"].append(truth.target_position)
             r["box"].append(m.box.as_tuple() if m.box else _NAN4)
@@ -71,6 +75,21 @@ class StepRecord:
         r = self.rows
         return StepLog(r["distance"][1:], r["in_view"][1:], r["detected"][1:], r["centering_px"][1:],
                        r["effort"][1:], self.act_ms, r["age"][1:], self.frames)
+
+    def record(self, desired_distance: float, dt: float, termination: str) -> EpisodeRecord:
+        """The control steps as a metric reads them (without ``states``, the per-step arrays are empty)."""
+        log = self.log()
+        if not self.full:
+            return EpisodeRecord(log, desired_distance, dt, termination)
+        r = self.rows
+
+        def column(name: str, width: int) -> np.ndarray:
+            return np.asarray(r[name][1:], dtype=np.float64).reshape(-1, width)
+
+        return EpisodeRecord(log, desired_distance, dt, termination, np.asarray(r["t"][1:], dtype=np.float64),
+                             column("chaser_position", 3), column("target_position", 3),
+                             column("target_velocity", 3), column("box", 4), column("true_box", 4),
+                             column("command", 4))
 
     def arrays(self) -> dict[str, np.ndarray]:
         return {c: np.asarray(self.rows[c]) for c in TRAJECTORY}

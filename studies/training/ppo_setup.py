@@ -47,7 +47,8 @@ from sim.config import EnvConfig
 from sim.discrete import DiscreteActions
 from sim.env import ActiveTrackingEnv, Truth
 from sim.frontends import FRONT_ENDS
-from sim.maneuvers import DISTRIBUTIONS, distribution
+from sim.scenarios import distribution, shipped
+from sim.targets.sine import SineManeuver
 from studies.training.ppo_recipes import VEC_ENV_NAMES, recipe_sections
 
 ROOT = Path(__file__).resolve().parents[2]  # the folder a run's --init path is relative to
@@ -163,9 +164,9 @@ class TrainingOptions:
             raise ConfigError(f"training.yz_fraction={self.yz_fraction} is invalid: allowed a number in [0, 1]")
         if self.mix:
             for name in self.mix_names():
-                if name not in DISTRIBUTIONS:
+                if name not in shipped():
                     raise ConfigError(f"training.mix={self.mix!r} is invalid: {name!r} is not a distribution; "
-                                      f"allowed comma-separated {', '.join(DISTRIBUTIONS)}")
+                                      f"allowed comma-separated {', '.join(shipped())}")
 
     def mix_names(self) -> tuple[str, ...]:
         return tuple(n.strip() for n in self.mix.split(",")) if self.mix else ()
@@ -311,7 +312,7 @@ class MixedManeuvers(gym.Wrapper):
         if "maneuver" not in options:
             chosen = self.distributions[int(self._rng.integers(len(self.distributions)))]
             maneuver = chosen.sample(self._rng)
-            if self.yz_fraction is not None:
+            if self.yz_fraction is not None and isinstance(maneuver, SineManeuver):  # a plane to draw
                 vertical = self._rng.uniform() < self.yz_fraction
                 maneuver = dataclasses.replace(maneuver, plane="yz" if vertical else "xy")
             options["maneuver"] = maneuver

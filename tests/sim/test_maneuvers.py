@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 from sim.maneuvers import (
-    DISTRIBUTIONS,
     FREQ_RANGE,
     CircleManeuver,
     LineManeuver,
@@ -31,7 +30,7 @@ def test_line_circle_random_are_continuous_and_have_their_speed():
     assert np.linalg.norm(LineManeuver((1.0, 1.0, 0.0), 2.0).velocity(3.0)) == pytest.approx(2.0)
     circle = CircleManeuver(3.0, 10.0)
     assert [np.linalg.norm(circle.velocity(t)) for t in (0, 1, 5)] == pytest.approx([3.0] * 3)
-    rnd = RandomManeuver.draw(np.random.default_rng(0), duration=30.0)
+    rnd = RandomManeuver.sample(np.random.default_rng(0), duration=30.0)
     v = np.array([rnd.velocity(t) for t in np.arange(0, 30, 0.01)])
     assert np.abs(np.diff(v, axis=0)).max() < 0.05  # smooth: no jumps between 10 ms samples
     np.testing.assert_allclose(rnd.velocity(0.0), rnd.knots[0])
@@ -56,7 +55,8 @@ def test_distribution_draws_have_documented_statistics_and_clipping(name, mean):
 
 def test_yz_dive_stays_above_ground_for_every_allowed_draw():
     """Altitude swings by 2 A / (2 pi f) on the side of A's sign; only negative A dives."""
-    deepest = min(d.amp_mean - 3 * d.amp_std for d in DISTRIBUTIONS.values())
+    sines = [distribution(n).config for n in ("nominal", "low_amp", "high_amp", "design")]
+    deepest = min(d.amp_mean - 3 * d.amp_std for d in sines)
     assert deepest < 0
     assert 2 * -deepest / (2 * math.pi * FREQ_RANGE[0]) < 50.0 - 5.0
 

@@ -73,7 +73,7 @@ CASES = [
     ("episode.py", ["--from", "{d}/meta_only.npz"], "lacks 'controller'"),
     ("episode.py", ["--from", "{d}/short.npz"], "array 'box' has shape (4, 4)"),
     ("case_study.py", ["--controllers", "pid,nosuch"], "unknown controller 'nosuch'"),
-    ("case_study.py", ["--dist", "wild"], "invalid choice: 'wild'"),
+    ("case_study.py", ["--dist", "wild"], "unknown distribution 'wild': allowed nominal, low_amp, high_amp"),
     ("case_study.py", ["--set", "env.camera.hfov_deg=200"], "hfov_deg=200.0 is invalid: allowed 0 < hfov_deg < 180"),
     ("case_study.py", ["--set", "env.scenario.dt=-0.1"], "scenario.dt=-0.1 is invalid"),
     ("case_study.py", ["--set", "env.pipeline.threshold=0.6"], "set detector.threshold instead"),

@@ -253,7 +253,7 @@ def test_yz_fraction_sets_the_training_planes_and_the_default_leaves_the_task_dr
     wrapper = venv.envs[0].env
     while not isinstance(wrapper, MixedManeuvers):
         wrapper = wrapper.env
-    assert wrapper.yz_fraction == 0.8 and [d.amp_mean for d in wrapper.distributions] == [5.0]
+    assert wrapper.yz_fraction == 0.8 and [d.config.amp_mean for d in wrapper.distributions] == [5.0]
     venv.close()
     assert TrainingOptions(mix="low_amp").maneuver_draw("nominal") == (("low_amp",), None)
     with pytest.raises(ConfigError, match=r"training.yz_fraction=1.5 is invalid: allowed a number in \[0, 1\]"):
