@@ -87,12 +87,15 @@ def test_a_plugin_target_and_metrics_fly_in_a_case_study(folder):
     (["--dist", "broken.yaml"], "broken.yaml is not valid YAML at line 2"),
     (["--dist", "negative.yaml"], "parameters.speed_min=-2.0 is invalid: allowed a finite number > 0 m/s"),
     (["--dist", "nan.yaml"], "parameters.amp_mean"),
+    (["--dist", "replay.yaml"], "path.csv line 3: t=0.0 is invalid: allowed a time after the previous row's"),
     (["--metric", "my_targets:nothing"], "module 'my_targets' has no 'nothing'"),
     (["--metric", "length"], "metric 'length' is invalid: allowed module:function"),
 ])
 def test_bad_scenarios_and_metrics_are_one_line_and_exit_2(folder, argv, needle):
     (folder / "broken.yaml").write_text("target: [line\n")
     (folder / "negative.yaml").write_text("target: line\nparameters: {speed_min: -2}\n")
+    (folder / "path.csv").write_text("t,x,y,z\n0,0,0,50\n0,1,0,50\n")
+    (folder / "replay.yaml").write_text("target: replay\nparameters: {path: ./path.csv}\n")
     (folder / "nan.yaml").write_text("target: sine\nparameters: {amp_mean: .nan, amp_std: 1.0}\n")
     out = folder / "out"
     proc = _console("case-study", *argv, "--perception", "projected", "--episodes", "1", "--out", str(out),
