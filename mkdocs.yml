@@ -77,6 +77,7 @@ nav:
       - tutorials/index.md
       - Plug in a controller: tutorials/controller.md
       - Plug in a detector or tracker: tutorials/detector.md
+      - Plug in a target and a metric: tutorials/maneuver.md
       - Run a study and read it: tutorials/study.md
       - Tune the PID: tutorials/tune-pid.md
       - Train, evaluate and ship a PPO policy: tutorials/ppo.md
@@ -85,6 +86,7 @@ nav:
       - concepts/index.md
       - Design: concepts/design.md
       - Simulation: concepts/simulation.md
+      - Targets and scenario distributions: concepts/targets.md
       - Perception: concepts/perception.md
       - Perception tuning: concepts/perception-tuning.md
       - Controller interface: concepts/controller-interface.md

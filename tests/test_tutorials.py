@@ -29,6 +29,7 @@ TIMEOUT_S = 240
 EXPECTED = {
     "controller.md": ["runs/turn/episodes.csv", "runs/turn/summary.json"],
     "detector.md": ["runs/blob/episodes.csv", "runs/every_other/episodes.csv"],
+    "maneuver.md": ["runs/sidestep/episodes.csv", "runs/sidestep/summary.json"],
     "study.md": ["runs/high_amp/summary.json", "runs/high_amp/box_length.png", "runs/high_amp/survival.png",
                  "runs/pid_episode/timeseries.png"],
     "tune-pid.md": ["runs/tune_pid/best.yaml", "pid_gains.yaml", "runs/tuned/summary.json"],

@@ -16,7 +16,7 @@ from sim.scenarios import (
 from sim.targets.base import BodyState, Target
 from sim.targets.sine import SineDistribution
 
-# the closed mapping the paper's distributions were defined by before they became files
+# the paper's sine draws, written out as the parameters their scenario files must hold
 PAPER = {"nominal": SineDistribution(5.0, 1.0), "low_amp": SineDistribution(1.0, 1.0),
          "high_amp": SineDistribution(10.0, 1.0), "design": SineDistribution(5.0, 0.0, 0.1, 0.0)}
 STILL = BodyState((0.0, 0.0, 50.0), (0.0, 0.0, 0.0), 0.0)
