@@ -6,14 +6,14 @@ import numpy as np
 
 from controllers.privileged import PrivilegedState
 from sim.env import Truth
-from sim.maneuvers import Maneuver
+from sim.targets.base import OpenLoopTarget, Target
 
 
-def privileged_state(truth: Truth, maneuver: Maneuver | None, t: float, dt: float, lookahead: int) -> PrivilegedState:
-    """The state at time ``t``; an open-loop maneuver's commands at ``t, t + dt, ...`` (``lookahead``
-    of them), none for a maneuver that declares itself ``reactive`` (its future depends on the chaser)."""
+def privileged_state(truth: Truth, target: Target | None, t: float, dt: float, lookahead: int) -> PrivilegedState:
+    """The state at time ``t``; an open-loop target's commands at ``t, t + dt, ...`` (``lookahead`` of
+    them), none for a target that reacts to the chaser (its future depends on what the chaser does)."""
     commands = None
-    if maneuver is not None and not getattr(maneuver, "reactive", False):
-        commands = np.array([maneuver.velocity(t + k * dt) for k in range(lookahead)], dtype=np.float64)
+    if isinstance(target, OpenLoopTarget):
+        commands = np.array([target.velocity(t + k * dt) for k in range(lookahead)], dtype=np.float64)
     return PrivilegedState(truth.camera_position.copy(), truth.target_position.copy(),
                            truth.target_velocity.copy(), commands)

@@ -6,6 +6,8 @@ import numpy as np
 from controllers.registry import REFERENCE
 from sim.maneuvers import SineManeuver
 from sim.privileged_view import privileged_state
+from sim.scenarios import distribution
+from sim.targets.base import OpenLoopTarget
 from studies.harness.metrics import METRICS
 from studies.harness.results import summarize, summary_table
 from studies.harness.rollout import EpisodeResult
@@ -54,10 +56,6 @@ def test_the_truth_holds_an_open_loop_target_s_commands_and_none_for_a_reactive_
     np.testing.assert_array_equal(state.target_commands, [sine.velocity(3.0 + 0.1 * k) for k in range(4)])
     np.testing.assert_array_equal(state.target_velocity, _Truth.target_velocity)
 
-    class Reactive:
-        reactive = True
-
-        def velocity(self, t: float) -> tuple[float, float, float]:
-            raise AssertionError("a reactive target's future is not asked for")
-
-    assert privileged_state(_Truth(), Reactive(), 3.0, 0.1, 4).target_commands is None  # type: ignore[arg-type]
+    evasive = distribution("evasive_hard").sample(np.random.default_rng(0))
+    assert not isinstance(evasive, OpenLoopTarget)
+    assert privileged_state(_Truth(), evasive, 3.0, 0.1, 4).target_commands is None  # type: ignore[arg-type]
