@@ -16,7 +16,7 @@ from pathlib import Path
 from controllers.registry import BENCHMARK, REFERENCE
 from sim.compute import PROFILES
 from sim.front_end_names import FRONT_ENDS
-from sim.scenarios import label
+from sim.scenarios import distribution, label
 from studies.harness.cli import (
     OneLineParser,
     add_override_args,
@@ -76,6 +76,7 @@ def parser() -> OneLineParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
+    distribution(args.dist)  # a bad name or file is refused before the heavy imports below
     from studies.harness.results import comparisons_table, summary_table
     from studies.harness.run import run_study
     from studies.harness.spec import StudySpec

@@ -24,7 +24,7 @@ from controllers.atomic_files import write_text_atomic
 from controllers.registry import resolve
 from sim.compute import PROFILES
 from sim.front_end_names import FRONT_ENDS
-from sim.scenarios import label
+from sim.scenarios import distribution, label
 from studies.harness import episode_log
 from studies.harness.cli import OneLineParser, add_override_args, collect_overrides, output_folder, run_cli
 
@@ -87,6 +87,7 @@ def _snapshot(args: Any, out: Path, overrides: dict[str, Any]) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
+    distribution(args.dist)  # a bad name or file is refused before the heavy imports
     if args.snapshot is not None and (args.snapshot < 0 or args.source is not None or args.video):
         raise ValueError(f"--snapshot {args.snapshot} is invalid: allowed a step >= 0, without --from or --video")
     if args.source is not None:

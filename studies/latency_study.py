@@ -22,7 +22,7 @@ from controllers.atomic_files import write_text_atomic
 from controllers.registry import resolve
 from sim.compute import PROFILES
 from sim.front_end_names import FRONT_ENDS
-from sim.scenarios import label
+from sim.scenarios import distribution, label
 from studies.harness.cli import OneLineParser, output_folder, run_cli
 
 CELL_METRICS = ("length", "avg_distance", "perception_age_s", "frames_dropped")
@@ -84,6 +84,7 @@ def parser() -> OneLineParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
+    distribution(args.dist)  # a bad name or file is refused before the heavy imports
     from studies.harness.exit_status import study_exit_status
     from studies.harness.run import run_study
     from studies.harness.spec import StudySpec

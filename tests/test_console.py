@@ -73,8 +73,10 @@ def test_every_subcommand_s_help_is_its_own_and_loads_nothing_heavy(name):
 def test_a_bad_choice_is_one_line_and_exit_2_before_anything_heavy_loads():
     proc = _console("case-study", "--dist", "nope", profile=True)
     assert proc.returncode == 2
-    assert _messages(proc.stderr) == ["chasebench case-study: error: argument --dist: invalid choice: 'nope' "
-                                      "(choose from 'nominal', 'low_amp', 'high_amp', 'design')"]
+    [line] = _messages(proc.stderr)
+    assert line.startswith("chasebench case-study: error: unknown distribution 'nope': allowed nominal, low_amp, "
+                           "high_amp, design, "), line
+    assert line.endswith("or a path to a scenario file (.yaml)"), line
     assert not _imported(proc.stderr) & set(HEAVY)
 
 
