@@ -112,9 +112,9 @@ nav:
       - reference/index.md
       - controllers.base: reference/controllers-base.md
       - controllers.registry: reference/controllers-registry.md
-      - controllers.privileged: reference/controllers-privileged.md
       - sim.config: reference/sim-config.md
       - sim.env: reference/sim-env.md
+      - sim.privileged: reference/sim-privileged.md
       - perception.registry: reference/perception-registry.md
       - perception.pipeline: reference/perception-pipeline.md
       - Study harness: reference/harness.md

@@ -18,7 +18,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np
 
 from controllers.base import ControllerContext
-from controllers.registry import available, make
+from controllers.registry import BENCHMARK, make
 from sim import ActiveTrackingEnv
 
 
@@ -49,7 +49,7 @@ def main() -> None:
     print(f"{len(stream)} measurements ({detected} with a box), one thread\n")
     print("| controller | median us | p95 us |")
     print("| --- | --- | --- |")
-    for name in available():
+    for name in BENCHMARK:  # the contenders; the privileged reference acts only on the truth a study gives it
         ctl = make(name)
         ctl.reset(ctx)
         times = []

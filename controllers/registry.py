@@ -20,11 +20,11 @@ BUILTINS: dict[str, str] = {
     "ekf_ibvs": "controllers.ekf_ibvs:EkfIbvs",
     "mpc": "controllers.mpc:Mpc",
     "ppo": "controllers.ppo:PpoPolicy",
-    "oracle": "controllers.oracle:Oracle",
 }
-# the benchmark's own controllers, a study's default; the oracle is a privileged reference, flown on request
-BENCHMARK = ("pid", "ekf_ibvs", "mpc", "ppo")
-REFERENCE = "oracle"  # its kept episodes are the feasible ones
+# the benchmark's own controllers, a study's default (the privileged reference, studies.reference.oracle,
+# is registered as a plug-in and flown on request)
+BENCHMARK = tuple(BUILTINS)
+REFERENCE = "oracle"  # the name the privileged reference registers under: its kept episodes are the feasible ones
 ENTRY_POINT_GROUP = "chasebench.controllers"
 
 

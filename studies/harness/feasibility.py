@@ -1,10 +1,11 @@
 """Which episodes were winnable: those the privileged reference kept to the end, and each
 controller's share of them ("kept of feasible"), with its Wilson interval.
 
-The reference (``controllers.registry.REFERENCE``) flies the same seeds as the controllers; an
-episode it keeps is feasible for a chaser with these limits. It is a strong controller, not an
-optimal one, so "kept of feasible" is an upper bound on a controller's success on winnable
-episodes: an episode the reference lost may still have been winnable.
+The reference (``controllers.registry.REFERENCE``, ``studies.reference.oracle``) flies the same
+seeds as the controllers; an episode it keeps is feasible for a chaser with these limits. It is a
+strong controller, not an optimal one: kept of feasible is a controller's rate on the episodes the
+reference showed winnable, and an episode the reference lost may still have been winnable (a
+controller that keeps it counts in its kept to the end, not here).
 """
 
 from __future__ import annotations
@@ -18,12 +19,9 @@ from studies.harness.rollout import EpisodeResult
 from studies.harness.survival import kept_to_end
 
 
-def feasible_seeds(results: Sequence[EpisodeResult], reference: str = REFERENCE) -> list[int] | None:
-    """The seeds the reference kept to the end, ascending; None when it was not flown."""
-    mine = [r for r in results if r.controller == reference and not r.failed]
-    if not mine:
-        return None
-    return sorted(r.seed for r in mine if kept_to_end(r))
+def feasible_seeds(results: Sequence[EpisodeResult], reference: str = REFERENCE) -> list[int]:
+    """The seeds the reference kept to the end, ascending (a failed reference episode labels none)."""
+    return sorted(r.seed for r in results if r.controller == reference and kept_to_end(r))
 
 
 def kept_of_feasible(results: Sequence[EpisodeResult], controller: str,

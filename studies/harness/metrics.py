@@ -158,6 +158,9 @@ def _act_p95_ms(r: EpisodeRecord) -> float:
 METRICS = tuple(BUILTIN)
 TIMING_METRICS = ("act_median_ms", "act_p95_ms")
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+# episodes.csv's own columns beside the metrics: a metric of one of these names would repeat a header
+RESERVED = frozenset({"controller", "episode", "seed", "amplitude", "frequency", "plane", "termination",
+                      "failed", "error"})
 
 
 @lru_cache(maxsize=64)
@@ -173,9 +176,9 @@ def resolve_metric(path: str) -> tuple[str, Metric]:
     if not (isinstance(name, str) and _NAME.match(name)):
         raise UnknownMetricError(f"metric {path!r}: its name {name!r} is invalid: allowed letters, digits and _ "
                                  f"(set the function's metric_name)")
-    if name in BUILTIN:
-        raise UnknownMetricError(f"metric {path!r}: its name {name!r} is a built-in metric's: rename it "
-                                 f"(or set its metric_name)")
+    if name in BUILTIN or name in RESERVED:
+        raise UnknownMetricError(f"metric {path!r}: its name {name!r} is a built-in metric's or an episodes.csv "
+                                 f"column's: rename it (or set its metric_name)")
     return name, fn
 
 

@@ -108,7 +108,8 @@ def _episode(row: dict[str | Any, str | Any], path: Path, line: int, width: int,
 def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str], seed: int = 0) -> dict[str, Any]:
     """``controllers``: per controller, each metric's median with a bootstrap 95 % interval (seeded by
     ``seed``), quartiles and mean over non-failed episodes, the episodes kept to the end with a Wilson
-    interval, and failures. ``comparisons``: every pair on the same seeds (``paired_tests.compare``).
+    interval, and failures. ``comparisons``: every pair of contenders on the same seeds
+    (``paired_tests.compare``), the privileged reference apart.
     With the privileged reference flown, ``feasible`` lists the seeds it kept and each controller has
     ``kept_of_feasible`` (``studies.harness.feasibility``)."""
     out: dict[str, Any] = {}
@@ -138,7 +139,8 @@ def summarize(results: Sequence[EpisodeResult], controllers: Sequence[str], seed
             entry["metrics"][metric] = {"median": float(med), "median_ci": list(median_ci(vals, [seed, index, m])),
                                         "q1": float(q1), "q3": float(q3), "mean": float(vals.mean()), "n": len(vals)}
         out[name] = entry
-    summary: dict[str, Any] = {"controllers": out, "comparisons": compare(results, controllers)}
+    contenders = [c for c in controllers if c != REFERENCE]  # the reference is no contender: not in the Holm family
+    summary: dict[str, Any] = {"controllers": out, "comparisons": compare(results, contenders)}
     if feasible is not None:
         summary["feasible"] = {"reference": REFERENCE, "seeds": feasible}
     return summary

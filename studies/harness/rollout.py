@@ -17,13 +17,12 @@ from typing import Any
 import numpy as np
 
 from controllers.base import ControllerContext, VelocityCommand
-from controllers.privileged import PrivilegedController
-from controllers.registry import make
+from controllers.registry import REFERENCE, make
 from sim.bullet import pybullet
 from sim.config import EnvConfig
 from sim.env import ActiveTrackingEnv
 from sim.maneuvers import Maneuver
-from sim.privileged_view import privileged_state
+from sim.privileged import PrivilegedController, privileged_state
 from studies.harness.metrics import MetricError, episode_metrics, metric_names
 from studies.harness.provenance import check_unchanged
 from studies.harness.step_budget import StepBudgetError, check_step_budget, step_budget
@@ -123,7 +122,9 @@ def run_episode(task: EpisodeTask, observer: Observer | None = None) -> EpisodeR
         controller = make(task.controller, task.controller_config or None)
         controller.reset(ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits, task.seed))
         m = info["measurement"]
-        reference = controller if isinstance(controller, PrivilegedController) else None
+        reference = None  # the truth goes to the registered reference alone, so no other plug-in can read it
+        if task.controller == REFERENCE and isinstance(controller, PrivilegedController):
+            reference = controller
         while True:
             if reference is not None:  # the truth, for a reference only; given before the clock starts
                 reference.observe(privileged_state(info["truth"], env.maneuver, env.t, sc.dt, reference.lookahead))

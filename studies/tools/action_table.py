@@ -23,7 +23,7 @@ import numpy as np
 
 from controllers.actions import PAPER_YAW_FRACTION, action_units
 from controllers.base import ControllerContext
-from controllers.registry import make, resolve
+from controllers.registry import REFERENCE, make, resolve
 from studies.harness.cli import OneLineParser, run_cli
 
 
@@ -100,6 +100,9 @@ def main(argv: list[str] | None = None) -> int:
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     for name in controllers:
         resolve(name)
+        if name == REFERENCE:
+            raise ValueError(f"--controllers {name} is invalid: the privileged reference flies in studies only "
+                             "(it acts on the truth a study gives it); allowed a benchmark or plug-in controller")
     seeds = selection_seeds(args.episodes)
     print(f"nominal, {args.episodes} held-out episodes of up to {args.max_steps} steps (seeds {seeds[0]}-{seeds[-1]}), "
           "projected perception\n")

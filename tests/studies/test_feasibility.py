@@ -5,7 +5,7 @@ import numpy as np
 
 from controllers.registry import REFERENCE
 from sim.maneuvers import SineManeuver
-from sim.privileged_view import privileged_state
+from sim.privileged import privileged_state
 from sim.scenarios import distribution
 from sim.targets.base import OpenLoopTarget
 from studies.harness.metrics import METRICS
@@ -36,6 +36,22 @@ def test_kept_of_feasible_counts_the_reference_s_kept_seeds_only():
     assert summary["controllers"][REFERENCE]["kept_of_feasible"]["fraction"] == 1.0
     table = summary_table(summary, ["length"])
     assert "kept of feasible" in table and f"| {REFERENCE} (reference) |" in table
+
+
+def test_the_reference_is_no_contender_in_the_paired_tests():
+    """Flying the reference adds no pair to the Holm family, so the contenders' p-values do not move."""
+    two = [_episode("ekf_ibvs", s, s % 2 == 0) for s in range(4)] + _results()
+    with_reference = summarize(two, ["pid", "ekf_ibvs", REFERENCE])
+    without = summarize([r for r in two if r.controller != REFERENCE], ["pid", "ekf_ibvs"])
+    assert [(c["a"], c["b"]) for c in with_reference["comparisons"]] == [("pid", "ekf_ibvs")]
+    assert with_reference["comparisons"] == without["comparisons"]
+
+
+def test_a_reference_that_kept_nothing_labels_nothing_feasible():
+    lost = [_episode(REFERENCE, s, False) for s in range(3)] + [_episode("pid", s, True) for s in range(3)]
+    summary = summarize(lost, ["pid", REFERENCE])
+    assert summary["feasible"]["seeds"] == [] and summary["controllers"]["pid"]["kept_of_feasible"] is None
+    assert "| pid |" in summary_table(summary, ["length"]) and "n/a" in summary_table(summary, ["length"])
 
 
 def test_without_the_reference_there_is_no_feasible_label():

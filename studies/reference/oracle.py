@@ -1,5 +1,8 @@
 """``oracle``: the privileged reference, the MPC with perfect information.
 
+Registered under the ``chasebench.controllers`` entry-point group (pyproject.toml), as a plug-in
+is: it sees the truth, so it lives above the controller interface, not among the controllers.
+
 It plans with the MPC's model, cost and real-time iteration (its ``mpc`` config) but on the truth:
 the target's true position relative to the camera instead of the EKF's estimate, and the target's
 velocity over the horizon predicted from the commands its maneuver will give it, through the same
@@ -23,8 +26,9 @@ from controllers.base import ControllerContext, Measurement, VelocityCommand
 from controllers.mpc import MpcConfig
 from controllers.mpc_model import Model, SolverFailureError, Weights
 from controllers.mpc_rti import RtiProblem
-from controllers.privileged import PrivilegedController, PrivilegedState
+from controllers.registry import REFERENCE
 from controllers.typed_config import check_floats
+from sim.privileged import PrivilegedController, PrivilegedState
 
 
 @dataclass(frozen=True)
@@ -36,7 +40,7 @@ class OracleConfig:
 
 
 class Oracle(PrivilegedController[OracleConfig]):
-    name = "oracle"
+    name = REFERENCE
     Config = OracleConfig
 
     def reset(self, context: ControllerContext) -> None:

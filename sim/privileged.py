@@ -1,10 +1,11 @@
 """What a privileged reference sees besides the measurement, and the controllers that may see it.
 
 A study's benchmark controllers see only the perceived box and the chaser's own odometry. A
-privileged reference (``controllers.oracle``) also sees the true states of both drones and, for a
+privileged reference (``studies.reference.oracle``) also sees the true states of both drones and, for a
 target flying an open-loop maneuver, the velocity commands it will be given: it says which episodes
 a chaser with these limits could have kept, not how a real drone would fly them. The rollout hands
-a ``PrivilegedState`` to a ``PrivilegedController`` before each ``act``; nothing else receives one.
+a ``PrivilegedState`` (``privileged_state``) to the reference before each ``act``; nothing else
+receives one. It lives above the controller interface: a controller on a drone never sees the truth.
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ from typing import ClassVar
 import numpy as np
 
 from controllers.base import ConfigT, Controller
+from sim.env import Truth
+from sim.targets.base import OpenLoopTarget, Target
 
 
 @dataclass(frozen=True)
@@ -45,3 +48,13 @@ class PrivilegedController(Controller[ConfigT]):
     @abstractmethod
     def observe(self, state: PrivilegedState) -> None:
         """The truth of the step whose measurement the next ``act`` gets."""
+
+
+def privileged_state(truth: Truth, target: Target | None, t: float, dt: float, lookahead: int) -> PrivilegedState:
+    """The state at time ``t``; an open-loop target's commands at ``t, t + dt, ...`` (``lookahead`` of
+    them), none for a target that reacts to the chaser (its future depends on what the chaser does)."""
+    commands = None
+    if isinstance(target, OpenLoopTarget):
+        commands = np.array([target.velocity(t + k * dt) for k in range(lookahead)], dtype=np.float64)
+    return PrivilegedState(truth.camera_position.copy(), truth.target_position.copy(),
+                           truth.target_velocity.copy(), commands)

@@ -8,10 +8,10 @@ import pytest
 from controllers.base import ControllerContext, Limits, Measurement
 from controllers.mpc_model import Model, Weights
 from controllers.mpc_rti import RtiProblem
-from controllers.oracle import Oracle, OracleConfig
-from controllers.privileged import PrivilegedState
 from controllers.registry import BENCHMARK, REFERENCE, make
 from perception.camera_model import CameraIntrinsics
+from sim.privileged import PrivilegedState
+from studies.reference.oracle import Oracle, OracleConfig
 
 K = CameraIntrinsics.from_fov(400, 300, 80.0)
 CTX = ControllerContext(0.1, K, 8.0, Limits(vx=2.0, vy=1.5, vz=1.0, yaw_rate_deg=40.0))

@@ -1,0 +1,1 @@
+"""References that see what no benchmark controller sees: flown beside the contenders, shown apart."""
