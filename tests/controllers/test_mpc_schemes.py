@@ -4,9 +4,10 @@ deterministic; the scheme is a config choice."""
 import numpy as np
 import pytest
 
+from controllers import mpc_rti
 from controllers.base import ControllerContext, Limits
 from controllers.mpc import Mpc, MpcConfig
-from controllers.mpc_model import Model, Weights
+from controllers.mpc_model import Model, SolverFailureError, Weights
 from controllers.mpc_nlp import NlpProblem
 from controllers.mpc_rti import RtiProblem
 from controllers.typed_config import ConfigError
@@ -70,3 +71,38 @@ def _built(scheme: str) -> Mpc:
     ctl = Mpc(MpcConfig(scheme=scheme))  # type: ignore[arg-type]
     ctl.reset(CTX)
     return ctl
+
+
+def test_with_the_view_s_edge_crossed_the_rti_still_reaches_the_nlp_optimum():
+    """A target escaping sideways at 6 m/s from 37 deg off the axis: the plan crosses the shrunk field
+    of view (its slack is active, so the merit's violation term decides the line search) and the
+    iterated steps still reach fatrop's optimum."""
+    x0, vt = np.array([6.0, 4.5, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]), np.array([0.0, 6.0, 0.0])
+    plan = RtiProblem(MODEL, cold_iterations=30).solve(x0, vt)
+    x, crossed = x0, 0.0
+    for u in plan:
+        x = np.asarray(MODEL.next_state(x, u, vt)).ravel()
+        crossed = max(crossed, float(MODEL.view(x)[1]) ** 2 / MODEL.sin2_half_hfov)
+    assert crossed > 1.1
+    assert np.max(np.abs(plan - nlp().solve(x0, vt)) / MODEL.limits) < 1e-3
+
+
+def test_full_steps_alone_do_not_converge_where_the_line_search_does(monkeypatch):
+    """The start above, where a full Gauss-Newton step overshoots the yaw: without the line search
+    thirty steps end a whole limit away from fatrop's plan."""
+    monkeypatch.setattr(mpc_rti, "_STEP_FRACTIONS", (1.0,))
+    plan = RtiProblem(MODEL, cold_iterations=30).solve(X0, VT)
+    assert np.max(np.abs(plan - nlp().solve(X0, VT)) / MODEL.limits) > 0.5
+
+
+def test_a_failed_qp_is_reported_and_the_next_solve_starts_cold(monkeypatch):
+    rti = RtiProblem(MODEL, cold_iterations=3)
+    rti.solve(X0, VT)
+    assert rti._plan is not None
+    monkeypatch.setattr(rti._qp, "stats", lambda: {"success": False, "return_status": "forced"})
+    with pytest.raises(SolverFailureError, match="forced"):
+        rti.solve(X0, VT)
+    assert rti._plan is None  # the shifted plan is dropped
+    monkeypatch.undo()
+    cold = RtiProblem(MODEL, cold_iterations=3).solve(X0, VT)
+    np.testing.assert_array_equal(rti.solve(X0, VT), cold)  # the same as a fresh problem's first plan
