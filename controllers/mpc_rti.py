@@ -5,10 +5,10 @@ rollout from the measured state (single shooting, so the QP is small and dense: 
 constraints per stage). Each step linearises the cost's residuals and the constraints at the
 previous plan shifted by one step, solves that QP once with DAQP (a dense active-set solver) and
 takes the longest of four fixed fractions of its step that lowers the soft-constrained cost (the
-shortest when none does: a full step can overshoot the heading). The Gauss-Newton Hessian is the command terms' constant part, computed once,
-plus the view terms' ``2 J^T J``. A cold start (the first plan, or one after a lost target) takes
-``cold_iterations`` such steps from a zero plan. Every count is fixed, so a plan never depends on
-the machine's speed.
+shortest when none does: a full step can overshoot the heading). The Gauss-Newton Hessian is the
+command terms' constant part, computed once, plus the view terms' ``2 J^T J``. A cold start (the
+first plan, or one after a lost target) takes ``cold_iterations`` such steps from a zero plan.
+Every count is fixed, so a plan never depends on the machine's speed.
 """
 
 from __future__ import annotations
