@@ -2,14 +2,17 @@
 
 A study's fingerprint (``study.json``) holds the sha256 of every file its controllers, front-end and
 scenario read (a policy and its card, detector weights, a user's scenario file and the trajectory it
-replays) and of the installed chasebench sources and data, so
-that resuming after a change, or swapping a file under a running study, cannot mix two versions into
-one table. Each episode checks the files again before it builds its controller.
+replays), of the source file of every plug-in (a user's controller, target or metric) and of the
+installed chasebench sources and data, so that resuming after a change, or swapping a file under a
+running study, cannot mix two versions into one table. Each episode checks the files again before it
+builds its controller.
 """
 
 from __future__ import annotations
 
 import hashlib
+import inspect
+from collections.abc import Callable, Sequence
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
@@ -18,6 +21,7 @@ from controllers.typed_config import ConfigError
 from sim.config import EnvConfig
 from sim.scenarios import distribution
 from studies.harness.content_hash import sha256_file
+from studies.harness.metrics import resolve_metric
 
 PACKAGES = ("controllers", "perception", "sim", "studies")
 SOURCE_SUFFIXES = (".py", ".yaml", ".json", ".pt", ".onnx", ".npz", ".csv")
@@ -49,11 +53,27 @@ def code_version() -> dict[str, str]:
     return {"version": dist, "sources_sha256": digest.hexdigest()}
 
 
-def dependency_files(env: EnvConfig, controllers: list[Controller]) -> dict[str, str]:
-    """Resolved path -> sha256 of every file the episodes will read (beyond the code)."""
-    paths = [p for ctl in controllers for p in ctl.files()]
+def plugin_source(obj: type | Callable[..., object]) -> list[Path]:
+    """The source file of a plug-in defined outside chasebench's packages (those count in code_version);
+    none for chasebench's own classes and functions."""
+    try:
+        source = inspect.getsourcefile(obj)
+    except TypeError:  # a built-in or a callable instance: no source file of its own to hash
+        return []
+    if source is None:
+        return []
+    path = Path(source).resolve()
+    return [] if any(path.is_relative_to((ROOT / package).resolve()) for package in PACKAGES) else [path]
+
+
+def dependency_files(env: EnvConfig, controllers: list[Controller], metrics: Sequence[str] = ()) -> dict[str, str]:
+    """Resolved path -> sha256 of every file the episodes will read or run (beyond chasebench's code)."""
+    paths = [p for ctl in controllers for p in (*ctl.files(), *plugin_source(type(ctl)))]
     shipped = (ROOT / "sim").resolve()  # the package's own scenario files count in code_version
-    paths += [p for p in distribution(env.scenario.distribution).files() if not p.resolve().is_relative_to(shipped)]
+    scenario = distribution(env.scenario.distribution)
+    paths += [p for p in scenario.files() if not p.resolve().is_relative_to(shipped)]
+    paths += plugin_source(scenario.target)
+    paths += [p for metric in metrics for p in plugin_source(resolve_metric(metric)[1])]
     if env.perception != "projected":
         paths.append(Path(env.detector.path))
     out = {}

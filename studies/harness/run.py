@@ -71,7 +71,7 @@ def controller_configs(spec: StudySpec) -> dict[str, Any]:
         ctl = make(name, spec.controller_config.get(name) or None)
         built.append(ctl)
         out[name] = {"class": f"{cls.__module__}:{cls.__qualname__}", "config": to_dict(ctl.config)}
-    return {"controllers": out, "files": dependency_files(spec.env_config(), built)}
+    return {"controllers": out, "files": dependency_files(spec.env_config(), built, spec.metrics)}
 
 
 def run_study(spec: StudySpec, out: str | Path | None = None, progress: bool = True,

@@ -1,5 +1,6 @@
 """A user's target and metric, in a folder outside the clone, fly in ``chasebench case-study`` and appear
-in its outputs; a bad scenario file or metric is one line and exit status 2, with no output folder."""
+in its outputs; a bad scenario file or metric is one line and exit status 2, with no output folder; an
+edited plug-in is not resumed into the same table."""
 
 import csv
 import json
@@ -79,6 +80,22 @@ def test_a_plugin_target_and_metrics_fly_in_a_case_study(folder):
     metrics = json.loads((out / "summary.json").read_text())["controllers"]["pid"]["metrics"]
     assert set(metrics["top_speed"]) == set(metrics["length"])  # the built-ins' statistics
     assert metrics["final_gap"]["n"] == 2
+
+
+def test_resuming_after_the_plugin_changed_is_refused(folder):
+    """The plug-in's source is part of the fingerprint: episodes flown before and after an edit of the
+    target or metric would otherwise land in one table as if one study."""
+    out = folder / "out"
+    argv = ("case-study", "--dist", "drift.yaml", "--controllers", "pid", "--episodes", "1", "--perception",
+            "projected", "--max-steps", "20", "--workers", "1", "--no-plots", "--quiet", "--metric",
+            "my_targets:final_gap", "--out", str(out))
+    assert _console(*argv, cwd=folder).returncode == 0
+    files = json.loads((out / "study.json").read_text())["files"]
+    assert str((folder / "my_targets.py").resolve()) in files, files
+    (folder / "my_targets.py").write_text(PLUGIN.replace("self.speed = speed", "self.speed = 2 * speed"))
+    proc = _console(*argv, cwd=folder)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.count("\n") == 1 and "my_targets.py" in proc.stderr and "pick another --out" in proc.stderr
 
 
 @pytest.mark.parametrize("argv,needle", [
