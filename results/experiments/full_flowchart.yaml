@@ -35,4 +35,4 @@ report:
   pairs:
     nominal:
       variant: results/ablations/full_flowchart/nominal
-      default: results/full/nominal
+      default: results/ablations/full_default_25/nominal

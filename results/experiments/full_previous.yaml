@@ -72,10 +72,10 @@ report:
   pairs:
     nominal:
       variant: results/ablations/full_previous/nominal
-      default: results/full/nominal
+      default: results/ablations/full_default_25/nominal
     low_amp:
       variant: results/ablations/full_previous/low_amp
-      default: results/full/low_amp
+      default: results/ablations/full_default_25/low_amp
     high_amp:
       variant: results/ablations/full_previous/high_amp
-      default: results/full/high_amp
+      default: results/ablations/full_default_25/high_amp

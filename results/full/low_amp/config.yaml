@@ -5,7 +5,7 @@ study:
   - mpc
   - ppo
   distribution: low_amp
-  episodes: 25
+  episodes: 100
   max_steps: 1000
   perception: yolo_kcf
   hardware: none
@@ -182,6 +182,8 @@ controllers:
       w_rate: 0.5
       w_slack: 1000.0
       fov_margin: 0.8
+      scheme: rti
+      cold_iterations: 3
       solver: fatrop
       max_iter: 30
       tolerance: 0.001
@@ -207,36 +209,3 @@ controllers:
     config:
       policy: ''
       sample: false
-merged:
-- controllers:
-  - pid
-  - ekf_ibvs
-  - mpc
-  distribution: low_amp
-  episodes: 25
-  max_steps: 1000
-  perception: yolo_kcf
-  hardware: none
-  seed: 0
-  workers: 2
-  env: {}
-  controller_config: {}
-  save_episodes: none
-  step_budget_s: 1.0
-  executor: local
-  ray_address: null
-- controllers:
-  - ppo
-  distribution: low_amp
-  episodes: 25
-  max_steps: 1000
-  perception: yolo_kcf
-  hardware: none
-  seed: 0
-  workers: 0
-  env: {}
-  controller_config: {}
-  save_episodes: none
-  step_budget_s: 1.0
-  executor: local
-  ray_address: null
