@@ -13,7 +13,7 @@ from studies.harness.results import kept_cell as kept
 from studies.harness.study_folder import load_study
 from studies.harness.survival import kept_to_end
 from studies.reporting.formats import duration_ms, median_ci, median_iqr, num, pvalue, table
-from studies.reporting.sources import study_summary
+from studies.reporting.sources import SourceError, study_summary
 
 DISCORDANCE = (0.2, 0.3, 0.4)
 PLANES = ("xy", "yz")
@@ -102,6 +102,33 @@ def ablations_table(pairs: dict[str, tuple[Path, Path]], label: str, baseline: s
     head = ["controller", f"kept, {label}", f"kept, {baseline}", f"kept by only one: {label} / {baseline}",
             "McNemar p (Holm)"]
     return table(["distribution", *head] if any(pairs) else head, rows)
+
+
+def reference_table(folders: dict[str, Path]) -> str:
+    """Each controller against the privileged reference on the same seeds (exact McNemar, Holm over the
+    controllers of a distribution): the reference stays out of a study's own Holm family, so whether a
+    controller keeps fewer than what was possible is tested here, apart."""
+    rows, tests = [], []
+    for dist, folder in folders.items():
+        config, episodes = load_study(folder)
+        ref = {r.seed: kept_to_end(r) for r in episodes if r.controller == REFERENCE}
+        if not ref:
+            raise SourceError(f"{folder}: the reference {REFERENCE!r} was not flown there")
+        found = []
+        for name in config["study"]["controllers"]:
+            if name == REFERENCE:
+                continue
+            mine = {r.seed: kept_to_end(r) for r in episodes if r.controller == name}
+            seeds = sorted(set(mine) & set(ref))
+            t = mcnemar_exact([ref[s] for s in seeds], [mine[s] for s in seeds])
+            found.append(t["p"])
+            rows.append([dist, name, f"{sum(mine[s] for s in seeds)}/{len(seeds)}",
+                         f"{sum(ref[s] for s in seeds)}/{len(seeds)}", f"{t['a_only']} / {t['b_only']}"])
+        tests += holm(found)
+    for row, p in zip(rows, tests, strict=True):
+        row.append(pvalue(p))
+    return table(["distribution", "controller", "kept", f"kept by {REFERENCE}",
+                  f"kept by only one: {REFERENCE} / controller", "McNemar p (Holm)"], rows)
 
 
 def discordance(folders: dict[str, Path]) -> list[float]:

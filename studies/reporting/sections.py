@@ -26,6 +26,7 @@ from studies.reporting.case_tables import (
     headline_table,
     plane_table,
     power_table,
+    reference_table,
 )
 from studies.reporting.experiment_blocks import experiment_blocks
 from studies.reporting.experiments import experiments_table, of_kind
@@ -33,6 +34,7 @@ from studies.reporting.perception_tables import detector_table, perception_table
 from studies.reporting.sources import SourceError
 
 DISTRIBUTIONS = ("nominal", "low_amp", "high_amp")
+EVASIVE = {"evasive_hard": Path("results/projected/evasive_hard")}
 FULL = Path("results/full")
 PROJECTED = Path("results/projected")
 CONTROL = Path("results/control_analysis/summary.json")
@@ -52,6 +54,7 @@ def _bar_heldout(root: Path) -> str:
 
 BUILT_IN: dict[str, Callable[[Path], str]] = {
     "sim_speed": lambda root: benchmark_table(root / "results/benchmarks/sim_speed.txt"),
+    "compare_commits": lambda root: benchmark_table(root / "results/benchmarks/compare_commits.txt"),
     "controller_latency": lambda root: benchmark_table(root / "results/benchmarks/controller_latency.txt"),
     "kcf_speed": lambda root: benchmark_table(root / "results/benchmarks/kcf_speed.txt"),
     "detector_speed": lambda root: benchmark_table(root / "results/benchmarks/detector_speed.txt"),
@@ -64,6 +67,9 @@ BUILT_IN: dict[str, Callable[[Path], str]] = {
         "full pipeline", "projected"),
     "compare_full": lambda root: comparison_table(per_dist(root, FULL)),
     "compare_projected": lambda root: comparison_table(per_dist(root, PROJECTED)),
+    "reference_projected": lambda root: reference_table(per_dist(root, PROJECTED)),
+    "case_evasive": lambda root: case_table({d: root / f for d, f in EVASIVE.items()}),
+    "reference_evasive": lambda root: reference_table({d: root / f for d, f in EVASIVE.items()}),
     "power": lambda root: power_table({**{f"full {d}": f for d, f in per_dist(root, FULL).items()},
                                        **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
     "ppo_bar": lambda root: bar_table({"full pipeline": per_dist(root, FULL), "projected": per_dist(root, PROJECTED)},

@@ -153,3 +153,23 @@ def test_a_cut_short_results_file_is_named_with_its_position(tmp_path):
     with pytest.raises(ResultsFileError, match=r"summary\.json is not valid JSON at line 1, column 18 \(the file is "
                                                r"cut short\)"):
         read_json(path)
+
+
+def test_the_reference_table_pairs_each_controller_with_the_reference_seed_by_seed():
+    """Its counts are the study's own: a controller's kept = the reference's - reference only + controller
+    only, on every seed both flew; a study without the reference is named, not read as zero."""
+    from studies.reporting.case_tables import reference_table
+    from studies.reporting.sources import SourceError, study_summary
+
+    folder = ROOT / "results/projected/nominal"
+    summary = study_summary(folder)["controllers"]
+    lines = reference_table({"nominal": folder}).splitlines()[2:]
+    rows = [[c.strip() for c in line.strip("|").split("|")] for line in lines]
+    assert [r[1] for r in rows] == [n for n in summary if n != "oracle"]
+    for _, name, kept, ref, only, p in rows:
+        (k, n), (rk, rn) = map(int, kept.split("/")), map(int, ref.split("/"))
+        ref_only, ctl_only = map(int, only.split(" / "))
+        assert n == rn == summary[name]["episodes"] and k == summary[name]["kept_to_end"]["count"]
+        assert k == rk - ref_only + ctl_only and (p == "<0.001" or 0.0 <= float(p) <= 1.0)
+    with pytest.raises(SourceError, match="results/full/nominal: the reference 'oracle' was not flown"):
+        reference_table({"nominal": ROOT / "results/full/nominal"})

@@ -4,19 +4,21 @@ study:
   - ekf_ibvs
   - mpc
   - ppo
+  - oracle
   distribution: high_amp
   episodes: 100
   max_steps: 1000
   perception: projected
   hardware: none
   seed: 0
-  workers: 0
+  workers: 2
   env: {}
   controller_config: {}
   save_episodes: none
   step_budget_s: 1.0
   executor: local
   ray_address: null
+  metrics: []
 env:
   scenario:
     distribution: high_amp
@@ -182,6 +184,8 @@ controllers:
       w_rate: 0.5
       w_slack: 1000.0
       fov_margin: 0.8
+      scheme: rti
+      cold_iterations: 3
       solver: fatrop
       max_iter: 30
       tolerance: 0.001
@@ -207,36 +211,39 @@ controllers:
     config:
       policy: ''
       sample: false
-merged:
-- controllers:
-  - pid
-  - ekf_ibvs
-  - mpc
-  distribution: high_amp
-  episodes: 100
-  max_steps: 1000
-  perception: projected
-  hardware: none
-  seed: 0
-  workers: 0
-  env: {}
-  controller_config: {}
-  save_episodes: none
-  step_budget_s: 1.0
-  executor: local
-  ray_address: null
-- controllers:
-  - ppo
-  distribution: high_amp
-  episodes: 100
-  max_steps: 1000
-  perception: projected
-  hardware: none
-  seed: 0
-  workers: 0
-  env: {}
-  controller_config: {}
-  save_episodes: none
-  step_budget_s: 1.0
-  executor: local
-  ray_address: null
+  oracle:
+    class: studies.reference.oracle:Oracle
+    config:
+      mpc:
+        horizon: 15
+        step: 0.1
+        tau_velocity: 0.32
+        w_range: 1.0
+        w_bearing: 20.0
+        w_elevation: 20.0
+        w_effort: 0.05
+        w_rate: 0.5
+        w_slack: 1000.0
+        fov_margin: 0.8
+        scheme: rti
+        cold_iterations: 3
+        solver: fatrop
+        max_iter: 30
+        tolerance: 0.001
+        mu_init: 0.001
+        budget_ms: 50.0
+        realtime: false
+        search_yaw_fraction: 0.5
+        estimator:
+          accel_std: 2.5
+          pixel_std: 1.0
+          range_std_frac: 0.03
+          range_std_min: 0.1
+          box_range_std_frac: 0.12
+          target_width: 0.57
+          init_velocity_std: 4.0
+          gate_probability: 0.999
+          max_position_var: 25.0
+          reinit_after: 3
+          history_steps: 20
+          latency: retrodiction
