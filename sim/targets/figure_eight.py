@@ -1,4 +1,4 @@
-"""A figure-eight across the chaser's view: lateral ``V cos(w t)``, the other axis ``V cos(2 w t)``.
+"""A figure-eight across the chaser's view: lateral ``V cos(w t)``, the other axis ``(V / 2) cos(2 w t)``.
 
 Flown in the XY plane (the eight's second lobe axis is depth, along +x) or the YZ plane (up and
 down, facing the camera), plus a slow forward drift; the target's position swings by ``2 V / w``

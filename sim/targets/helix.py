@@ -7,7 +7,6 @@ from typing import ClassVar
 
 import numpy as np
 
-from controllers.typed_config import check_floats
 from sim.targets.base import TargetError, non_negative
 from sim.targets.circle import CircleDistribution, CircleManeuver
 
@@ -20,8 +19,7 @@ class HelixDistribution(CircleDistribution):
     climb_max: float = 1.0
 
     def __post_init__(self) -> None:
-        check_floats(self)
-        super().__post_init__()
+        super().__post_init__()  # checks every field is a finite number
         non_negative(self.climb_min, "parameters.climb_min", "m/s")
         if not self.climb_max >= self.climb_min:
             raise TargetError(f"parameters.climb_max={self.climb_max} is invalid: allowed >= climb_min "

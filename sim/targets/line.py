@@ -31,6 +31,9 @@ class LineDistribution:
         if not 0 <= self.heading_max_deg <= 180:
             raise TargetError(f"parameters.heading_max_deg={self.heading_max_deg} is invalid: allowed 0 to 180")
         non_negative(self.climb_max, "parameters.climb_max", "m/s")
+        if not self.climb_max <= self.speed_min:  # else a slow draw's climb would exceed its speed
+            raise TargetError(f"parameters.climb_max={self.climb_max} is invalid: allowed <= speed_min "
+                              f"({self.speed_min} m/s)")
 
 
 @dataclass(frozen=True)

@@ -52,6 +52,8 @@ def test_a_scenario_file_by_path_and_its_bad_forms(tmp_path):
         "nan.yaml": ("target: sine\nparameters: {amp_mean: .nan, amp_std: 1}\n", "parameters.amp_mean"),
         "negative.yaml": ("target: line\nparameters: {speed_min: -1}\n",
                           "parameters.speed_min=-1.0 is invalid: allowed a finite number > 0 m/s"),
+        "climb.yaml": ("target: line\nparameters: {speed_min: 0.5, climb_max: 0.8}\n",  # a climb above the speed
+                       "parameters.climb_max=0.8 is invalid: allowed <= speed_min (0.5 m/s)"),
         "key.yaml": ("target: line\nparameters: {sped: 1}\n", "unknown config key parameters.sped"),
         "top.yaml": ("target: line\nparams: {}\n", "unknown key 'params': allowed target, parameters"),
         "target.yaml": ("target: warp\n", "unknown target 'warp'"),
