@@ -22,7 +22,7 @@ result:
   round 2 rule (fixed before its probes): 'on seeds 60100-60149, mpc and oracle, 50 episodes: the first of c1-c4, in that order, on which the oracle keeps at least 45 of 50 and the MPC fewer than the oracle; if none, the one on which the oracle keeps most'
   c1 (6 m/s, 6 m/s^2, vertical 0.8, flips 1-2.5 s): 'kept mpc 43, oracle 45 of 50: meets the rule'
   c2, c3, c4: not flown (the rule takes the first that meets it)
-  headline: 'c1 ships as evasive_hard: on seeds 60100-60149 the oracle keeps 45/50, the MPC 43/50; the PID and EKF-IBVS kept none of the first round''s harder candidates h3 and h6'
+  headline: 'c1 ships as evasive_hard: on seeds 60100-60149 the oracle keeps 45/50, the MPC 43/50'
   chosen: c1
 regenerate:
   train:
