@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import inspect
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
@@ -53,14 +53,19 @@ def code_version() -> dict[str, str]:
     return {"version": dist, "sources_sha256": digest.hexdigest()}
 
 
-def plugin_source(obj: type | Callable[..., object]) -> list[Path]:
-    """The source file of a plug-in defined outside chasebench's packages (those count in code_version);
-    none for chasebench's own classes and functions."""
+def plugin_source(obj: object) -> list[Path]:
+    """The source file of a plug-in defined outside chasebench's packages (those count in code_version):
+    a class, a function (unwrapped from its decorators or a ``functools.partial``) or, for a callable
+    instance, its class. None for chasebench's own code, built-ins, and code with no file (typed at a
+    prompt or made by ``exec``), which no hash could cover."""
+    target = inspect.unwrap(getattr(obj, "func", obj))  # type: ignore[arg-type]
+    if not (inspect.isclass(target) or inspect.isroutine(target)):
+        target = type(target)
     try:
-        source = inspect.getsourcefile(obj)
-    except TypeError:  # a built-in or a callable instance: no source file of its own to hash
+        source = inspect.getsourcefile(target)
+    except (TypeError, OSError):  # a built-in, or a module without a file (__main__ at a prompt)
         return []
-    if source is None:
+    if source is None or not Path(source).is_file():  # "<string>", "<stdin>": no file to hash
         return []
     path = Path(source).resolve()
     return [] if any(path.is_relative_to((ROOT / package).resolve()) for package in PACKAGES) else [path]

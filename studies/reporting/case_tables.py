@@ -107,19 +107,23 @@ def ablations_table(pairs: dict[str, tuple[Path, Path]], label: str, baseline: s
 def reference_table(folders: dict[str, Path]) -> str:
     """Each controller against the privileged reference on the same seeds (exact McNemar, Holm over the
     controllers of a distribution): the reference stays out of a study's own Holm family, so whether a
-    controller keeps fewer than what was possible is tested here, apart."""
+    controller keeps fewer than what was possible is tested here, apart. As in a study's own tests, a
+    seed where either episode failed (its controller raised or hung) is left out of the pair."""
     rows, tests = [], []
     for dist, folder in folders.items():
         config, episodes = load_study(folder)
-        ref = {r.seed: kept_to_end(r) for r in episodes if r.controller == REFERENCE}
+        ref = {r.seed: kept_to_end(r) for r in episodes if r.controller == REFERENCE and not r.failed}
         if not ref:
             raise SourceError(f"{folder}: the reference {REFERENCE!r} was not flown there")
         found = []
         for name in config["study"]["controllers"]:
             if name == REFERENCE:
                 continue
-            mine = {r.seed: kept_to_end(r) for r in episodes if r.controller == name}
+            mine = {r.seed: kept_to_end(r) for r in episodes if r.controller == name and not r.failed}
             seeds = sorted(set(mine) & set(ref))
+            if not seeds:
+                raise SourceError(f"{folder}: {name!r} and the reference {REFERENCE!r} share no seed that "
+                                  f"both flew without failing")
             t = mcnemar_exact([ref[s] for s in seeds], [mine[s] for s in seeds])
             found.append(t["p"])
             rows.append([dist, name, f"{sum(mine[s] for s in seeds)}/{len(seeds)}",

@@ -82,20 +82,67 @@ def test_a_plugin_target_and_metrics_fly_in_a_case_study(folder):
     assert metrics["final_gap"]["n"] == 2
 
 
-def test_resuming_after_the_plugin_changed_is_refused(folder):
-    """The plug-in's source is part of the fingerprint: episodes flown before and after an edit of the
-    target or metric would otherwise land in one table as if one study."""
+def test_resuming_after_a_plugin_changed_is_refused(folder):
+    """Each plug-in's source is part of the fingerprint: episodes flown before and after an edit of the
+    target or the metric would otherwise land in one table as if one study. The metric has a file of
+    its own here, and only it is edited."""
+    (folder / "my_metrics.py").write_text("def gap(record):\n    return float(record.distance[-1])\n")
     out = folder / "out"
     argv = ("case-study", "--dist", "drift.yaml", "--controllers", "pid", "--episodes", "1", "--perception",
             "projected", "--max-steps", "20", "--workers", "1", "--no-plots", "--quiet", "--metric",
-            "my_targets:final_gap", "--out", str(out))
+            "my_metrics:gap", "--out", str(out))
     assert _console(*argv, cwd=folder).returncode == 0
     files = json.loads((out / "study.json").read_text())["files"]
-    assert str((folder / "my_targets.py").resolve()) in files, files
-    (folder / "my_targets.py").write_text(PLUGIN.replace("self.speed = speed", "self.speed = 2 * speed"))
+    assert {str((folder / f).resolve()) for f in ("my_targets.py", "my_metrics.py")} <= set(files), files
+    (folder / "my_metrics.py").write_text("def gap(record):\n    return 2.0 * float(record.distance[-1])\n")
     proc = _console(*argv, cwd=folder)
     assert proc.returncode == 2, proc.stderr
-    assert proc.stderr.count("\n") == 1 and "my_targets.py" in proc.stderr and "pick another --out" in proc.stderr
+    assert proc.stderr.count("\n") == 1 and "my_metrics.py" in proc.stderr and "pick another --out" in proc.stderr
+
+
+PLUGIN_FORMS = """
+import functools
+
+
+class Policy:
+    def __call__(self, record):
+        return 0.0
+
+
+def _logged(fn):
+    @functools.wraps(fn)
+    def wrapper(record):
+        return fn(record)
+    return wrapper
+
+
+@_logged
+def decorated(record):
+    return 1.0
+"""
+
+
+def test_a_plugin_s_source_file_is_found_in_each_form_and_none_without_one(tmp_path, monkeypatch):
+    """A class, a callable instance, a partial and a decorated function name their module's file; code
+    with no file (made by exec), built-ins and chasebench's own classes name none (the latter count in
+    the code version)."""
+    import functools
+    import importlib
+    import math
+
+    from controllers.pid import IbvsPid
+    from studies.harness.provenance import plugin_source
+
+    (tmp_path / "plugin_forms.py").write_text(PLUGIN_FORMS)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    forms = importlib.import_module("plugin_forms")
+    here = [(tmp_path / "plugin_forms.py").resolve()]
+    for obj in (forms.Policy, forms.Policy(), forms.decorated, functools.partial(forms.decorated)):
+        assert plugin_source(obj) == here, obj
+    made: dict = {}
+    exec("def typed(record):\n    return 0.0\n", made)
+    for obj in (made["typed"], math.sqrt, IbvsPid):
+        assert plugin_source(obj) == [], obj
 
 
 @pytest.mark.parametrize("argv,needle", [
