@@ -22,6 +22,7 @@ from pathlib import Path
 
 import pytest
 from cli_scripts import script
+from fault_plugin_base import ON_SEED_1
 from forked_cli import run_many
 
 from studies import StudySpec
@@ -37,20 +38,7 @@ import signal
 
 from controllers.base import Controller, VelocityCommand
 from perception.detector import Detector
-
-
-class _OnSeed1(Controller):
-    """Hovers; on the episode of seed 1, at its second step, does its fault."""
-
-    def reset(self, context):
-        super().reset(context)
-        self.seed, self.n = context.seed, 0
-
-    def act(self, measurement):
-        self.n += 1
-        if self.seed == 1 and self.n == 2:
-            self.fault()
-        return VelocityCommand()
+''' + ON_SEED_1 + '''
 
 
 class TerminatesItsWorkerOnSeed1(_OnSeed1):
