@@ -54,6 +54,12 @@ COMMANDS: dict[str, Command] = {
                             "experiment's selection seeds and choose one", "training and shipping"),
     "ship": Command("studies.ship_policy", "ship an evaluated PPO policy as the package's policy, with its card",
                     "training and shipping"),
+    "train-distilled": Command("studies.train_distilled", "train the distilled student with DAgger from the "
+                               "privileged oracle", "training and shipping"),
+    "evaluate-distilled": Command("studies.evaluate_distilled", "choose a distillation run's student on its "
+                                  "selection seeds", "training and shipping"),
+    "ship-distilled": Command("studies.ship_distilled", "ship a chosen distilled student as the package's "
+                              "policy, with its card", "training and shipping"),
     "summarize": Command("studies.summarize_study", "rewrite a study folder's summary and figures, or merge "
                          "studies", "results"),
     "report": Command("studies.report", "regenerate the results blocks of README.md and docs/ from committed "

@@ -16,6 +16,7 @@ import io
 import os
 import pickle
 import re
+import warnings
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -67,7 +68,9 @@ def read_state_dict(path: Path) -> dict[str, Any]:
                 source: Any = io.BytesIO(z.read("policy.pth"))
         else:
             source = path
-        state = torch.load(source, map_location="cpu", weights_only=True)
+        with warnings.catch_warnings():  # torch warns about a foreign pickle before refusing it: one line, ours
+            warnings.simplefilter("ignore", UserWarning)
+            state = torch.load(source, map_location="cpu", weights_only=True)
     except KeyError:
         raise PolicyError(f"policy {path}: the zip has no policy.pth entry (not a stable-baselines3 file)") from None
     except (zipfile.BadZipFile, pickle.UnpicklingError, RuntimeError, EOFError, OSError, ValueError,

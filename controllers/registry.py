@@ -20,6 +20,7 @@ BUILTINS: dict[str, str] = {
     "ekf_ibvs": "controllers.ekf_ibvs:EkfIbvs",
     "mpc": "controllers.mpc:Mpc",
     "ppo": "controllers.ppo:PpoPolicy",
+    "distilled": "controllers.distilled:Distilled",
 }
 # the benchmark's own controllers, a study's default (the privileged reference, studies.reference.oracle,
 # is registered as a plug-in and flown on request)

@@ -67,6 +67,11 @@ class Oracle(PrivilegedController[OracleConfig]):
     def stats(self) -> dict[str, float]:
         return {f"oracle_{k}": float(v) for k, v in self.counters.items()}
 
+    def applied(self, command: VelocityCommand) -> None:
+        """The command the chaser flew this step when the reference did not fly it (DAgger's student
+        did): the next plan starts from it, as the command-rate cost needs."""
+        self._u_prev = command.as_array()
+
     def target_velocities(self, state: PrivilegedState) -> np.ndarray:
         """(3, horizon): the target's velocity at each stage, from its commands through the autopilot
         lag, or its current velocity held."""

@@ -1,0 +1,1 @@
+"""Distilling the privileged reference into a student that sees only what the drone sees (DAgger)."""
