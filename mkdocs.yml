@@ -81,6 +81,7 @@ nav:
       - Run a study and read it: tutorials/study.md
       - Tune the PID: tutorials/tune-pid.md
       - Train, evaluate and ship a PPO policy: tutorials/ppo.md
+      - Distil the oracle into a student: tutorials/distill.md
       - Run a study on Ray: tutorials/ray.md
   - Concepts:
       - concepts/index.md
@@ -105,6 +106,7 @@ nav:
       - Control analysis: results/control-analysis.md
       - Speed: results/speed.md
       - PPO experiments: results/ppo-experiments.md
+      - Distillation: results/distillation.md
       - Ablations: results/ablations.md
       - The results folder: results/folder.md
   - Command line: cli.md
@@ -112,6 +114,7 @@ nav:
       - reference/index.md
       - controllers.base: reference/controllers-base.md
       - controllers.registry: reference/controllers-registry.md
+      - controllers.distilled: reference/controllers-distilled.md
       - sim.config: reference/sim-config.md
       - sim.env: reference/sim-env.md
       - sim.privileged: reference/sim-privileged.md

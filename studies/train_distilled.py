@@ -24,7 +24,8 @@ def parser() -> OneLineParser:
     p = OneLineParser(prog="train_distilled.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--out", type=Path, default=Path("runs") / "distilled", help="run folder (default: runs/distilled)")
     p.add_argument("--recipe", default=DEFAULT_RECIPE,
-                   help=f"a recipe's name (studies/distill/recipes/NAME.yaml) or a .yaml path (default: {DEFAULT_RECIPE})")
+                   help=f"a recipe's name (studies/distill/recipes/NAME.yaml) or a .yaml path "
+                        f"(default: {DEFAULT_RECIPE})")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a recipe value, e.g. iterations=4 or fit.epochs=3 (repeatable)")
     p.add_argument("--workers", type=int, default=2, help="rollout processes (default: 2; results do not depend on it)")

@@ -35,6 +35,8 @@ EXPECTED = {
     "tune-pid.md": ["runs/tune_pid/best.yaml", "pid_gains.yaml", "runs/tuned/summary.json"],
     "ppo.md": ["runs/my_recipe_s0/policy.pt", "runs/shipped/policy.pt", "runs/shipped/policy.json",
                "runs/ppo_study/episodes.csv"],
+    "distill.md": ["runs/tiny/progress.csv", "runs/tiny/selection.json", "runs/shipped/student.pt",
+                   "runs/shipped/student.json", "runs/student_study/episodes.csv"],
     "ray.md": ["runs/on_ray/episodes.csv", "runs/local/episodes.csv"],
 }
 

@@ -8,7 +8,8 @@ probability beta, the current student's otherwise, every state labelled by the e
 the data set and trains the student on all of it (``studies.distill.fit``). The input
 standardisation is frozen from iteration 0's data. A run folder holds:
 
-- ``recipe.json``: the recipe and the code's version; ``--resume`` refuses a folder of another recipe;
+- ``recipe.json``: the recipe and the code's version; ``--resume`` refuses a folder of another recipe
+  (but for more ``iterations``: a finished run can be extended);
 - ``data/iter_NN.npz``: each iteration's observations and labels (arrays only, read without pickle);
 - ``students/iter_NN.pt`` and ``.json``: the student after each iteration with its card, and
   ``iter_NN.optim.pt``, the optimiser's tensors, so a resumed run continues bit for bit;
@@ -101,9 +102,17 @@ def _open_run(recipe: Recipe, run: Path, resume: bool) -> int:
     if path.exists():
         if not resume:
             raise RunFolderError(f"{run} already holds a run: add --resume to continue it, or choose another --out")
-        if json.loads(path.read_text())["recipe"] != record["recipe"]:
-            raise RunFolderError(f"{run} was trained with another recipe: allowed --resume only with the same one")
-        return len(read_progress(run))
+        before = json.loads(path.read_text())["recipe"]
+        if {**before, "iterations": None} != {**record["recipe"], "iterations": None}:
+            raise RunFolderError(f"{run} was trained with another recipe: allowed --resume only with the same one "
+                                 "(more iterations excepted)")
+        finished = len(read_progress(run))
+        if recipe.iterations < finished:
+            raise RunFolderError(f"iterations={recipe.iterations} is invalid for {run}: it has finished {finished}; "
+                                 f"allowed >= {finished}")
+        if recipe.iterations != before["iterations"]:
+            write_text_atomic(path, json.dumps(record, indent=1) + "\n")
+        return finished
     if resume:
         raise RunFolderError(f"{run} holds no run to resume (no recipe.json): leave out --resume to start one")
     run.mkdir(parents=True, exist_ok=True)

@@ -132,6 +132,7 @@ def load_recipe(name_or_path: str, overrides: dict[str, Any] | None = None) -> R
     if not path.suffix:
         path = RECIPES / f"{name_or_path}.yaml"
         if not path.is_file():
-            raise ConfigError(f"recipe {name_or_path!r} is unknown: allowed {', '.join(recipe_names())} or a .yaml path")
+            raise ConfigError(f"recipe {name_or_path!r} is unknown: allowed {', '.join(recipe_names())} "
+                              "or a .yaml path")
     recipe = from_dict(Recipe, load_yaml(path), "recipe")
     return merge(recipe, overrides, "recipe") if overrides else recipe

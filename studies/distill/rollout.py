@@ -78,7 +78,8 @@ def roll(task: RolloutTask) -> Rollout:
     expert.reset(context)
     student = None
     if task.student is not None and task.card is not None:
-        network = StudentNetwork.from_state(task.student, StudentCard.from_json(task.card, "the student"), "the student")
+        card = StudentCard.from_json(task.card, "the student")
+        network = StudentNetwork.from_state(task.student, card, "the student")
         student = Distilled(network=network)
         student.reset(context)
     observation = StudentObservation(task.observation, context)

@@ -39,6 +39,8 @@ FULL = Path("results/full")
 PROJECTED = Path("results/projected")
 CONTROL = Path("results/control_analysis/summary.json")
 LATENCY = Path("results/latency")
+DISTILLED_HELDOUT = Path("results/distilled/projected")  # the student and the MPC on seeds 40000-40099
+DISTILLED_FULL = Path("results/distilled/full")
 
 
 def per_dist(root: Path, base: Path) -> dict[str, Path]:
@@ -70,6 +72,10 @@ BUILT_IN: dict[str, Callable[[Path], str]] = {
     "reference_projected": lambda root: reference_table(per_dist(root, PROJECTED)),
     "case_evasive": lambda root: case_table({d: root / f for d, f in EVASIVE.items()}),
     "reference_evasive": lambda root: reference_table({d: root / f for d, f in EVASIVE.items()}),
+    "distilled_heldout": lambda root: case_table(per_dist(root, DISTILLED_HELDOUT)),
+    "distilled_heldout_compare": lambda root: comparison_table(per_dist(root, DISTILLED_HELDOUT)),
+    "distilled_full": lambda root: case_table(per_dist(root, DISTILLED_FULL)),
+    "distilled_full_compare": lambda root: comparison_table(per_dist(root, DISTILLED_FULL)),
     "power": lambda root: power_table({**{f"full {d}": f for d, f in per_dist(root, FULL).items()},
                                        **{f"projected {d}": f for d, f in per_dist(root, PROJECTED).items()}}),
     "ppo_bar": lambda root: bar_table({"full pipeline": per_dist(root, FULL), "projected": per_dist(root, PROJECTED)},

@@ -27,13 +27,13 @@ def _tensors(run, iteration):
 
 
 def test_the_same_seed_gives_the_same_weights_and_a_resume_continues_bit_for_bit(tmp_path):
+    """Run ``c`` stops after one iteration and is resumed with two: it ends where a straight run does."""
     recipe = load_recipe("dagger", TINY)
     train(recipe, tmp_path / "a", workers=1, progress=False, tensorboard=False)
     train(recipe, tmp_path / "b", workers=2, progress=False, tensorboard=False)  # worker count changes nothing
     one = load_recipe("dagger", {**TINY, "iterations": 1})
     train(one, tmp_path / "c", workers=1, progress=False, tensorboard=False)
-    (tmp_path / "c" / "recipe.json").write_text((tmp_path / "a" / "recipe.json").read_text())
-    train(recipe, tmp_path / "c", workers=1, resume=True, progress=False, tensorboard=False)
+    train(recipe, tmp_path / "c", workers=1, resume=True, progress=False, tensorboard=False)  # extended to 2
     a = _tensors(tmp_path / "a", 1)
     for other in ("b", "c"):
         b = _tensors(tmp_path / other, 1)
