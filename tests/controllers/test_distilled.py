@@ -19,6 +19,7 @@ from controllers.student_observation import FEATURES, StudentObservation, Studen
 from perception.box import BoundingBox
 from perception.camera_model import CameraIntrinsics
 from studies.distill.network import StudentMlp, export
+from studies.distill.recipe import DEFAULT_RECIPE, load_recipe
 
 K = CameraIntrinsics.from_fov(320, 240, 90.0)
 CONTEXT = ControllerContext(0.1, K, 5.0, Limits())
@@ -88,10 +89,13 @@ def test_act_is_a_finite_command_within_the_limits(tmp_path):
     assert (cmd.vx, cmd.vy, cmd.yaw_rate) == pytest.approx((3.0, -3.0, Limits().yaw_rate))
 
 
-@pytest.mark.skipif(not SHIPPED_STUDENT.is_file(), reason="no shipped student yet")
-def test_the_shipped_student_loads_with_its_card():
+def test_the_shipped_student_is_the_committed_recipes_chosen_iteration():
+    """The recipe file regenerates the shipped weights: the card records that recipe and the choice."""
     card = json.loads(SHIPPED_STUDENT.with_suffix(".json").read_text())
-    assert card["training"]["expert"] == "oracle" and card["training"]["method"] == "DAgger"
+    training = card["training"]
+    assert training["expert"] == "oracle" and training["method"] == "DAgger"
+    assert training["recipe"] == load_recipe(DEFAULT_RECIPE).to_json()
+    assert training["iteration"] == training["selection"]["chosen"]
     assert Distilled().network.card.weights_sha256 == card["weights_sha256"]
 
 
