@@ -69,7 +69,7 @@ def read_state_dict(path: Path) -> dict[str, Any]:
         else:
             source = path
         with warnings.catch_warnings():  # torch warns about a foreign pickle before refusing it: one line, ours
-            warnings.simplefilter("ignore", UserWarning)
+            warnings.filterwarnings("ignore", message="Detected pickle protocol", category=UserWarning)
             state = torch.load(source, map_location="cpu", weights_only=True)
     except KeyError:
         raise PolicyError(f"policy {path}: the zip has no policy.pth entry (not a stable-baselines3 file)") from None

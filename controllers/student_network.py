@@ -3,12 +3,13 @@
 A student is a ``.pt`` state dict of tensors (``linear0.weight``, ``linear0.bias``, ``linear1.weight``,
 ...; read with ``controllers.policy_file.read_state_dict``, which never unpickles and checks the
 archive's CRCs) with a model card beside it (same name, ``.json``): the card's format, the sha256 of
-the weights (checked before they are read), the hidden activation, the observation settings, the
+the weights (checked before they are read; every card this project writes records it), the hidden
+layers' widths and activation, the observation settings, the
 input standardisation frozen at training time, and how it was trained. The output is the command
 over the limits, per axis (vx, vy, vz, yaw rate).
 
-The forward pass is four small matrix products, so it runs in numpy: torch's per-call dispatch would
-cost more than the arithmetic (``benchmarks/controller_latency.py``).
+The forward pass is a few small matrix products (one per layer), so it runs in numpy: torch's
+per-call dispatch would cost more than the arithmetic (``benchmarks/controller_latency.py``).
 """
 
 from __future__ import annotations
@@ -69,27 +70,53 @@ class StudentCard:
             raise PolicyError(f"{where}: format {got!r} is not supported: allowed {STUDENT_FORMAT!r}")
         try:
             network, obs, std = data["network"], data["observation"], data["standardisation"]
-            return cls(StudentObservationConfig(int(obs["history"]), float(obs["unseen_cap"])),
-                       tuple(float(v) for v in std["mean"]), tuple(float(v) for v in std["std"]),
-                       str(network["activation"]), tuple(int(w) for w in network["hidden"]),
-                       dict(data.get("training", {})), card_digest(data, where, PolicyError))
-        except PolicyError as exc:
-            raise PolicyError(f"{where}: {exc}") from None
+            history, hidden = obs["history"], network["hidden"]
+            if not (_is_int(history) and isinstance(hidden, list) and all(map(_is_int, hidden))):
+                raise PolicyError(f"{where}: observation.history={history!r}, network.hidden={hidden!r}: "
+                                  "allowed an integer and a list of integers")
+            fields = (float(obs["unseen_cap"]), tuple(float(v) for v in std["mean"]),
+                      tuple(float(v) for v in std["std"]), str(network["activation"]))
+            digest = card_digest(data, where, PolicyError)  # its message names the card
+        except PolicyError:
+            raise
         except (KeyError, TypeError, ValueError) as exc:
             raise PolicyError(f"{where}: malformed model card ({type(exc).__name__}: {exc})") from None
+        unseen_cap, mean, deviations, activation = fields
+        try:  # the fields' own checks: ConfigError from the observation's, PolicyError from the card's
+            return cls(StudentObservationConfig(history, unseen_cap), mean, deviations, activation, tuple(hidden),
+                       dict(data.get("training", {})), digest)
+        except ValueError as exc:
+            raise PolicyError(f"{where}: {exc}") from None
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
 
 
 def card_path(policy: Path) -> Path:
+    """Where a student's card is: beside its weights, with the suffix ``.json``."""
     return policy.with_suffix(".json")
 
 
 def read_card(path: Path) -> StudentCard:
+    """The card in ``path``; anything but a student card of this format is a ``PolicyError``."""
     text = read_text_file(path, "model card", PolicyError)
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise PolicyError(f"model card {path} is unreadable ({type(exc).__name__}: {exc})") from None
     return StudentCard.from_json(data, str(path))
+
+
+def _real(tensor: Any) -> bool:
+    """A real floating-point tensor or array (float16 to float64; not complex, integer or bfloat16,
+    which numpy cannot hold)."""
+    dtype = getattr(tensor, "dtype", None)
+    return dtype is not None and str(dtype).removeprefix("torch.") in ("float16", "float32", "float64")
+
+
+def _kind(tensor: Any) -> str:
+    return "nothing" if tensor is None else str(getattr(tensor, "dtype", type(tensor).__name__))
 
 
 class StudentNetwork:
@@ -117,7 +144,11 @@ class StudentNetwork:
         """The network of a state dict (tensors or arrays), its shapes checked against the card."""
         layers, i = [], 0
         while f"linear{i}.weight" in state:
-            w, b = (np.asarray(state[f"linear{i}.{k}"], dtype=np.float64) for k in ("weight", "bias"))
+            raw = [state.get(f"linear{i}.{k}") for k in ("weight", "bias")]
+            if not all(_real(t) for t in raw):
+                raise PolicyError(f"policy {where}: layer {i} needs a real floating-point weight and bias "
+                                  f"(got {', '.join(_kind(t) for t in raw)})")
+            w, b = (np.asarray(t, dtype=np.float64) for t in raw)
             if w.ndim != 2 or b.shape != (w.shape[0],) or not (np.isfinite(w).all() and np.isfinite(b).all()):
                 raise PolicyError(f"policy {where}: layer {i} has weight {tuple(w.shape)} and bias "
                                   f"{tuple(b.shape)}: allowed a finite (out, in) matrix and an (out,) vector")
@@ -134,6 +165,8 @@ class StudentNetwork:
                                   f"(the card's observation of {card.observation.size} values and the layers before)")
         if sizes[-1] != N_OUTPUTS:
             raise PolicyError(f"policy {where} has {sizes[-1]} outputs: allowed {N_OUTPUTS} (vx, vy, vz, yaw rate)")
+        if card.hidden and list(card.hidden) != sizes[1:-1]:
+            raise PolicyError(f"policy {where} has hidden layers {sizes[1:-1]}; its card says {list(card.hidden)}")
         return cls(layers, card)
 
 

@@ -22,24 +22,30 @@ from __future__ import annotations
 import csv
 import json
 import multiprocessing
+import os
+import pickle
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
 from tqdm import tqdm
 
 from controllers.atomic_files import write_text_atomic
+from controllers.policy_file import CorruptPolicyError, PolicyError, read_state_dict
 from controllers.student_network import StudentCard, read_card
-from controllers.typed_config import ConfigError
+from controllers.typed_config import ConfigError, error_line
+from perception.weights_file import check_sha256
 from studies.distill.fit import fit
 from studies.distill.network import StudentMlp, export, standardisation, weights
 from studies.distill.recipe import Recipe
 from studies.distill.rollout import Rollout, RolloutTask, roll
 from studies.harness.provenance import code_version
+from studies.harness.stopping import init_worker
 
 PROGRESS_FIELDS = ("iteration", "beta", "episodes", "kept", "student_step_fraction", "samples", "onpolicy_loss",
                    "loss", "expert_failures", "wall_s")
@@ -68,10 +74,12 @@ class Progress:
 
 
 def student_path(run: Path, iteration: int) -> Path:
+    """Where iteration ``iteration``'s student is (its card and optimiser state beside it)."""
     return run / "students" / f"iter_{iteration:02d}.pt"
 
 
 def read_progress(run: Path) -> list[dict[str, str]]:
+    """The rows of the run's ``progress.csv``, one per finished iteration (none for a new run)."""
     path = run / "progress.csv"
     if not path.is_file():
         return []
@@ -86,35 +94,74 @@ def _append_progress(run: Path, progress: Progress) -> None:
     write_text_atomic(path, "\n".join(lines) + "\n")
 
 
-def _rollouts(tasks: list[RolloutTask], workers: int) -> Iterator[Rollout]:
-    """The tasks' rollouts in task order, whatever the worker count."""
-    if workers <= 1:
-        yield from map(roll, tasks)
-        return
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        yield from pool.map(roll, tasks)
+class _Rollouts:
+    """The rollout workers of a whole run (spawned once: each keeps its envs and the expert's built
+    problem), with the study's worker rules: they ignore Ctrl-C and exit when the trainer is gone."""
+
+    def __init__(self, workers: int) -> None:
+        self._pool = None
+        if workers > 1:
+            self._pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
+                                             initializer=init_worker, initargs=(os.getpid(),))
+
+    def __enter__(self) -> _Rollouts:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=exc[0] is None, cancel_futures=True)
+
+    def __call__(self, tasks: list[RolloutTask]) -> Iterator[Rollout]:
+        """The tasks' rollouts in task order, whatever the worker count."""
+        return iter(map(roll, tasks)) if self._pool is None else self._pool.map(roll, tasks)
+
+
+def recorded(run: Path) -> dict[str, Any]:
+    """The run's ``recipe.json``: its recipe and the code it was trained with."""
+    path = run / "recipe.json"
+    try:
+        record = json.loads(path.read_text())
+        if isinstance(record, dict) and isinstance(record.get("recipe"), dict) and "code" in record:
+            return record
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        pass
+    raise RunFolderError(f"{path} is unreadable or not a run's record (recipe and code): allowed only the file "
+                         "train-distilled wrote")
+
+
+def _same_recipe(a: dict[str, Any], b: dict[str, Any]) -> bool:
+    """Equal but for ``iterations``, the mixture's order included (it orders the episodes' seeds)."""
+    strip = {"iterations": None, "mixture": None}
+    return {**a, **strip} == {**b, **strip} and list(a["mixture"].items()) == list(b["mixture"].items())
 
 
 def _open_run(recipe: Recipe, run: Path, resume: bool) -> int:
     """The first iteration still to fly: 0 for a new run, after the last finished one on resume."""
     record = {"recipe": recipe.to_json(), "code": code_version()}
     path = run / "recipe.json"
+    if run.exists() and not run.is_dir():
+        raise RunFolderError(f"--out {run} is a file: give a folder")
     if path.exists():
         if not resume:
             raise RunFolderError(f"{run} already holds a run: add --resume to continue it, or choose another --out")
-        before = json.loads(path.read_text())["recipe"]
-        if {**before, "iterations": None} != {**record["recipe"], "iterations": None}:
+        before = recorded(run)
+        if not _same_recipe(before["recipe"], record["recipe"]):
             raise RunFolderError(f"{run} was trained with another recipe: allowed --resume only with the same one "
                                  "(more iterations excepted)")
+        if before["code"] != record["code"]:
+            raise RunFolderError(f"{run} was trained with other code (sources {before['code'].get('sources_sha256')}):"
+                                 " a resume would not continue it bit for bit; start a new run")
         finished = len(read_progress(run))
         if recipe.iterations < finished:
             raise RunFolderError(f"iterations={recipe.iterations} is invalid for {run}: it has finished {finished}; "
                                  f"allowed >= {finished}")
-        if recipe.iterations != before["iterations"]:
+        if recipe.iterations != before["recipe"]["iterations"]:
             write_text_atomic(path, json.dumps(record, indent=1) + "\n")
         return finished
     if resume:
         raise RunFolderError(f"{run} holds no run to resume (no recipe.json): leave out --resume to start one")
+    if run.is_dir() and any(run.iterdir()):
+        raise RunFolderError(f"--out {run} is not empty and holds no run: allowed a new or empty folder")
     run.mkdir(parents=True, exist_ok=True)
     write_text_atomic(path, json.dumps(record, indent=1) + "\n")
     return 0
@@ -126,75 +173,118 @@ def _card(recipe: Recipe, mean: tuple[float, ...], std: tuple[float, ...], itera
     return StudentCard(recipe.observation, mean, std, recipe.network.activation, recipe.network.hidden, training)
 
 
-def train(recipe: Recipe, run: Path, workers: int = 2, resume: bool = False, progress: bool = True,
-          tensorboard: bool = True) -> list[Progress]:
-    """Run (or continue) DAgger into ``run``; returns the iterations flown by this call."""
-    start = _open_run(recipe, run, resume)
-    torch.set_num_threads(1)
+def _replace(path: Path, write: Callable[[Any], None]) -> None:
+    """``write(file)`` into a temporary file beside ``path``, renamed over it: never half-written."""
+    tmp = path.with_name(path.name + ".tmp")
+    with tmp.open("wb") as fh:
+        write(fh)
+    os.replace(tmp, path)
+
+
+@dataclass
+class _State:
+    """What a run carries from iteration to iteration."""
+
+    model: StudentMlp
+    optimizer: torch.optim.Optimizer
+    observations: list[np.ndarray]
+    labels: list[np.ndarray]
+    card: StudentCard | None  # None until iteration 0 has fixed the standardisation
+
+
+def _state(recipe: Recipe, run: Path, start: int) -> _State:
+    """A fresh network (seeded by the recipe) or, on resume, the last finished iteration's, its
+    weights checked against their card, and the data of the finished iterations."""
     torch.manual_seed(recipe.seed)
     model = StudentMlp(recipe.observation.size, recipe.network.hidden, recipe.network.activation)
     optimizer = torch.optim.Adam(model.parameters(), lr=recipe.fit.learning_rate)
-    data = [np.load(run / "data" / f"iter_{i:02d}.npz", allow_pickle=False) for i in range(start)]
-    observations = [d["observations"] for d in data]
-    labels = [d["labels"] for d in data]
-    card: StudentCard | None = None
-    if start:
-        last = student_path(run, start - 1)
-        card = read_card(last.with_suffix(".json"))
-        model.load_state_dict(torch.load(last, weights_only=True))
+    state = _State(model, optimizer, [], [], None)
+    if not start:
+        return state
+    last = student_path(run, start - 1)
+    try:
+        state.card = read_card(last.with_suffix(".json"))
+        check_sha256(last, state.card.weights_sha256, "student", last.with_suffix(".json"), CorruptPolicyError)
+        model.load_state_dict(read_state_dict(last))
         optimizer.load_state_dict(torch.load(last.with_suffix(".optim.pt"), weights_only=True))
-    writer = None
-    if tensorboard:
-        from torch.utils.tensorboard import SummaryWriter
+        for i in range(start):
+            with np.load(run / "data" / f"iter_{i:02d}.npz", allow_pickle=False) as data:
+                state.observations.append(data["observations"])
+                state.labels.append(data["labels"])
+    except (PolicyError, OSError, RuntimeError, KeyError, ValueError, pickle.UnpicklingError) as exc:
+        raise RunFolderError(f"{run}: iteration {start - 1}'s files cannot be resumed from "
+                             f"({type(exc).__name__}: {error_line(exc)[:200]}); start a new run") from None
+    return state
 
-        writer = SummaryWriter(str(run / "tb"))
+
+def _iteration(recipe: Recipe, run: Path, i: int, state: _State, rollouts: _Rollouts, bar: Any) -> Progress:
+    """Fly iteration ``i``'s episodes, add their labelled states, retrain, and save the student."""
+    t0 = time.perf_counter()
+    card = state.card
+    beta = recipe.beta.at(i) if card is not None else 1.0  # no student before iteration 0 has trained one
+    student = weights(state.model) if card is not None else None
+    tasks = [RolloutTask(d, s, beta, recipe.max_steps, recipe.perception, recipe.observation, student,
+                         card.to_json() if card is not None else None) for d, s in recipe.episodes(i)]
+    flown = []
+    for r in rollouts(tasks):
+        flown.append(r)
+        bar.update()
+        bar.set_postfix_str(f"iteration {i} beta {beta:.3g}: {r.distribution} {'kept' if r.kept else 'lost'} "
+                            f"@ {len(r.labels)}")
+    obs = np.concatenate([r.observations for r in flown])
+    lab = np.concatenate([r.labels for r in flown])
+    (run / "data").mkdir(exist_ok=True)
+    _replace(run / "data" / f"iter_{i:02d}.npz", lambda fh: np.savez(fh, observations=obs, labels=lab))
+    if card is None:
+        card = _card(recipe, *standardisation(obs), i)
+    mean, std = np.asarray(card.mean, dtype=np.float32), np.asarray(card.std, dtype=np.float32)
+    with torch.no_grad():  # iteration 0: the untrained network's error
+        onpolicy = float(torch.nn.functional.mse_loss(state.model(torch.from_numpy((obs - mean) / std)),
+                                                      torch.from_numpy(lab)))
+    state.observations.append(obs)
+    state.labels.append(lab)
+    loss = fit(state.model, state.optimizer, np.concatenate(state.observations), np.concatenate(state.labels),
+               mean, std, recipe.fit.epochs, recipe.fit.batch_size, recipe.seed * 1000 + i)
+    path = student_path(run, i)
+    state.card = export(state.model, _card(recipe, card.mean, card.std, i), path)
+    _replace(path.with_suffix(".optim.pt"), lambda fh: torch.save(state.optimizer.state_dict(), fh))
+    steps = sum(len(r.labels) for r in flown)
+    p = Progress(i, beta, len(flown), sum(r.kept for r in flown), sum(r.student_steps for r in flown) / steps,
+                 sum(map(len, state.labels)), onpolicy, loss, sum(r.expert_failures for r in flown),
+                 time.perf_counter() - t0)
+    _append_progress(run, p)  # last: a row means the iteration is whole
+    return p
+
+
+def train(recipe: Recipe, run: Path, workers: int = 2, resume: bool = False, progress: bool = True,
+          tensorboard: bool = True) -> list[Progress]:
+    """Run (or continue) DAgger into ``run``; returns the iterations flown by this call. Torch's
+    global random state and thread count are the caller's again afterwards."""
+    start = _open_run(recipe, run, resume)
+    threads = torch.get_num_threads()
+    writer = None
     per_iteration = len(recipe.episodes(0))
     bar = tqdm(total=recipe.iterations * per_iteration, initial=start * per_iteration, unit="ep",
                desc="DAgger", disable=not progress, dynamic_ncols=True)
     done: list[Progress] = []
     try:
-        for i in range(start, recipe.iterations):
-            t0 = time.perf_counter()
-            beta = recipe.beta.at(i) if card is not None else 1.0
-            student = weights(model) if card is not None else None
-            tasks = [RolloutTask(d, s, beta, recipe.max_steps, recipe.perception, recipe.observation, student,
-                                 card.to_json() if card is not None else None) for d, s in recipe.episodes(i)]
-            flown = []
-            for r in _rollouts(tasks, workers):
-                flown.append(r)
-                bar.update()
-                bar.set_postfix_str(f"iteration {i} beta {beta:.3g}: {r.distribution} "
-                                    f"{'kept' if r.kept else 'lost'} @ {len(r.labels)}")
-            obs = np.concatenate([r.observations for r in flown])
-            lab = np.concatenate([r.labels for r in flown])
-            (run / "data").mkdir(exist_ok=True)
-            np.savez(run / "data" / f"iter_{i:02d}.npz", observations=obs, labels=lab)
-            if card is None:
-                card = _card(recipe, *standardisation(obs), i)
-            mean, std = np.asarray(card.mean, dtype=np.float32), np.asarray(card.std, dtype=np.float32)
-            with torch.no_grad():
-                x = torch.from_numpy((obs - mean) / std)
-                onpolicy = float(torch.nn.functional.mse_loss(model(x), torch.from_numpy(lab)))
-            observations.append(obs)
-            labels.append(lab)
-            loss = fit(model, optimizer, np.concatenate(observations), np.concatenate(labels), mean, std,
-                       recipe.fit.epochs, recipe.fit.batch_size, recipe.seed * 1000 + i)
-            path = student_path(run, i)
-            card = export(model, _card(recipe, card.mean, card.std, i), path)
-            torch.save(optimizer.state_dict(), path.with_suffix(".optim.pt"))
-            steps = sum(len(r.labels) for r in flown)
-            p = Progress(i, beta, len(flown), sum(r.kept for r in flown),
-                         sum(r.student_steps for r in flown) / steps, sum(map(len, labels)), onpolicy, loss,
-                         sum(r.expert_failures for r in flown), time.perf_counter() - t0)
-            _append_progress(run, p)
-            done.append(p)
-            if writer is not None:
-                for k in ("beta", "kept", "student_step_fraction", "samples", "onpolicy_loss", "loss", "wall_s"):
-                    writer.add_scalar(f"dagger/{k}", getattr(p, k), i)
-                writer.flush()
+        with torch.random.fork_rng(devices=[]), _Rollouts(workers) as rollouts:
+            torch.set_num_threads(1)
+            state = _state(recipe, run, start)
+            if tensorboard:
+                from torch.utils.tensorboard import SummaryWriter  # loads TensorBoard only when asked
+
+                writer = SummaryWriter(str(run / "tb"))
+            for i in range(start, recipe.iterations):
+                p = _iteration(recipe, run, i, state, rollouts, bar)
+                done.append(p)
+                if writer is not None:
+                    for k in ("beta", "kept", "student_step_fraction", "samples", "onpolicy_loss", "loss", "wall_s"):
+                        writer.add_scalar(f"dagger/{k}", getattr(p, k), i)
+                    writer.flush()
     finally:
         bar.close()
+        torch.set_num_threads(threads)
         if writer is not None:
             writer.close()
     return done
-

@@ -1,9 +1,11 @@
 """A distillation recipe: everything a DAgger run's result depends on, read from a YAML file.
 
 Training episodes fly seeds ``TRAINING_SEED + 1000 * iteration + j`` (apart from the case studies'
-0-99, the held-out 40000-40099 and the selection seeds from 50000). Iteration ``i`` flies the expert's
-command at each step with probability ``beta.initial * beta.decay ** i`` (iteration 0 with 1 is
-behaviour cloning), else the student's; every visited state is labelled with the expert's command.
+0-99, the held-out 40000-40099 and the selection seeds, 50000 up to the training seeds). Iteration 0
+flies the expert alone (there is no student yet: behaviour cloning); iteration ``i >= 1`` flies the
+expert's command at each step with probability ``beta.initial * beta.decay ** i``, else the
+student's. Every visited state is labelled with the expert's command as it flies, its zero-command
+fallback on a failed solve included.
 
 Selection rule, fixed before any candidate flies: the last ``selection.candidates`` iterations'
 students each fly ``selection.episodes`` episodes per selection distribution from ``selection.seed``;
@@ -26,7 +28,9 @@ from sim.scenarios import distribution
 RECIPES = Path(__file__).parent / "recipes"
 DEFAULT_RECIPE = "dagger"
 TRAINING_SEED = 100_000
-HELD_OUT_SEED = 40_000  # the issue's evaluation seeds, 40000-40099: never flown while training or selecting
+MAX_EPISODES = 1000  # per iteration: iteration i's seeds are TRAINING_SEED + 1000 i + j
+SELECTION_SEED = 50_000  # selection seeds are from here to below the training seeds
+HELD_OUT_SEED = 40_000  # the evaluation seeds, 40000-40099: never flown while training or selecting
 
 
 @dataclass(frozen=True)
@@ -76,14 +80,16 @@ class Selection:
     candidates: int = 6
 
     def __post_init__(self) -> None:
-        if self.seed < 0 or self.episodes < 1 or self.candidates < 1:
-            raise ConfigError(f"selection: seed={self.seed}, episodes={self.episodes}, candidates={self.candidates}: "
-                              "allowed seed >= 0, episodes and candidates >= 1")
-        seeds = range(self.seed, self.seed + self.episodes)
-        for name, first in (("case-study", 0), ("held-out", HELD_OUT_SEED)):
-            if set(seeds) & set(range(first, first + 100)):
-                raise ConfigError(f"selection seeds {self.seed}-{seeds[-1]} overlap the {name} seeds "
-                                  f"{first}-{first + 99}: allowed seeds apart from them")
+        if self.episodes < 1 or self.candidates < 1:
+            raise ConfigError(f"selection: episodes={self.episodes}, candidates={self.candidates}: allowed >= 1")
+        last = self.seed + self.episodes - 1
+        if not (self.seed >= SELECTION_SEED and last < TRAINING_SEED):
+            raise ConfigError(f"selection seeds {self.seed}-{last} are invalid: allowed seeds from {SELECTION_SEED} "
+                              f"to {TRAINING_SEED - 1}, apart from the case studies' 0-99, the held-out "
+                              f"{HELD_OUT_SEED}-{HELD_OUT_SEED + 99} and the training seeds")
+        if not self.distributions or len(set(self.distributions)) != len(self.distributions):
+            raise ConfigError(f"selection.distributions={list(self.distributions)} is invalid: allowed one or more "
+                              "distinct distributions")
         for name in self.distributions:
             distribution(name)
 
@@ -106,8 +112,10 @@ class Recipe:
             raise ConfigError(f"seed={self.seed}, iterations={self.iterations}, max_steps={self.max_steps}: "
                               "allowed seed >= 0, iterations and max_steps >= 1")
         counts = list(self.mixture.values())
-        if not all(isinstance(n, int) and not isinstance(n, bool) and n >= 0 for n in counts) or sum(counts) < 1:
-            raise ConfigError(f"mixture={self.mixture} is invalid: allowed episode counts >= 0, at least one episode")
+        if not all(isinstance(n, int) and not isinstance(n, bool) and n >= 0 for n in counts) or \
+                not 1 <= sum(counts) <= MAX_EPISODES:
+            raise ConfigError(f"mixture={self.mixture} is invalid: allowed episode counts >= 0, from 1 to "
+                              f"{MAX_EPISODES} episodes in all")
         for name in self.mixture:
             distribution(name)
         if self.perception not in FRONT_ENDS:

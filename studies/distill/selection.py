@@ -15,10 +15,14 @@ from typing import Any
 
 from controllers.atomic_files import write_text_atomic
 from controllers.typed_config import ConfigError, from_dict
-from studies.distill.dagger import read_progress, student_path
+from perception.weights_file import sha256_file
+from studies.distill.dagger import read_progress, recorded, student_path
 from studies.distill.recipe import Recipe
 from studies.harness.run import run_study
 from studies.harness.spec import StudySpec
+
+RULE = ("most kept (summed over the distributions), then the lower mean of the median mean |d - d*|, "
+        "then the later iteration")
 
 
 @dataclass(frozen=True)
@@ -34,10 +38,10 @@ class Score:
 
 
 def run_recipe(run: Path) -> Recipe:
-    path = run / "recipe.json"
-    if not path.is_file():
+    """The recipe a run folder was trained with."""
+    if not (run / "recipe.json").is_file():
         raise ConfigError(f"{run} is not a distillation run folder: its recipe.json is missing")
-    return from_dict(Recipe, json.loads(path.read_text())["recipe"], "recipe")
+    return from_dict(Recipe, recorded(run)["recipe"], "recipe")
 
 
 def candidates(run: Path, recipe: Recipe) -> list[int]:
@@ -49,6 +53,7 @@ def candidates(run: Path, recipe: Recipe) -> list[int]:
 
 
 def score(run: Path, recipe: Recipe, iteration: int, workers: int, progress: bool) -> Score:
+    """One candidate flown on the selection seeds, as a case study flies it."""
     s = recipe.selection
     kept, error = {}, {}
     for dist in s.distributions:
@@ -66,17 +71,31 @@ def select(run: Path, workers: int = 2, progress: bool = True) -> tuple[Score, l
     recipe = run_recipe(run)
     scores = [score(run, recipe, i, workers, progress) for i in candidates(run, recipe)]
     best = max(scores, key=lambda sc: sc.key)
-    record: dict[str, Any] = {"rule": "most kept (summed over the distributions), then the lower mean of the median "
-                                      "mean |d - d*|, then the later iteration",
-                              "seeds": {"first": recipe.selection.seed, "episodes": recipe.selection.episodes},
-                              "candidates": [asdict(sc) for sc in scores], "chosen": best.iteration}
+    flown = [{**asdict(sc), "weights_sha256": sha256_file(student_path(run, sc.iteration))} for sc in scores]
+    record: dict[str, Any] = {"rule": RULE, "seeds": {"first": recipe.selection.seed,
+                                                      "episodes": recipe.selection.episodes},
+                              "finished_iterations": len(read_progress(run)), "candidates": flown,
+                              "chosen": best.iteration}
     write_text_atomic(run / "selection.json", json.dumps(record, indent=1) + "\n")
     return best, scores
 
 
-def chosen(run: Path) -> int:
-    """The iteration ``select`` chose for this run."""
+def chosen(run: Path) -> tuple[int, dict[str, Any]]:
+    """The iteration ``select`` chose for this run and the selection's record, refused when the run
+    changed after it (more iterations, or the chosen student's file)."""
     path = run / "selection.json"
     if not path.is_file():
         raise ConfigError(f"{run} has no selection.json: run chasebench evaluate-distilled {run} first")
-    return int(json.loads(path.read_text())["chosen"])
+    try:
+        record = json.loads(path.read_text())
+        iteration = record["chosen"]
+        digest = {c["iteration"]: c["weights_sha256"] for c in record["candidates"]}[iteration]
+        finished = record["finished_iterations"]
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError) as exc:
+        raise ConfigError(f"{path} is not a selection record ({type(exc).__name__}: {exc}): run "
+                          f"chasebench evaluate-distilled {run} again") from None
+    source = student_path(run, iteration)
+    if finished != len(read_progress(run)) or not source.is_file() or sha256_file(source) != digest:
+        raise ConfigError(f"{run} changed after its selection (iterations or the chosen student's file): run "
+                          f"chasebench evaluate-distilled {run} again")
+    return int(iteration), record

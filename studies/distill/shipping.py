@@ -3,34 +3,42 @@
 from __future__ import annotations
 
 import json
-import shutil
+import os
 from pathlib import Path
 
 from controllers.atomic_files import write_text_atomic
 from controllers.distilled import SHIPPED_STUDENT
 from controllers.policy_file import read_state_dict, write_state_dict
 from controllers.student_network import StudentCard, card_path, load_student
+from controllers.typed_config import ConfigError, read_text_file
 from perception.weights_file import sha256_file
 from studies.distill.dagger import student_path
 from studies.distill.selection import chosen
 
+RECORD_FILES = ("progress.csv", "selection.json")  # kept beside the shipped student, in distilled_training/
+
 
 def ship(run: Path, dest: Path | None = None) -> Path:
-    """Write the run's chosen student to ``dest`` (default: the shipped policy) with its card."""
-    iteration = chosen(run)
+    """Write the run's chosen student to ``dest`` (default: the shipped policy) with its card: both
+    written under temporary names and renamed one after the other, so no card describes other weights."""
+    dest = dest if dest is not None else SHIPPED_STUDENT
+    if dest.suffix != ".pt" or dest.is_dir():
+        raise ConfigError(f"--dest {dest} is invalid: allowed a .pt file path (its .json card goes beside it)")
+    iteration, selection = chosen(run)
     source = student_path(run, iteration)
     card = load_student(source).card  # checks the file against its card before anything is written
-    selection = json.loads((run / "selection.json").read_text())
-    dest = dest if dest is not None else SHIPPED_STUDENT
     dest.parent.mkdir(parents=True, exist_ok=True)
-    write_state_dict(read_state_dict(source), dest)
+    weights_tmp = dest.with_name(dest.name + ".new")
+    write_state_dict(read_state_dict(source), weights_tmp)
     training = {**card.training, "run": run.name, "selection": selection}
     shipped = StudentCard(card.observation, card.mean, card.std, card.activation, card.hidden, training,
-                          sha256_file(dest))
-    write_text_atomic(card_path(dest), json.dumps(shipped.to_json(), indent=1) + "\n")
+                          sha256_file(weights_tmp))
+    card_tmp = card_path(dest).with_name(card_path(dest).name + ".new")
+    write_text_atomic(card_tmp, json.dumps(shipped.to_json(), indent=1) + "\n")
+    os.replace(weights_tmp, dest)
+    os.replace(card_tmp, card_path(dest))
     if dest.resolve() == SHIPPED_STUDENT.resolve():
-        record = SHIPPED_STUDENT.parent / "distilled_training"
-        record.mkdir(exist_ok=True)
-        for name in ("progress.csv", "selection.json"):
-            shutil.copyfile(run / name, record / name)
+        for name in RECORD_FILES:
+            text = read_text_file(run / name, "the run's record")
+            write_text_atomic(SHIPPED_STUDENT.parent / "distilled_training" / name, text)
     return dest

@@ -18,6 +18,7 @@ from controllers.student_network import StudentCard, load_student
 from controllers.student_observation import FEATURES, StudentObservation, StudentObservationConfig
 from perception.box import BoundingBox
 from perception.camera_model import CameraIntrinsics
+from perception.weights_file import sha256_file
 from studies.distill.network import StudentMlp, export
 from studies.distill.recipe import DEFAULT_RECIPE, load_recipe
 
@@ -96,7 +97,15 @@ def test_the_shipped_student_is_the_committed_recipes_chosen_iteration():
     assert training["expert"] == "oracle" and training["method"] == "DAgger"
     assert training["recipe"] == load_recipe(DEFAULT_RECIPE).to_json()
     assert training["iteration"] == training["selection"]["chosen"]
-    assert Distilled().network.card.weights_sha256 == card["weights_sha256"]
+    assert sha256_file(SHIPPED_STUDENT) == card["weights_sha256"]
+    assert Distilled().network.card.hidden == tuple(training["recipe"]["network"]["hidden"])
+
+
+def _unsigned(path: Path) -> dict:
+    """``path``'s card without its sha256 record, so the loader reaches the tensors of an edited file."""
+    card = json.loads(path.with_suffix(".json").read_text())
+    card.pop("weights_sha256")
+    return card
 
 
 def _bad_files(tmp_path: Path) -> dict[str, tuple[Path, type[Exception]]]:
@@ -116,6 +125,19 @@ def _bad_files(tmp_path: Path) -> dict[str, tuple[Path, type[Exception]]]:
     wide_card.pop("weights_sha256")
     wide.with_suffix(".json").write_text(json.dumps(wide_card))
     cases["wrong shapes"] = (wide, PolicyError)
+    for what, change in (("no bias", lambda st: st.pop("linear1.bias")),
+                         ("bfloat16", lambda st: st.update({"linear0.weight": st["linear0.weight"].bfloat16()}))):
+        odd = _student(tmp_path / f"{what.replace(' ', '_')}.pt")
+        state = torch.load(odd, weights_only=True)
+        change(state)
+        torch.save(state, odd)
+        odd.with_suffix(".json").write_text(json.dumps(_unsigned(odd)))
+        cases[what] = (odd, PolicyError)
+    narrow = _student(tmp_path / "narrow.pt", hidden=(16,))
+    narrow_card = _unsigned(narrow)
+    narrow_card["network"]["hidden"] = [32]  # the card's widths are not the weights'
+    narrow.with_suffix(".json").write_text(json.dumps(narrow_card))
+    cases["a card of other widths"] = (narrow, PolicyError)
     pickled = tmp_path / "pickled.pt"
     pickled.write_bytes(pickle.dumps((os.mkdir, (str(tmp_path / "pwned"),))))
     pickled.with_suffix(".json").write_text(json.dumps(wide_card))
