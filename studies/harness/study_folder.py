@@ -67,8 +67,13 @@ def drop(config: dict[str, Any], episodes: list[EpisodeResult], names: Sequence[
     return kept, [r for r in episodes if r.controller not in names]
 
 
+# fields a study's record gained after studies were written, at the value every study without one flew
+ADDED_FIELDS: dict[str, Any] = {"metrics": []}
+
+
 def _episodes_flown(study: dict[str, Any]) -> dict[str, Any]:
-    return {k: v for k, v in study.items() if k not in HOW_RUN}
+    """What decides the episodes (not how they ran); a field older records lack counts at its value then."""
+    return {k: v for k, v in {**ADDED_FIELDS, **study}.items() if k not in HOW_RUN}
 
 
 def _first_difference(a: Any, b: Any, key: str) -> tuple[str, Any, Any]:

@@ -76,6 +76,25 @@ def test_merging_other_episodes_or_the_same_controller_twice_is_refused(tmp_path
         merge([(p, *load_study(p)) for p in (a, d)])
 
 
+def test_a_study_recorded_before_user_metrics_existed_merges_with_one_without_any(tmp_path):
+    """A record without ``metrics`` flew no user metric, as a newer one recording ``[]`` did; one that
+    flew a user metric still differs."""
+    a, b = _split(tmp_path, "a", ["pid"]), _split(tmp_path, "b", ["mpc"])
+    for folder, metrics in ((a, None), (b, [])):
+        config = yaml.safe_load((folder / "config.yaml").read_text())
+        config["study"].pop("metrics", None)
+        if metrics is not None:
+            config["study"]["metrics"] = metrics
+        (folder / "config.yaml").write_text(yaml.safe_dump(config))
+    config, _ = merge([(p, *load_study(p)) for p in (a, b)])
+    assert config["study"]["controllers"] == ["pid", "mpc"]
+    config = yaml.safe_load((b / "config.yaml").read_text())
+    config["study"]["metrics"] = ["my_metrics:jerk"]
+    (b / "config.yaml").write_text(yaml.safe_dump(config))
+    with pytest.raises(ConfigError, match="study.metrics"):
+        merge([(p, *load_study(p)) for p in (a, b)])
+
+
 def test_summarize_study_rewrites_a_folder_and_refuses_a_non_study(tmp_path):
     folder = tmp_path / "s"
     shutil.copytree(STUDY, folder)

@@ -4,6 +4,7 @@ study:
   - ekf_ibvs
   - mpc
   - ppo
+  - distilled
   distribution: low_amp
   episodes: 100
   max_steps: 1000
@@ -209,3 +210,42 @@ controllers:
     config:
       policy: ''
       sample: false
+  distilled:
+    class: controllers.distilled:Distilled
+    config:
+      policy: ''
+merged:
+- controllers:
+  - pid
+  - ekf_ibvs
+  - mpc
+  - ppo
+  distribution: low_amp
+  episodes: 100
+  max_steps: 1000
+  perception: yolo_kcf
+  hardware: none
+  seed: 0
+  workers: 2
+  env: {}
+  controller_config: {}
+  save_episodes: none
+  step_budget_s: 1.0
+  executor: local
+  ray_address: null
+- controllers:
+  - distilled
+  distribution: low_amp
+  episodes: 100
+  max_steps: 1000
+  perception: yolo_kcf
+  hardware: none
+  seed: 0
+  workers: 2
+  env: {}
+  controller_config: {}
+  save_episodes: none
+  step_budget_s: 1.0
+  executor: local
+  ray_address: null
+  metrics: []

@@ -5,6 +5,7 @@ study:
   - mpc
   - ppo
   - oracle
+  - distilled
   distribution: evasive_hard
   episodes: 100
   max_steps: 1000
@@ -247,3 +248,44 @@ controllers:
           reinit_after: 3
           history_steps: 20
           latency: retrodiction
+  distilled:
+    class: controllers.distilled:Distilled
+    config:
+      policy: ''
+merged:
+- controllers:
+  - pid
+  - ekf_ibvs
+  - mpc
+  - ppo
+  - oracle
+  distribution: evasive_hard
+  episodes: 100
+  max_steps: 1000
+  perception: projected
+  hardware: none
+  seed: 0
+  workers: 2
+  env: {}
+  controller_config: {}
+  save_episodes: none
+  step_budget_s: 1.0
+  executor: local
+  ray_address: null
+  metrics: []
+- controllers:
+  - distilled
+  distribution: evasive_hard
+  episodes: 100
+  max_steps: 1000
+  perception: projected
+  hardware: none
+  seed: 0
+  workers: 2
+  env: {}
+  controller_config: {}
+  save_episodes: none
+  step_budget_s: 1.0
+  executor: local
+  ray_address: null
+  metrics: []
