@@ -15,6 +15,9 @@ standardisation is frozen from iteration 0's data. A run folder holds:
   ``iter_NN.optim.pt``, the optimiser's tensors, so a resumed run continues bit for bit;
 - ``progress.csv``: a row per finished iteration (written last: a row means the iteration is whole);
 - ``tb/``: TensorBoard scalars.
+
+While a run trains it holds the folder's lock (``studies.harness.folder_lock``): a second run into
+the same folder stops before it writes anything.
 """
 
 from __future__ import annotations
@@ -44,6 +47,7 @@ from studies.distill.fit import fit
 from studies.distill.network import StudentMlp, export, standardisation, weights
 from studies.distill.recipe import Recipe
 from studies.distill.rollout import Rollout, RolloutTask, roll
+from studies.harness.folder_lock import LOCK, acquire
 from studies.harness.provenance import code_version
 from studies.harness.stopping import init_worker
 
@@ -136,11 +140,10 @@ def _same_recipe(a: dict[str, Any], b: dict[str, Any]) -> bool:
 
 
 def _open_run(recipe: Recipe, run: Path, resume: bool) -> int:
-    """The first iteration still to fly: 0 for a new run, after the last finished one on resume."""
+    """The first iteration still to fly: 0 for a new run, after the last finished one on resume
+    (``run`` exists and this process holds its lock)."""
     record = {"recipe": recipe.to_json(), "code": code_version()}
     path = run / "recipe.json"
-    if run.exists() and not run.is_dir():
-        raise RunFolderError(f"--out {run} is a file: give a folder")
     if path.exists():
         if not resume:
             raise RunFolderError(f"{run} already holds a run: add --resume to continue it, or choose another --out")
@@ -160,9 +163,8 @@ def _open_run(recipe: Recipe, run: Path, resume: bool) -> int:
         return finished
     if resume:
         raise RunFolderError(f"{run} holds no run to resume (no recipe.json): leave out --resume to start one")
-    if run.is_dir() and any(run.iterdir()):
+    if any(p.name != LOCK for p in run.iterdir()):
         raise RunFolderError(f"--out {run} is not empty and holds no run: allowed a new or empty folder")
-    run.mkdir(parents=True, exist_ok=True)
     write_text_atomic(path, json.dumps(record, indent=1) + "\n")
     return 0
 
@@ -260,7 +262,25 @@ def train(recipe: Recipe, run: Path, workers: int = 2, resume: bool = False, pro
           tensorboard: bool = True) -> list[Progress]:
     """Run (or continue) DAgger into ``run``; returns the iterations flown by this call. Torch's
     global random state and thread count are the caller's again afterwards."""
-    start = _open_run(recipe, run, resume)
+    if run.exists() and not run.is_dir():
+        raise RunFolderError(f"--out {run} is a file: give a folder")
+    created = not run.exists()
+    run.mkdir(parents=True, exist_ok=True)
+    lock = acquire(run, "another training run")
+    try:
+        try:
+            start = _open_run(recipe, run, resume)
+        except RunFolderError:
+            if created:  # nothing of a refused run stays behind
+                (run / LOCK).unlink(missing_ok=True)
+                run.rmdir()
+            raise
+        return _train(recipe, run, start, workers, progress, tensorboard)
+    finally:
+        os.close(lock)
+
+
+def _train(recipe: Recipe, run: Path, start: int, workers: int, progress: bool, tensorboard: bool) -> list[Progress]:
     threads = torch.get_num_threads()
     writer = None
     per_iteration = len(recipe.episodes(0))

@@ -14,6 +14,7 @@ from typing import Any, NoReturn
 from controllers.registry import UnknownControllerError, resolve
 from controllers.typed_config import ConfigError, deep_merge, error_line, load_yaml, parse_overrides
 from sim.scenarios import UnknownDistributionError
+from studies.harness.folder_lock import FolderInUseError
 from studies.harness.stopping import StudyStopped, stop_on_signals
 
 # bad input, in files or values: one line and exit status 2 (configs raise ValueError subclasses)
@@ -79,11 +80,10 @@ def run_cli(prog: str, main: Callable[[], int], on_interrupt: str = "") -> NoRet
 
 
 def _study_stopped_early(prog: str, exc: RuntimeError) -> None:
-    """A folder in use is bad input (exit 2); a study stopped before it finished exits 3. Both come
-    from modules that stand on the simulator, loaded by then since they raised; imported here, not
-    at the top, so that a command's --help and argument errors never load the simulator."""
+    """A folder in use is bad input (exit 2); a study stopped before it finished exits 3. The executors
+    stand on the simulator, loaded by then since they raised; imported here, not at the top, so that a
+    command's --help and argument errors never load the simulator."""
     from studies.harness.executors import StudyInterruptedError
-    from studies.harness.journal import FolderInUseError
 
     if isinstance(exc, FolderInUseError):
         fail(prog, error_line(exc))

@@ -18,19 +18,15 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-try:
-    import fcntl
-except ImportError:  # not POSIX: no folder lock
-    fcntl = None  # type: ignore[assignment]
-
 from controllers.atomic_files import write_text_atomic
 from controllers.typed_config import ConfigError
+from studies.harness.folder_lock import acquire
 from studies.harness.results_files import ResultsFileError, read_json_file
 
-if TYPE_CHECKING:  # the episode code (the simulator) loads when a journal is read, not with FolderInUseError
+if TYPE_CHECKING:  # the episode code (the simulator) loads when a journal is read
     from studies.harness.rollout import EpisodeResult
 
-FINGERPRINT, JOURNAL, LOCK = "study.json", "episodes.jsonl", ".lock"
+FINGERPRINT, JOURNAL = "study.json", "episodes.jsonl"
 
 
 def _as_json(r: EpisodeResult) -> dict[str, Any]:
@@ -60,10 +56,6 @@ def _from_json(d: dict[str, Any]) -> EpisodeResult:
                          failed=d["failed"], error=d["error"], stats=d["stats"])
 
 
-class FolderInUseError(RuntimeError):
-    """Another study holds the folder's lock."""
-
-
 class Journal:
     """Use as a context manager: ``open()`` takes the folder's lock and ``close()`` (or leaving the
     ``with`` block) releases it."""
@@ -86,18 +78,7 @@ class Journal:
             self._lock = None
 
     def _acquire(self) -> None:
-        fd = os.open(self.out / LOCK, os.O_RDWR | os.O_CREAT, 0o666)
-        if fcntl is not None:
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                holder = os.read(fd, 32).decode(errors="replace").strip() or "unknown"
-                os.close(fd)
-                raise FolderInUseError(f"--out {self.out} is in use by another study (pid {holder}): wait for "
-                                       f"it to finish or pick another --out") from None
-        os.ftruncate(fd, 0)
-        os.write(fd, f"{os.getpid()}\n".encode())
-        self._lock = fd
+        self._lock = acquire(self.out, "another study")
 
     def open(self) -> dict[tuple[str, int], EpisodeResult]:
         """The episodes already done here (none for a new folder); refuses a different study, an

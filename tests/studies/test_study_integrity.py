@@ -16,7 +16,8 @@ from controllers.pid import PidConfig
 from controllers.ppo import SHIPPED_POLICY
 from controllers.typed_config import ConfigError, merge
 from studies import StudySpec, run_study
-from studies.harness.journal import FolderInUseError, Journal
+from studies.harness.folder_lock import FolderInUseError
+from studies.harness.journal import Journal
 from studies.harness.provenance import DependencyChangedError, code_version, source_files
 from studies.harness.rollout import run_episode
 from studies.harness.run import controller_configs, tasks
