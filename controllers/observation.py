@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from controllers.base import Limits, Measurement
+from controllers.history_stack import HistoryStack
 from controllers.typed_config import ConfigError, check_floats
 from perception.camera_model import CameraIntrinsics
 
@@ -55,8 +56,7 @@ class ObservationBuilder:
             self.high = np.array([w, h, w, h, 4 * config.range_scale, *lim, math.pi], dtype=np.float32)
         self.low = np.array([0, 0, 0, 0, 0, -self.high[5], -self.high[6], -self.high[7], -self.high[8]],
                             dtype=np.float32)
-        self._stack = np.zeros((config.history, len(FEATURES)), dtype=np.float32)
-        self._empty = True
+        self._history = HistoryStack(config.history, len(FEATURES), np.float32)
 
     @property
     def low_flat(self) -> np.ndarray:
@@ -77,15 +77,7 @@ class ObservationBuilder:
         return np.clip(row * self._scale, self.low, self.high).astype(np.float32)
 
     def reset(self) -> None:
-        self._stack[:] = 0.0
-        self._empty = True
+        self._history.reset()
 
     def push(self, m: Measurement) -> np.ndarray:
-        row = self.features(m)
-        if self._empty:
-            self._stack[:] = row
-            self._empty = False
-        else:
-            self._stack[:-1] = self._stack[1:]
-            self._stack[-1] = row
-        return self._stack.reshape(-1).copy()
+        return self._history.push(self.features(m))

@@ -13,6 +13,7 @@ against its CRC before torch reads it (``perception.weights_file``: torch does n
 from __future__ import annotations
 
 import io
+import json
 import os
 import pickle
 import re
@@ -22,7 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from controllers.typed_config import ConfigError, error_line
+from controllers.typed_config import ConfigError, error_line, read_text_file
 from perception.weights_file import CorruptWeightsError, check_archive
 
 ACTIVATIONS = ("tanh", "relu")
@@ -80,6 +81,19 @@ def read_state_dict(path: Path) -> dict[str, Any]:
     if not (isinstance(state, dict) and state and all(isinstance(v, torch.Tensor) for v in state.values())):
         raise PolicyError(f"policy {path} is not a state dict of tensors")
     return state
+
+
+def read_card_json(path: Path) -> dict[str, Any]:
+    """The JSON object of a model card (a PPO policy's or a student's), refused in one line when it is
+    missing, unreadable or not an object."""
+    text = read_text_file(path, "model card", PolicyError)
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise PolicyError(f"model card {path} is unreadable ({type(exc).__name__}: {exc})") from None
+    if not isinstance(data, dict):
+        raise PolicyError(f"model card {path} is not a JSON object")
+    return data
 
 
 def same_tensors(a: Path, b: Path) -> bool:

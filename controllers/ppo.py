@@ -18,7 +18,6 @@ trained (``studies.training.policy_export`` writes the card). An SB3
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -28,8 +27,15 @@ import numpy as np
 from controllers.actions import ACTION_TABLE, action_commands
 from controllers.base import Controller, ControllerContext, Measurement, VelocityCommand
 from controllers.observation import ObservationBuilder, ObservationConfig
-from controllers.policy_file import CorruptPolicyError, PolicyError, build_policy, infer_network, read_state_dict
-from controllers.typed_config import ConfigError, read_text_file
+from controllers.policy_file import (
+    CorruptPolicyError,
+    PolicyError,
+    build_policy,
+    infer_network,
+    read_card_json,
+    read_state_dict,
+)
+from controllers.typed_config import ConfigError
 from perception.weights_file import CARD_KEY, card_digest, check_sha256
 
 __all__ = ["CARD_FORMAT", "SHIPPED_POLICY", "CorruptPolicyError", "ObservationNormalization", "PolicyCard",
@@ -134,14 +140,7 @@ def load_card(policy: Path) -> PolicyCard:
 
 def read_card(path: Path) -> PolicyCard:
     """A model card (each policy has its ``.json`` card beside it)."""
-    text = read_text_file(path, "model card", PolicyError)
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise PolicyError(f"model card {path} is unreadable ({type(exc).__name__}: {exc})") from None
-    if not isinstance(data, dict):
-        raise PolicyError(f"model card {path} is not a JSON object")
-    return PolicyCard.from_json(data, str(path))
+    return PolicyCard.from_json(read_card_json(path), str(path))
 
 
 def load_policy(path: Path, card: PolicyCard) -> Any:

@@ -14,7 +14,6 @@ per-call dispatch would cost more than the arithmetic (``benchmarks/controller_l
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,9 +21,8 @@ from typing import Any
 
 import numpy as np
 
-from controllers.policy_file import CorruptPolicyError, PolicyError, read_state_dict
+from controllers.policy_file import CorruptPolicyError, PolicyError, read_card_json, read_state_dict
 from controllers.student_observation import StudentObservationConfig
-from controllers.typed_config import read_text_file
 from perception.weights_file import CARD_KEY, card_digest, check_sha256
 
 STUDENT_FORMAT = "chasebench-student/1"
@@ -100,12 +98,7 @@ def card_path(policy: Path) -> Path:
 
 def read_card(path: Path) -> StudentCard:
     """The card in ``path``; anything but a student card of this format is a ``PolicyError``."""
-    text = read_text_file(path, "model card", PolicyError)
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise PolicyError(f"model card {path} is unreadable ({type(exc).__name__}: {exc})") from None
-    return StudentCard.from_json(data, str(path))
+    return StudentCard.from_json(read_card_json(path), str(path))
 
 
 def _real(tensor: Any) -> bool:

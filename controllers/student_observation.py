@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from controllers.base import ControllerContext, Measurement
+from controllers.history_stack import HistoryStack
 from controllers.typed_config import ConfigError, check_floats
 
 FEATURES = ("u", "v", "width", "height", "seen", "unseen_s", "range", "ranged", "vx", "vy", "vz",
@@ -53,8 +54,7 @@ class StudentObservation:
         self._speed = context.limits.as_array()[:3]
         self._d_star = context.desired_distance
         self._dt = context.dt
-        self._stack = np.zeros((config.history, len(FEATURES)), dtype=np.float64)
-        self._empty = True
+        self._history = HistoryStack(config.history, len(FEATURES))
         self._unseen = config.unseen_cap
 
     def features(self, m: Measurement) -> np.ndarray:
@@ -75,11 +75,5 @@ class StudentObservation:
         return row
 
     def push(self, m: Measurement) -> np.ndarray:
-        row = self.features(m)
-        if self._empty:
-            self._stack[:] = row
-            self._empty = False
-        else:
-            self._stack[:-1] = self._stack[1:]
-            self._stack[-1] = row
-        return self._stack.reshape(-1).copy()
+        """This measurement's row appended to the history; the history flattened oldest-first."""
+        return self._history.push(self.features(m))
