@@ -2,9 +2,9 @@
 
     python studies/evaluate_distilled.py runs/distilled
 
-The last ``selection.candidates`` iterations' students each fly ``selection.episodes`` projected
-episodes per selection distribution from ``selection.seed`` (50000 in the shipped recipe: apart from
-the case-study seeds 0-99 and the held-out seeds 40000-40099); the rule is in
+The last ``selection.candidates`` iterations' students each fly ``selection.episodes`` episodes per
+selection distribution, with the recipe's perception, from ``selection.seed`` (50000 in the shipped
+recipe: apart from the case-study seeds 0-99 and the held-out seeds 40000-40099); the rule is in
 ``studies/distill/recipe.py``. Scores and the choice go to the run's ``selection.json``; then
 ``studies/ship_distilled.py`` ships the choice.
 """

@@ -125,7 +125,9 @@ def recorded(run: Path) -> dict[str, Any]:
     path = run / "recipe.json"
     try:
         record = json.loads(path.read_text())
-        if isinstance(record, dict) and isinstance(record.get("recipe"), dict) and "code" in record:
+        recipe = record.get("recipe") if isinstance(record, dict) else None
+        if isinstance(recipe, dict) and isinstance(recipe.get("mixture"), dict) and "iterations" in recipe \
+                and isinstance(record.get("code"), dict):
             return record
     except (OSError, UnicodeDecodeError, json.JSONDecodeError):
         pass

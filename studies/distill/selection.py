@@ -1,8 +1,9 @@
 """Choosing the student by the recipe's rule (``studies.distill.recipe``) on seeds of its own.
 
-Each candidate (a DAgger iteration's student) flies ``selection.episodes`` projected episodes per
-selection distribution from ``selection.seed`` through the study harness, as a case study flies it;
-the scores and the choice are written to the run folder's ``selection.json``.
+Each candidate (a DAgger iteration's student) flies ``selection.episodes`` episodes per selection
+distribution from ``selection.seed``, with the recipe's perception (projected in the shipped
+recipe), through the study harness, as a case study flies it; the scores and the choice are written
+to the run folder's ``selection.json``.
 """
 
 from __future__ import annotations

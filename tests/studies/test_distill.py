@@ -103,6 +103,10 @@ def test_a_run_folder_is_refused_for_another_run(tmp_path):
     (tmp_path / "other" / "notes.txt").write_text("mine")
     with pytest.raises(RunFolderError, match="not empty and holds no run"):
         train(recipe, tmp_path / "other", workers=1, progress=False, tensorboard=False)
+    (tmp_path / "broken").mkdir()
+    (tmp_path / "broken" / "recipe.json").write_text('{"recipe": {}}')
+    with pytest.raises(RunFolderError, match="not a run's record"):
+        train(recipe, tmp_path / "broken", resume=True, progress=False, tensorboard=False)
     with pytest.raises(RunFolderError, match="another recipe"):
         train(load_recipe("dagger", {**TINY, "seed": 3}), tmp_path / "r", resume=True, progress=False,
               tensorboard=False)
