@@ -56,5 +56,10 @@ class Distilled(Controller[DistilledConfig]):
         if self._observation is None:
             raise RuntimeError("Distilled.act() before reset()")
         self.last_observation = self._observation.push(measurement)
-        u = np.clip(self.network(self.last_observation), -1.0, 1.0) * self._scale
+        return self.command(self.last_observation)
+
+    def command(self, observation: np.ndarray) -> VelocityCommand:
+        """The network's command for an observation (``controllers.student_observation``), clipped to
+        the limits; ``act`` builds the observation, training's rollouts pass their own."""
+        u = np.clip(self.network(observation), -1.0, 1.0) * self._scale
         return VelocityCommand(float(u[0]), float(u[1]), float(u[2]), float(u[3]))

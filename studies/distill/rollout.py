@@ -9,7 +9,6 @@ starts from the chaser's real previous command.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -20,8 +19,9 @@ from controllers.distilled import Distilled
 from controllers.student_network import StudentCard, StudentNetwork
 from controllers.student_observation import StudentObservation, StudentObservationConfig
 from sim.config import EnvConfig
-from sim.env import ActiveTrackingEnv
 from sim.privileged import privileged_state
+from studies.harness.rollout import env_for
+from studies.harness.spec import StudySpec
 from studies.reference.oracle import Oracle
 
 
@@ -48,27 +48,19 @@ class Rollout:
     expert_failures: int
 
 
-_ENVS: dict[EnvConfig, ActiveTrackingEnv] = {}
 _EXPERT: list[Oracle] = []  # one per process: its reset() keeps the built CasADi problem for the same context
 
 
 def env_config(distribution: str, max_steps: int, perception: str) -> EnvConfig:
-    base = EnvConfig()
-    scenario = dataclasses.replace(base.scenario, distribution=distribution, max_steps=max_steps)
-    return dataclasses.replace(base, scenario=scenario, perception=perception)
-
-
-def _env(config: EnvConfig) -> ActiveTrackingEnv:
-    """One env per config per process: building the PyBullet world is not free."""
-    if config not in _ENVS:
-        _ENVS[config] = ActiveTrackingEnv(config)
-    return _ENVS[config]
+    """The environment a case study of these settings flies (the study's own builder)."""
+    return StudySpec(controllers=("distilled",), distribution=distribution, max_steps=max_steps,
+                     perception=perception).env_config()
 
 
 def roll(task: RolloutTask) -> Rollout:
     """Fly one episode; the same task gives the same arrays."""
     config = env_config(task.distribution, task.max_steps, task.perception)
-    env = _env(config)
+    env = env_for(config)
     _, info = env.reset(seed=task.seed)
     sc = config.scenario
     context = ControllerContext(sc.dt, env.intrinsics, sc.desired_distance, env.limits, task.seed)
@@ -89,13 +81,14 @@ def roll(task: RolloutTask) -> Rollout:
     assert env.maneuver is not None
     while True:
         m = info["measurement"]
-        observations.append(observation.push(m))
+        obs = observation.push(m)
+        observations.append(obs)
         expert.observe(privileged_state(info["truth"], env.maneuver, env.t, sc.dt, expert.lookahead))
         expert_cmd = expert.act(m)
         labels.append(np.clip(expert_cmd.as_array() / scale, -1.0, 1.0))
         cmd = expert_cmd
         if student is not None:
-            student_cmd = student.act(m)  # every step, so its own history stays whole
+            student_cmd = student.command(obs)
             if rng.random() >= task.beta:
                 cmd, student_steps = student_cmd, student_steps + 1
         flown = env.limits.clip(cmd)

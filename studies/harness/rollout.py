@@ -79,8 +79,9 @@ def died(task: EpisodeTask, how: str, reason: str = WORKER_DIED) -> EpisodeResul
 _ENV_CACHE: dict[EnvConfig, ActiveTrackingEnv] = {}
 
 
-def _env_for(config: EnvConfig) -> ActiveTrackingEnv:
-    """One env per config per process: building the PyBullet client and camera is not free."""
+def env_for(config: EnvConfig) -> ActiveTrackingEnv:
+    """One env per config per process: building the PyBullet client and camera is not free (training
+    rollouts share the cache with study episodes)."""
     env = _ENV_CACHE.get(config)
     if env is None or not env.world.is_connected():
         env = _ENV_CACHE[config] = ActiveTrackingEnv(config)
@@ -90,7 +91,7 @@ def _env_for(config: EnvConfig) -> ActiveTrackingEnv:
 def _reset(task: EpisodeTask) -> tuple[ActiveTrackingEnv, dict[str, Any]]:
     """The cached env, reset for this episode; a dead PyBullet client gets a fresh env (once)."""
     for attempt in (0, 1):
-        env = _env_for(task.env_config)
+        env = env_for(task.env_config)
         try:
             _, info = env.reset(seed=task.seed, options={"maneuver": task.maneuver} if task.maneuver else None)
             return env, info
