@@ -7,6 +7,7 @@ into place) with the card beside it, the card recording the weights' sha256.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -47,8 +48,7 @@ def export(model: StudentMlp, card: StudentCard, path: Path) -> StudentCard:
     """Write the weights to ``path`` and the card, with their sha256, beside it; returns that card."""
     path.parent.mkdir(parents=True, exist_ok=True)
     write_state_dict(model.state_dict(), path)
-    signed = StudentCard(card.observation, card.mean, card.std, card.activation, card.hidden, card.training,
-                         sha256_file(path))
+    signed = dataclasses.replace(card, weights_sha256=sha256_file(path))
     write_text_atomic(card_path(path), json.dumps(signed.to_json(), indent=1) + "\n")
     return signed
 

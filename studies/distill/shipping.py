@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 from pathlib import Path
@@ -9,7 +10,7 @@ from pathlib import Path
 from controllers.atomic_files import write_text_atomic
 from controllers.distilled import SHIPPED_STUDENT
 from controllers.policy_file import read_state_dict, write_state_dict
-from controllers.student_network import StudentCard, card_path, load_student
+from controllers.student_network import card_path, load_student
 from controllers.typed_config import ConfigError, read_text_file
 from perception.weights_file import sha256_file
 from studies.distill.dagger import student_path
@@ -30,9 +31,8 @@ def ship(run: Path, dest: Path | None = None) -> Path:
     dest.parent.mkdir(parents=True, exist_ok=True)
     weights_tmp = dest.with_name(dest.name + ".new")
     write_state_dict(read_state_dict(source), weights_tmp)
-    training = {**card.training, "run": run.name, "selection": selection}
-    shipped = StudentCard(card.observation, card.mean, card.std, card.activation, card.hidden, training,
-                          sha256_file(weights_tmp))
+    shipped = dataclasses.replace(card, training={**card.training, "run": run.name, "selection": selection},
+                                  weights_sha256=sha256_file(weights_tmp))
     card_tmp = card_path(dest).with_name(card_path(dest).name + ".new")
     write_text_atomic(card_tmp, json.dumps(shipped.to_json(), indent=1) + "\n")
     os.replace(weights_tmp, dest)
