@@ -20,7 +20,6 @@ are the whole frame's but for a few on body edges (``tests/sim/test_region_rende
 from __future__ import annotations
 
 import math
-import pkgutil
 from dataclasses import dataclass
 from typing import Literal
 
@@ -38,6 +37,11 @@ _R_BODY_FROM_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 
 
 Rect = tuple[int, int, int, int]  # x0, y0, x1, y1 in pixels, x1 and y1 exclusive
 
+# measured with PyBullet 3.2.7 and Mesa's llvmpipe: the EGL plugin draws none of the scenery's meshes,
+# crashed the process (SIGSEGV) within an episode, and rendered a 60 x 60 region in 11 ms to TinyRenderer's 0.6
+_WHY_TINY_ONLY = ("PyBullet's EGL renderer does not draw the scenery's mesh shapes and crashed the process; "
+                  "TinyRenderer is the renderer whose frames the detector was trained on")
+
 MAX_SIDE_PX = 4096  # a 4096 x 4096 RGBA frame is 64 MiB; a larger one is a typo, not a camera
 
 
@@ -50,7 +54,7 @@ class CameraConfig:
     uptilt_deg: float = 0.0
     near: float = 0.3
     far: float = 1500.0
-    renderer: Literal["tiny", "egl"] = "tiny"
+    renderer: Literal["tiny"] = "tiny"
     roi: bool = True
 
     def __post_init__(self) -> None:
@@ -62,6 +66,8 @@ class CameraConfig:
                              f"pixels a side")
         if not 0.0 < self.near < self.far:
             raise ConfigError(f"camera near={self.near}, far={self.far} are invalid: need 0 < near < far")
+        if self.renderer != "tiny":
+            raise ConfigError(f"camera.renderer={self.renderer!r} is invalid: allowed 'tiny' ({_WHY_TINY_ONLY})")
 
     @property
     def intrinsics(self) -> CameraIntrinsics:
@@ -109,7 +115,6 @@ class FpvCamera:
         v = (np.arange(config.height) + 0.5 - k.cy) / k.fy
         xn, yn = np.meshgrid(u, v)
         self._xn, self._yn = xn.astype(np.float32), yn.astype(np.float32)
-        self._egl_loaded_for: set[int] = set()
 
     def pose(self, body_pos: np.ndarray, body_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Camera centre (world) and rotation world<-optical."""
@@ -175,18 +180,6 @@ class FpvCamera:
         view[:3, 3] = -r_gl.T @ cam_pos
         return view.T.reshape(-1).tolist()
 
-    def _renderer(self, client: int) -> int:
-        if self.config.renderer == "tiny":
-            return p.ER_TINY_RENDERER
-        if client not in self._egl_loaded_for:
-            loader = pkgutil.get_loader("eglRenderer")
-            if loader is None or p.loadPlugin(loader.get_filename(), "_eglRendererPlugin",  # type: ignore[attr-defined]
-                                              physicsClientId=client) < 0:
-                raise RuntimeError("camera.renderer='egl' but the PyBullet EGL plugin did not load; "
-                                   "use renderer='tiny'")
-            self._egl_loaded_for.add(client)
-        return p.ER_BULLET_HARDWARE_OPENGL
-
     def render(self, client: int, cam_pos: np.ndarray, r_wc: np.ndarray, backdrop: Backdrop,
                lighting: Lighting | None = None, rect: Rect | None = None) -> Frame:
         """Render the bodies seen from ``cam_pos`` (orientation ``r_wc``) over ground and sky: the
@@ -201,7 +194,7 @@ class FpvCamera:
         projection = self._projection if whole else self._region_projection((x0, y0, x1, y1))
         _, _, rgba, _, seg = p.getCameraImage(
             w, h, self._gl_view(cam_pos, r_wc), projection,
-            shadow=0, renderer=self._renderer(client), physicsClientId=client, **extra,
+            shadow=0, renderer=p.ER_TINY_RENDERER, physicsClientId=client, **extra,
         )
         rgb = cv2.cvtColor(np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4), cv2.COLOR_RGBA2RGB)  # 60x a slice copy
         segm = np.asarray(seg, dtype=np.int32).reshape(h, w)  # PyBullet's own new array: no copy

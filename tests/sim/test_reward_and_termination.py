@@ -94,3 +94,14 @@ def test_negative_fov_is_refused_by_camera_config():
 
     with pytest.raises(ValueError, match="hfov_deg=-60"):
         CameraConfig(hfov_deg=-60.0)
+
+
+@pytest.mark.parametrize("build", ["direct", "from_dict"])
+def test_the_egl_renderer_is_refused_with_the_allowed_one_named(build):
+    """PyBullet's EGL plugin drew none of the scenery's meshes and crashed the process within an
+    episode: a config asking for it must fail before anything renders, naming 'tiny'."""
+    from controllers.typed_config import ConfigError, from_dict
+    from sim.camera import CameraConfig
+
+    with pytest.raises(ConfigError, match=r"camera.renderer='egl' is invalid: allowed 'tiny'"):
+        CameraConfig(renderer="egl") if build == "direct" else from_dict(CameraConfig, {"renderer": "egl"}, "camera")
