@@ -38,7 +38,7 @@ _R_BODY_FROM_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 
 Rect = tuple[int, int, int, int]  # x0, y0, x1, y1 in pixels, x1 and y1 exclusive
 
 # measured with PyBullet 3.2.7 and Mesa's llvmpipe: the EGL plugin draws none of the scenery's meshes,
-# crashed the process (SIGSEGV) within an episode, and rendered a 60 x 60 region in 11 ms to TinyRenderer's 0.6
+# crashed the process (SIGSEGV) within an episode, and rendered a 60 x 60 region in 11 ms to TinyRenderer's 0.6 ms
 _WHY_TINY_ONLY = ("PyBullet's EGL renderer does not draw the scenery's mesh shapes and crashed the process; "
                   "TinyRenderer is the renderer whose frames the detector was trained on")
 
